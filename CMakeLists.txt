@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.20)
+project(nlos_testbed VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+# No fast-math: the estimators and FFT checks rely on IEEE semantics.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(PkgConfig REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Catch2 2 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+find_library(FFTW3F_THREADS_LIB fftw3f_threads REQUIRED)
+
+add_compile_definitions(NLOS_VERSION="${PROJECT_VERSION}")
+
+# nlos_module(name deps...): a static library of every .cpp in the current folder
+# (an interface library while a folder has no sources yet).
+function(nlos_module name)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  if(srcs)
+    add_library(${name} STATIC ${srcs})
+    target_link_libraries(${name} PUBLIC ${ARGN})
+  else()
+    add_library(${name} INTERFACE)
+    target_link_libraries(${name} INTERFACE ${ARGN})
+  endif()
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(render)
+add_subdirectory(recon)
+add_subdirectory(analysis)
+add_subdirectory(scenes)
+add_subdirectory(apps)
+add_subdirectory(benchmarks)
+
+enable_testing()
+add_subdirectory(tests)

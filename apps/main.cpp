@@ -1,0 +1,56 @@
+// nlos: render, reconstruct and analyse non-line-of-sight captures.
+// Exit codes: 0 success, 2 bad input (file, key, argument), 1 internal failure.
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "apps/command.h"
+#include "core/error.h"
+
+namespace nlos::app {
+
+std::vector<CommandEntry>& commands() {
+    static std::vector<CommandEntry> c;
+    return c;
+}
+
+Registration::Registration(std::string name, std::string description, Setup setup) {
+    commands().push_back({std::move(name), std::move(description), std::move(setup)});
+}
+
+}  // namespace nlos::app
+
+int main(int argc, char** argv) {
+    using namespace nlos::app;
+    CLI::App app{"nlos: transient rendering, reconstruction and analysis for non-line-of-sight imaging"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string(NLOS_VERSION));
+    std::map<CLI::App*, std::function<int()>> actions;
+    auto& cmds = commands();
+    std::sort(cmds.begin(), cmds.end(), [](auto& a, auto& b) { return a.name < b.name; });
+    for (auto& c : cmds) {
+        CLI::App* sub = app.add_subcommand(c.name, c.description);
+        actions[sub] = c.setup(*sub);
+    }
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+    try {
+        for (auto& [sub, act] : actions)
+            if (sub->parsed()) return act();
+    } catch (const nlos::InputError& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return 2;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "error: out of memory\n");
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return 1;
+    }
+    return 1;
+}

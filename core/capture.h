@@ -1,0 +1,89 @@
+// The capture: an impulse response H(x_l -> x_s, t) on the relay wall, in tal's data model.
+// H is stored in C order with time (or frequency) on axis 0, exactly as tal / h5py see it.
+#pragma once
+#include <complex>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/vec.h"
+
+namespace nlos {
+
+// tal's HFormat; 10-13 are the Fourier-domain (frequency on axis 0, complex64) versions.
+enum class HFormat : int {
+    Unknown = 0,
+    T_Sx_Sy = 1,
+    T_Lx_Ly_Sx_Sy = 2,
+    T_Si = 3,
+    T_Li_Si = 4,
+    F_Sx_Sy = 10,
+    F_Lx_Ly_Sx_Sy = 11,
+    F_Si = 12,
+    F_Li_Si = 13,
+};
+enum class GridFormat : int { Unknown = 0, N_3 = 1, X_Y_3 = 2 };
+
+const char* to_string(HFormat f);
+bool is_fourier(HFormat f);
+
+// Points on the relay wall: either a list (N_3, dims = {N}) or a grid (X_Y_3, dims = {X, Y}).
+// xyz and normals are in C order: index = ix * Y + iy for a grid.
+struct WallGrid {
+    GridFormat format = GridFormat::Unknown;
+    std::vector<std::size_t> dims;
+    std::vector<Vec3> xyz;
+    std::vector<Vec3> normals;
+
+    std::size_t size() const { return xyz.size(); }
+    std::size_t nx() const { return dims.empty() ? 0 : dims[0]; }
+    std::size_t ny() const { return dims.size() < 2 ? 1 : dims[1]; }
+
+    // A regular grid centred at `center` spanning `size` (metres) along unit axes u (x) and v (y),
+    // with nx*ny points at cell centres, normals all equal to `normal`.
+    static WallGrid regular(const Vec3& center, const Vec3& u, const Vec3& v, const Vec3& normal,
+                            double size_u, double size_v, std::size_t nx, std::size_t ny);
+    static WallGrid list(std::vector<Vec3> xyz, std::vector<Vec3> normals);
+};
+
+struct Capture {
+    HFormat h_format = HFormat::Unknown;
+    std::vector<std::size_t> shape;         // shape of H, axis 0 = time bins (or frequencies)
+    std::vector<float> H;                   // real data (time formats)
+    std::vector<std::complex<float>> Hf;    // complex data (Fourier formats)
+    std::vector<double> frequencies;        // F_ formats: temporal frequency of each row, cycles per metre of path
+    Vec3 sensor_xyz, laser_xyz;             // device positions
+    WallGrid sensor_grid, laser_grid;
+    int volume_format = 2;                  // tal's VolumeFormat (deprecated), X_Y_Z_3
+    double delta_t = 0;                     // bin width, metres of optical path
+    double t_start = 0;                     // time of bin 0, metres of optical path
+    bool t_accounts_first_and_last_bounces = false;
+    nlohmann::json scene_info = nlohmann::json::object();  // YAML/JSON dictionary
+    std::string scene_info_text;            // scene_info as it was in the file, when it was not JSON
+
+    std::size_t nt() const { return shape.empty() ? 0 : shape[0]; }
+    // Number of spatial samples per time bin (product of shape[1..]).
+    std::size_t spatial_size() const;
+    std::size_t element_count() const;
+    bool is_confocal() const;
+    // True when each sensor point has exactly one laser point (confocal or paired lists).
+    bool is_laser_paired_to_sensor() const;
+    // Exhaustive (T_Lx_Ly_Sx_Sy / T_Li_Si) data holds every laser x sensor pair.
+    bool is_exhaustive() const;
+
+    // Throws InputError (naming `where` and the field) when shapes, grids or values are inconsistent,
+    // H holds NaN/Inf, or there are no bins.
+    void validate(const std::string& where) const;
+};
+
+// Bytes needed for a capture's H with `elements` entries of `bytes_per` bytes, checked against
+// the memory this machine has available; throws InputError naming `where` if it does not fit.
+void check_fits_in_memory(double bytes, const std::string& where, const std::string& what);
+// MemAvailable from /proc/meminfo, bytes (or a large value if unknown).
+double available_memory_bytes();
+// Peak resident set size of this process so far, bytes (VmHWM).
+double peak_memory_bytes();
+
+}  // namespace nlos

@@ -1,0 +1,266 @@
+#include "core/hdf5_file.h"
+
+#include <hdf5.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "core/error.h"
+
+namespace nlos {
+
+namespace {
+struct Silence {  // HDF5 prints error stacks by default; we report errors ourselves.
+    Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const Silence silence;
+
+struct Handle {
+    hid_t id;
+    herr_t (*close)(hid_t);
+    Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
+    ~Handle() { if (id >= 0) close(id); }
+    Handle(const Handle&) = delete;
+    operator hid_t() const { return id; }
+};
+
+std::vector<std::size_t> space_dims(hid_t space) {
+    if (H5Sget_simple_extent_type(space) == H5S_NULL) return {0};
+    int rank = H5Sget_simple_extent_ndims(space);
+    std::vector<hsize_t> d(rank > 0 ? rank : 0);
+    if (rank > 0) H5Sget_simple_extent_dims(space, d.data(), nullptr);
+    return std::vector<std::size_t>(d.begin(), d.end());
+}
+std::size_t count_of(const std::vector<std::size_t>& d) {
+    if (d.size() == 1 && d[0] == 0) return 0;
+    std::size_t n = 1;
+    for (auto x : d) n *= x;
+    return n;
+}
+hid_t complex_type() {
+    hid_t t = H5Tcreate(H5T_COMPOUND, 2 * sizeof(float));
+    H5Tinsert(t, "r", 0, H5T_NATIVE_FLOAT);
+    H5Tinsert(t, "i", sizeof(float), H5T_NATIVE_FLOAT);
+    return t;
+}
+hid_t make_space(const std::vector<std::size_t>& dims) {
+    if (dims.empty()) return H5Screate(H5S_SCALAR);
+    std::vector<hsize_t> d(dims.begin(), dims.end());
+    return H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr);
+}
+}  // namespace
+
+H5File::H5File(const std::string& path, Mode mode) : path_(path) {
+    if (mode == Mode::Read) {
+        if (!std::filesystem::exists(path)) throw InputError(path, "file does not exist");
+        if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path, "not an HDF5 file");
+        id_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        if (id_ < 0) throw InputError(path, "cannot open HDF5 file");
+    } else {
+        id_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+        if (id_ < 0) throw InputError(path, "cannot create file (is the directory writable?)");
+    }
+}
+
+H5File::~H5File() {
+    if (id_ >= 0) H5Fclose(id_);
+}
+
+bool H5File::has(const std::string& name) const {
+    return H5Lexists(id_, name.c_str(), H5P_DEFAULT) > 0;
+}
+
+std::vector<std::string> H5File::keys() const {
+    std::vector<std::string> out;
+    H5G_info_t info;
+    if (H5Gget_info(id_, &info) < 0) return out;
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+        ssize_t n = H5Lget_name_by_idx(id_, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+        if (n < 0) continue;
+        std::string s(static_cast<std::size_t>(n) + 1, '\0');
+        H5Lget_name_by_idx(id_, ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), s.size(), H5P_DEFAULT);
+        s.resize(static_cast<std::size_t>(n));
+        out.push_back(s);
+    }
+    return out;
+}
+
+std::int64_t H5File::open_dataset(const std::string& name) const {
+    if (!has(name)) throw InputError(where(name), "missing dataset");
+    hid_t d = H5Dopen2(id_, name.c_str(), H5P_DEFAULT);
+    if (d < 0) throw InputError(where(name), "is not a dataset");
+    return d;
+}
+
+std::vector<std::size_t> H5File::dims(const std::string& name) const {
+    Handle d(open_dataset(name), H5Dclose);
+    Handle s(H5Dget_space(d), H5Sclose);
+    return space_dims(s);
+}
+
+bool H5File::is_null(const std::string& name) const {
+    auto d = dims(name);
+    return d.size() == 1 && d[0] == 0;
+}
+
+bool H5File::is_string(const std::string& name) const {
+    Handle d(open_dataset(name), H5Dclose);
+    Handle t(H5Dget_type(d), H5Tclose);
+    return H5Tget_class(t) == H5T_STRING;
+}
+
+template <typename T>
+static std::vector<T> read_numeric(hid_t file, const std::string& name, const std::string& where, hid_t memtype,
+                                   std::vector<std::size_t>* dims_out) {
+    Handle d(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
+    Handle s(H5Dget_space(d), H5Sclose);
+    Handle t(H5Dget_type(d), H5Tclose);
+    auto dims = space_dims(s);
+    H5T_class_t c = H5Tget_class(t);
+    if (c != H5T_FLOAT && c != H5T_INTEGER && c != H5T_ENUM)
+        throw InputError(where, "expected a numeric dataset");
+    std::vector<T> out(count_of(dims));
+    if (!out.empty()) {
+        if (c == H5T_ENUM) {  // read through the enum's base integer type
+            Handle base(H5Tget_super(t), H5Tclose);
+            std::vector<long long> tmp(out.size());
+            Handle native(H5Tget_native_type(base, H5T_DIR_ASCEND), H5Tclose);
+            std::vector<unsigned char> raw(out.size() * H5Tget_size(t));
+            if (H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()) < 0) throw InputError(where, "cannot read");
+            std::size_t sz = H5Tget_size(t);
+            bool sign = H5Tget_sign(base) == H5T_SGN_2;
+            for (std::size_t i = 0; i < out.size(); ++i) {
+                long long v = 0;
+                if (sz == 1) v = sign ? static_cast<long long>(reinterpret_cast<int8_t*>(raw.data())[i]) : raw[i];
+                else if (sz == 2) { int16_t x; std::memcpy(&x, &raw[2 * i], 2); v = sign ? x : static_cast<uint16_t>(x); }
+                else if (sz == 4) { int32_t x; std::memcpy(&x, &raw[4 * i], 4); v = sign ? x : static_cast<uint32_t>(x); }
+                else { int64_t x; std::memcpy(&x, &raw[8 * i], 8); v = x; }
+                out[i] = static_cast<T>(v);
+            }
+        } else if (H5Dread(d, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+            throw InputError(where, "cannot read (unsupported type?)");
+        }
+    }
+    if (dims_out) *dims_out = dims;
+    return out;
+}
+
+std::vector<float> H5File::read_float(const std::string& name, std::vector<std::size_t>* d) const {
+    Handle check(open_dataset(name), H5Dclose);
+    return read_numeric<float>(id_, name, where(name), H5T_NATIVE_FLOAT, d);
+}
+
+std::vector<double> H5File::read_double(const std::string& name, std::vector<std::size_t>* d) const {
+    Handle check(open_dataset(name), H5Dclose);
+    return read_numeric<double>(id_, name, where(name), H5T_NATIVE_DOUBLE, d);
+}
+
+std::vector<std::complex<float>> H5File::read_complex(const std::string& name, std::vector<std::size_t>* dims_out) const {
+    Handle d(open_dataset(name), H5Dclose);
+    Handle s(H5Dget_space(d), H5Sclose);
+    Handle t(H5Dget_type(d), H5Tclose);
+    if (H5Tget_class(t) != H5T_COMPOUND || H5Tget_nmembers(t) != 2)
+        throw InputError(where(name), "expected a complex (compound r, i) dataset");
+    auto dims = space_dims(s);
+    std::vector<std::complex<float>> out(count_of(dims));
+    Handle ct(complex_type(), H5Tclose);
+    if (!out.empty() && H5Dread(d, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+        throw InputError(where(name), "cannot read complex data");
+    if (dims_out) *dims_out = dims;
+    return out;
+}
+
+long long H5File::read_int(const std::string& name) const {
+    auto v = read_double(name);
+    if (v.size() != 1) throw InputError(where(name), "expected a single value");
+    return static_cast<long long>(v[0]);
+}
+
+double H5File::read_scalar(const std::string& name) const {
+    auto v = read_double(name);
+    if (v.size() != 1) throw InputError(where(name), "expected a single value, found " + std::to_string(v.size()));
+    return v[0];
+}
+
+std::string H5File::read_string(const std::string& name) const {
+    Handle d(open_dataset(name), H5Dclose);
+    Handle t(H5Dget_type(d), H5Tclose);
+    Handle s(H5Dget_space(d), H5Sclose);
+    if (H5Tget_class(t) != H5T_STRING) throw InputError(where(name), "expected a string");
+    if (H5Tis_variable_str(t) > 0) {
+        char* p = nullptr;
+        Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
+        H5Tset_size(mt, H5T_VARIABLE);
+        H5Tset_cset(mt, H5Tget_cset(t));
+        if (H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0) throw InputError(where(name), "cannot read string");
+        std::string out = p ? p : "";
+        H5free_memory(p);
+        return out;
+    }
+    std::size_t n = H5Tget_size(t);
+    std::string out(n, '\0');
+    if (H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) throw InputError(where(name), "cannot read string");
+    out.resize(std::strlen(out.c_str()));
+    return out;
+}
+
+void H5File::write_float(const std::string& name, const float* data, const std::vector<std::size_t>& dims) {
+    Handle s(make_space(dims), H5Sclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), H5T_IEEE_F32LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    if (d < 0 || H5Dwrite(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+        throw Error(where(name) + ": cannot write dataset");
+}
+
+void H5File::write_complex(const std::string& name, const std::complex<float>* data, const std::vector<std::size_t>& dims) {
+    Handle s(make_space(dims), H5Sclose);
+    Handle ct(complex_type(), H5Tclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), ct, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    if (d < 0 || H5Dwrite(d, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+        throw Error(where(name) + ": cannot write dataset");
+}
+
+void H5File::write_double_scalar(const std::string& name, double v) {
+    Handle s(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), H5T_IEEE_F64LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    if (d < 0 || H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
+        throw Error(where(name) + ": cannot write dataset");
+}
+
+void H5File::write_enum(const std::string& name, int value, const std::vector<std::pair<std::string, int>>& members) {
+    Handle t(H5Tenum_create(H5T_NATIVE_INT32), H5Tclose);
+    for (auto& m : members) {
+        int32_t v = m.second;
+        H5Tenum_insert(t, m.first.c_str(), &v);
+    }
+    hsize_t one = 1;
+    Handle s(H5Screate_simple(1, &one, nullptr), H5Sclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), t, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    int32_t v = value;
+    if (d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
+        throw Error(where(name) + ": cannot write dataset");
+}
+
+void H5File::write_bool(const std::string& name, bool b) {
+    Handle t(H5Tenum_create(H5T_NATIVE_INT8), H5Tclose);
+    int8_t f = 0, tr = 1;
+    H5Tenum_insert(t, "FALSE", &f);
+    H5Tenum_insert(t, "TRUE", &tr);
+    Handle s(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), t, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    int8_t v = b ? 1 : 0;
+    if (d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
+        throw Error(where(name) + ": cannot write dataset");
+}
+
+void H5File::write_string(const std::string& name, const std::string& str) {
+    Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(t, H5T_VARIABLE);
+    H5Tset_cset(t, H5T_CSET_UTF8);
+    Handle s(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), t, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    const char* p = str.c_str();
+    if (d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0)
+        throw Error(where(name) + ": cannot write dataset");
+}
+
+}  // namespace nlos

@@ -1,0 +1,53 @@
+// Thin RAII layer over the HDF5 C API: just what the capture and volume files need.
+// Datasets are C-order arrays; every read checks the dataset's class and converts to the
+// requested native type; every failure throws InputError naming the file and dataset.
+#pragma once
+#include <complex>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace nlos {
+
+class H5File {
+public:
+    enum class Mode { Read, Truncate };
+    H5File(const std::string& path, Mode mode);
+    ~H5File();
+    H5File(const H5File&) = delete;
+    H5File& operator=(const H5File&) = delete;
+
+    const std::string& path() const { return path_; }
+    bool has(const std::string& name) const;
+    std::vector<std::string> keys() const;
+    // Dimensions of a dataset (empty for a scalar; {0} marks an HDF5 null / h5py.Empty dataset).
+    std::vector<std::size_t> dims(const std::string& name) const;
+    bool is_null(const std::string& name) const;
+    bool is_string(const std::string& name) const;
+
+    std::vector<float> read_float(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
+    std::vector<double> read_double(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
+    std::vector<std::complex<float>> read_complex(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
+    // Integer, enum or boolean (h5py's bool enum) or float scalar / one-element dataset.
+    long long read_int(const std::string& name) const;
+    double read_scalar(const std::string& name) const;
+    std::string read_string(const std::string& name) const;
+
+    void write_float(const std::string& name, const float* data, const std::vector<std::size_t>& dims);
+    void write_complex(const std::string& name, const std::complex<float>* data, const std::vector<std::size_t>& dims);
+    void write_double_scalar(const std::string& name, double v);
+    // An int32 enum dataset of shape (1,), as tal writes its HFormat / GridFormat / VolumeFormat.
+    void write_enum(const std::string& name, int value, const std::vector<std::pair<std::string, int>>& members);
+    // h5py's boolean: an int8 enum {FALSE = 0, TRUE = 1}, scalar.
+    void write_bool(const std::string& name, bool v);
+    // Variable-length UTF-8 string, scalar (what h5py writes for a Python str).
+    void write_string(const std::string& name, const std::string& s);
+
+private:
+    std::int64_t id_ = -1;
+    std::string path_;
+    std::string where(const std::string& name) const { return path_ + ": " + name; }
+    std::int64_t open_dataset(const std::string& name) const;
+};
+
+}  // namespace nlos

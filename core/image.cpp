@@ -1,0 +1,120 @@
+#include "core/image.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace nlos {
+
+static void write_oiio(const std::string& path, const std::vector<float>& px, std::size_t w, std::size_t h, int ch) {
+    AtomicOutput out(path);
+    std::string ext = std::filesystem::path(path).extension().string();
+    // OIIO picks the format from the extension: write the temporary under the same extension.
+    std::string tmp = out.temp_path() + ext;
+    {
+        auto img = OIIO::ImageOutput::create(path);
+        if (!img) throw InputError(path, "no image writer for this file extension");
+        bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
+        OIIO::ImageSpec spec((int)w, (int)h, ch, is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+        if (!img->open(tmp, spec)) throw InputError(path, "cannot write image: " + img->geterror());
+        if (!img->write_image(OIIO::TypeDesc::FLOAT, px.data())) throw Error(path + ": cannot write image");
+        img->close();
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, out.temp_path(), ec);
+    if (ec) throw Error(path + ": " + ec.message());
+    out.commit();
+}
+
+void write_image(const std::string& path, const std::vector<float>& pixels, std::size_t width, std::size_t height,
+                 bool normalize) {
+    if (pixels.size() != width * height || width == 0 || height == 0) throw Error(path + ": image size mismatch");
+    std::vector<float> px = pixels;
+    std::string ext = std::filesystem::path(path).extension().string();
+    bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
+    if (normalize && !is_float) {
+        float mx = 0;
+        for (float v : px) if (std::isfinite(v)) mx = std::max(mx, v);
+        for (float& v : px) v = (mx > 0 && std::isfinite(v)) ? std::clamp(v / mx, 0.0f, 1.0f) : 0.0f;
+    }
+    write_oiio(path, px, width, height, 1);
+}
+
+void write_image_rgb(const std::string& path, const std::vector<float>& rgb, std::size_t width, std::size_t height) {
+    if (rgb.size() != 3 * width * height || width == 0 || height == 0) throw Error(path + ": image size mismatch");
+    write_oiio(path, rgb, width, height, 3);
+}
+
+void front_projection(const Volume& v, std::vector<float>& maxv, std::vector<float>& depth) {
+    std::size_t nx = v.nx(), ny = v.ny(), nz = v.nz(), nt = v.nt(), nvox = v.voxels();
+    maxv.assign(nx * ny, 0.0f);
+    depth.assign(nx * ny, 0.0f);
+    for (std::size_t ix = 0; ix < nx; ++ix)
+        for (std::size_t iy = 0; iy < ny; ++iy) {
+            float best = -1;
+            std::size_t bz = 0;
+            for (std::size_t iz = 0; iz < nz; ++iz) {
+                float s = 0;
+                for (std::size_t it = 0; it < nt; ++it) s += std::abs(v.data[it * nvox + (ix * ny + iy) * nz + iz]);
+                if (s > best) { best = s; bz = iz; }
+            }
+            maxv[ix * ny + iy] = best;
+            depth[ix * ny + iy] = static_cast<float>(v.z[bz]);
+        }
+}
+
+std::vector<std::string> write_volume_views(const std::string& prefix, const Volume& v, double depth_threshold) {
+    std::size_t nx = v.nx(), ny = v.ny(), nz = v.nz(), nt = v.nt(), nvox = v.voxels();
+    auto mag = [&](std::size_t ix, std::size_t iy, std::size_t iz) {
+        float s = 0;
+        for (std::size_t it = 0; it < nt; ++it) s += std::abs(v.data[it * nvox + (ix * ny + iy) * nz + iz]);
+        return s;
+    };
+    std::vector<std::string> paths;
+    // front: width = x, height = y (top row = largest y)
+    std::vector<float> front, depth;
+    front_projection(v, front, depth);
+    std::vector<float> img(nx * ny), dimg(nx * ny);
+    float gmax = *std::max_element(front.begin(), front.end());
+    double zmin = v.z.front(), zmax = v.z.back();
+    for (std::size_t ix = 0; ix < nx; ++ix)
+        for (std::size_t iy = 0; iy < ny; ++iy) {
+            std::size_t row = ny - 1 - iy;
+            img[row * nx + ix] = front[ix * ny + iy];
+            bool on = gmax > 0 && front[ix * ny + iy] >= depth_threshold * gmax;
+            // depth map: near = bright, masked = black
+            dimg[row * nx + ix] = on && zmax > zmin ? static_cast<float>(0.1 + 0.9 * (zmax - depth[ix * ny + iy]) / (zmax - zmin)) : 0.0f;
+        }
+    write_image(prefix + "_front.png", img, nx, ny);
+    paths.push_back(prefix + "_front.png");
+    write_image(prefix + "_depth.png", dimg, nx, ny, false);
+    paths.push_back(prefix + "_depth.png");
+    // top: width = x, height = z (top row = nearest the wall)
+    std::vector<float> top(nx * nz, 0.0f);
+    for (std::size_t ix = 0; ix < nx; ++ix)
+        for (std::size_t iz = 0; iz < nz; ++iz) {
+            float m = 0;
+            for (std::size_t iy = 0; iy < ny; ++iy) m = std::max(m, mag(ix, iy, iz));
+            top[iz * nx + ix] = m;
+        }
+    write_image(prefix + "_top.png", top, nx, nz);
+    paths.push_back(prefix + "_top.png");
+    // side: width = z, height = y
+    std::vector<float> side(nz * ny, 0.0f);
+    for (std::size_t iy = 0; iy < ny; ++iy)
+        for (std::size_t iz = 0; iz < nz; ++iz) {
+            float m = 0;
+            for (std::size_t ix = 0; ix < nx; ++ix) m = std::max(m, mag(ix, iy, iz));
+            side[(ny - 1 - iy) * nz + iz] = m;
+        }
+    write_image(prefix + "_side.png", side, nz, ny);
+    paths.push_back(prefix + "_side.png");
+    return paths;
+}
+
+}  // namespace nlos

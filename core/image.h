@@ -1,0 +1,26 @@
+// Image output through OpenImageIO (PNG, EXR, ... by extension), and the standard views of a volume.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/volume.h"
+
+namespace nlos {
+
+// Writes a single-channel float image (row-major, row 0 at the top), atomically.
+// For 8/16-bit formats (PNG) values are normalised to [0, max] first; EXR keeps them as they are.
+void write_image(const std::string& path, const std::vector<float>& pixels, std::size_t width, std::size_t height,
+                 bool normalize = true);
+// RGB (interleaved), values in [0,1] for 8-bit formats.
+void write_image_rgb(const std::string& path, const std::vector<float>& rgb, std::size_t width, std::size_t height);
+
+// Maximum projections of |volume| (front: x-y seen from the wall, top: x-z, side: z-y) and a depth
+// map (z of the maximum along each wall pixel, masked where the maximum is below `depth_threshold`
+// of the global maximum). Writes <prefix>_front.png, _top.png, _side.png, _depth.png; for a 4D volume
+// the projections of the time-summed magnitude. Returns the paths written.
+std::vector<std::string> write_volume_views(const std::string& prefix, const Volume& v, double depth_threshold = 0.2);
+
+// Front maximum projection (nx by ny, index ix*ny+iy) and the z of that maximum per pixel.
+void front_projection(const Volume& v, std::vector<float>& maxv, std::vector<float>& depth);
+
+}  // namespace nlos

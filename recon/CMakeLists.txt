@@ -1,0 +1,1 @@
+nlos_module(nlos_recon nlos_core TBB::tbb)

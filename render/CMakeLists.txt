@@ -1,0 +1,1 @@
+nlos_module(nlos_render nlos_core embree TinyGLTF::TinyGLTF TBB::tbb)

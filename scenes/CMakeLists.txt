@@ -1,0 +1,1 @@
+nlos_module(nlos_scenes nlos_core)

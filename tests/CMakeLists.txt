@@ -1,0 +1,12 @@
+# One Catch2 executable per tests/test_*.cpp, each registered with CTest.
+add_library(nlos_catch_main STATIC catch_main.cpp)
+target_link_libraries(nlos_catch_main PUBLIC Catch2::Catch2)
+file(GLOB NLOS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${NLOS_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE nlos_catch_main nlos_core nlos_render nlos_recon nlos_analysis nlos_scenes)
+  target_compile_definitions(${name} PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NLOS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "NLOS_EXE=$<TARGET_FILE:nlos>")
+endforeach()

@@ -1,0 +1,128 @@
+// Capture file I/O: tal schema round trip, validation errors, atomic writes.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/capture_io.h"
+#include "core/error.h"
+#include "core/hdf5_file.h"
+#include "core/units.h"
+
+using namespace nlos;
+namespace fs = std::filesystem;
+
+static Capture small_confocal(std::size_t nt, std::size_t nx, std::size_t ny) {
+    Capture c;
+    c.h_format = HFormat::T_Sx_Sy;
+    c.shape = {nt, nx, ny};
+    c.H.resize(nt * nx * ny);
+    for (std::size_t i = 0; i < c.H.size(); ++i) c.H[i] = static_cast<float>(i % 97) * 0.25f;
+    c.sensor_grid = WallGrid::regular({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, 1.0, 0.8, nx, ny);
+    c.laser_grid = c.sensor_grid;
+    c.delta_t = ps_to_m(32);
+    c.t_start = 0.1;
+    c.sensor_xyz = {-1, 0, 0.5};
+    c.laser_xyz = {-1, 0.1, 0.5};
+    c.scene_info = {{"config", {{"a", 1.0e-5}, {"name", "x.info .inf"}}}};
+    return c;
+}
+
+static std::string tmp(const std::string& name) {
+    auto d = fs::temp_directory_path() / "nlos_tests";
+    fs::create_directories(d);
+    return (d / name).string();
+}
+
+TEST_CASE("tal capture round trip keeps every field", "[io]") {
+    Capture c = small_confocal(16, 4, 3);
+    std::string p = tmp("roundtrip.h5");
+    write_capture(p, c);
+    Capture r = read_capture(p);
+    CHECK(r.h_format == HFormat::T_Sx_Sy);
+    CHECK(r.shape == c.shape);
+    CHECK(r.H == c.H);
+    CHECK(r.sensor_grid.dims == c.sensor_grid.dims);
+    REQUIRE(r.sensor_grid.size() == 12);
+    CHECK(r.sensor_grid.xyz[5].x == Approx(c.sensor_grid.xyz[5].x));
+    CHECK(r.sensor_grid.xyz[5].y == Approx(c.sensor_grid.xyz[5].y));
+    CHECK(r.delta_t == c.delta_t);
+    CHECK(r.t_start == c.t_start);
+    CHECK(r.is_confocal());
+    CHECK(r.laser_xyz.y == Approx(0.1));
+    CHECK(r.scene_info["config"]["a"].get<double>() == Approx(1.0e-5));
+    CHECK(r.scene_info["config"]["name"] == "x.info .inf");
+    CHECK_FALSE(r.t_accounts_first_and_last_bounces);
+}
+
+TEST_CASE("written enums and booleans use tal's HDF5 types", "[io]") {
+    Capture c = small_confocal(4, 2, 2);
+    c.t_accounts_first_and_last_bounces = true;
+    std::string p = tmp("types.h5");
+    write_capture(p, c);
+    H5File f(p, H5File::Mode::Read);
+    CHECK(f.read_int("H_format") == 1);
+    CHECK(f.read_int("sensor_grid_format") == 2);
+    CHECK(f.read_int("t_accounts_first_and_last_bounces") == 1);
+    CHECK(f.dims("H_format") == std::vector<std::size_t>{1});
+    CHECK(f.is_string("scene_info"));
+}
+
+TEST_CASE("Fourier-domain captures round trip as complex64", "[io]") {
+    Capture c = small_confocal(3, 2, 2);
+    c.h_format = HFormat::F_Sx_Sy;
+    c.Hf.resize(c.H.size());
+    for (std::size_t i = 0; i < c.Hf.size(); ++i) c.Hf[i] = {float(i), -float(i) * 0.5f};
+    c.H.clear();
+    c.frequencies = {1.0, 2.0, 3.5};
+    std::string p = tmp("fourier.h5");
+    write_capture(p, c);
+    Capture r = read_capture(p);
+    CHECK(r.h_format == HFormat::F_Sx_Sy);
+    CHECK(r.Hf == c.Hf);
+    CHECK(r.frequencies == c.frequencies);
+}
+
+TEST_CASE("invalid captures are rejected before writing", "[io][errors]") {
+    std::string p = tmp("bad.h5");
+    fs::remove(p);
+    SECTION("NaN in H") {
+        Capture c = small_confocal(4, 2, 2);
+        c.H[3] = std::nanf("");
+        CHECK_THROWS_AS(write_capture(p, c), InputError);
+    }
+    SECTION("zero bins") {
+        Capture c = small_confocal(4, 2, 2);
+        c.shape[0] = 0;
+        c.H.clear();
+        CHECK_THROWS_AS(write_capture(p, c), InputError);
+    }
+    SECTION("grid inconsistent with H") {
+        Capture c = small_confocal(4, 2, 2);
+        c.sensor_grid = WallGrid::regular({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, 1, 1, 3, 2);
+        CHECK_THROWS_AS(write_capture(p, c), InputError);
+    }
+    SECTION("non-positive bin width") {
+        Capture c = small_confocal(4, 2, 2);
+        c.delta_t = 0;
+        CHECK_THROWS_AS(write_capture(p, c), InputError);
+    }
+    CHECK_FALSE(fs::exists(p));
+}
+
+TEST_CASE("unwritable output paths fail cleanly", "[io][errors]") {
+    Capture c = small_confocal(4, 2, 2);
+    CHECK_THROWS_AS(write_capture("/nonexistent-dir/x.h5", c), InputError);
+}
+
+TEST_CASE("missing and malformed input files name the file", "[io][errors]") {
+    try {
+        read_capture("/nonexistent/file.h5");
+        FAIL("no throw");
+    } catch (const InputError& e) {
+        CHECK(std::string(e.what()).find("/nonexistent/file.h5") != std::string::npos);
+    }
+    std::string p = tmp("garbage.h5");
+    { FILE* f = std::fopen(p.c_str(), "w"); std::fputs("not hdf5", f); std::fclose(f); }
+    CHECK_THROWS_AS(read_capture(p), InputError);
+}
