@@ -1,0 +1,85 @@
+// The reconstruction interface shared by every method: parameters, the volume they fill, and the
+// registry `nlos recon --method NAME` dispatches through.
+#pragma once
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/capture.h"
+#include "core/volume.h"
+#include "core/wall_frame.h"
+
+namespace nlos::recon {
+
+constexpr double kAuto = std::numeric_limits<double>::quiet_NaN();
+
+// The volume to reconstruct, in the wall's frame (x, y along the wall, z away from it).
+// NaN bounds / zero counts mean "auto": x, y over the wall's extent at the wall's spacing,
+// z over the depths the capture's time window can hold (model no more than the scene needs).
+struct VolumeSpec {
+    double x_min = kAuto, x_max = kAuto, y_min = kAuto, y_max = kAuto, z_min = kAuto, z_max = kAuto;
+    double voxel = kAuto;          // lateral voxel size (metres); auto: the wall spacing
+    double voxel_z = kAuto;        // depth voxel size; auto: the bin width (confocal: half of it)
+    std::size_t nx = 0, ny = 0, nz = 0;  // override counts (0: from extent / voxel)
+};
+
+struct Params {
+    std::string method;
+    VolumeSpec volume;
+    // Phasor field (rsd*, pf-lct): central wavelength (metres; auto: 4x the wall spacing, never
+    // below 2x) and the number of cycles of the Gaussian-modulated sinusoid.
+    double wavelength = kAuto;
+    double cycles = 4.0;
+    // Spectral energy threshold: frequencies whose pulse-spectrum magnitude is below this fraction
+    // of the peak are not propagated.
+    double spectrum_threshold = 1e-3;
+    // rsd-perspective: output spacing at the far plane relative to the near plane (alpha = 1: none).
+    double perspective_alpha = 0.5;
+    // rsd: number of depth sections (the seed's "spatial sections"), 1 = one section.
+    int sections = 1;
+    // rsd-transient: number of output frames (0: every bin of the time window).
+    int frames = 0;
+    // LCT / f-k / FBP
+    double snr = 0.1;                 // LCT Wiener filter: noise-to-signal ratio (alpha in LCT code: 1/snr)
+    std::string filter = "laplacian"; // fbp: laplacian | log
+    double log_sigma = kAuto;         // fbp LoG sigma (metres; auto: 1 voxel)
+    bool midpoint = false;            // non-confocal data -> midpoint confocal approximation
+    bool compensate_falloff = true;   // LCT / f-k radiometric (r^2 / r^4) correction
+    int threads = 0;                  // 0: all cores
+    bool quiet = false;
+    double max_memory_bytes = 0;      // 0: the machine's available memory
+    std::string input_path;           // recorded in Volume.info
+};
+
+struct MethodInfo {
+    std::string name;
+    std::string description;
+    std::function<Volume(const Capture&, const Params&)> run;
+};
+
+// All registered methods, sorted by name.
+const std::vector<MethodInfo>& methods();
+const MethodInfo& find_method(const std::string& name);  // InputError listing the known names
+
+// Registration hooks, one per source file family; registry.cpp calls each once.
+void register_rsd_methods(std::vector<MethodInfo>& out);
+void register_baseline_methods(std::vector<MethodInfo>& out);
+
+// The resolved voxel grid for a spec and a capture: axes in the wall frame.
+struct Grid3 {
+    WallFrame frame;
+    std::vector<double> x, y, z;
+};
+// Resolves "auto" entries. `confocal_depth` halves the path length to depth (round trip).
+// Throws InputError for empty, inverted or absurd grids (more than `max_voxels` voxels).
+Grid3 resolve_volume(const Capture& c, const VolumeSpec& spec, bool confocal_depth,
+                     std::size_t max_voxels = std::size_t(1) << 31);
+// Mean spacing of the sensor grid along its axes (metres).
+double wall_spacing(const Capture& c);
+
+// Volume with axes from the grid and info filled with the common fields (method, input, grid).
+Volume make_volume(const Grid3& g, const Params& p);
+
+}  // namespace nlos::recon

@@ -1,0 +1,95 @@
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "recon/method.h"
+
+namespace nlos::recon {
+
+double wall_spacing(const Capture& c) {
+    const WallGrid& g = c.sensor_grid;
+    WallFrame f = wall_frame_of(g);
+    if (g.format == GridFormat::X_Y_3 && g.nx() > 1 && g.ny() > 1) {
+        double dx = length(g.xyz[(g.nx() - 1) * g.ny()] - g.xyz[0]) / (g.nx() - 1.0);
+        double dy = length(g.xyz[g.ny() - 1] - g.xyz[0]) / (g.ny() - 1.0);
+        return 0.5 * (dx + dy);
+    }
+    // lists: mean nearest-neighbour distance (O(N^2), lists are small)
+    if (g.size() < 2) return 0.01;
+    double sum = 0;
+    std::size_t n = std::min<std::size_t>(g.size(), 2000);
+    for (std::size_t i = 0; i < n; ++i) {
+        double best = 1e30;
+        for (std::size_t j = 0; j < g.size(); ++j)
+            if (j != i) best = std::min(best, length(g.xyz[i] - g.xyz[j]));
+        sum += best;
+    }
+    (void)f;
+    return sum / n;
+}
+
+Grid3 resolve_volume(const Capture& c, const VolumeSpec& s, bool confocal_depth, std::size_t max_voxels) {
+    Grid3 g;
+    g.frame = wall_frame_of(c.sensor_grid);
+    double lo_x = 1e30, hi_x = -1e30, lo_y = 1e30, hi_y = -1e30;
+    for (auto& p : c.sensor_grid.xyz) {
+        Vec3 l = g.frame.to_local(p);
+        lo_x = std::min(lo_x, l.x); hi_x = std::max(hi_x, l.x);
+        lo_y = std::min(lo_y, l.y); hi_y = std::max(hi_y, l.y);
+    }
+    double h = wall_spacing(c);
+    double vox = std::isnan(s.voxel) ? h : s.voxel;
+    if (!(vox > 0)) throw InputError("--voxel", "voxel size must be positive");
+    double x0 = std::isnan(s.x_min) ? lo_x : s.x_min, x1 = std::isnan(s.x_max) ? hi_x : s.x_max;
+    double y0 = std::isnan(s.y_min) ? lo_y : s.y_min, y1 = std::isnan(s.y_max) ? hi_y : s.y_max;
+    // Depth from the time window: path t covers depth t/2 (confocal round trip) or roughly
+    // t/2 for non-confocal data with the wall legs removed (the hidden point is at most t/2 away
+    // from the nearer wall point).
+    double t0 = c.t_start, t1 = c.t_start + c.delta_t * c.nt();
+    if (c.t_accounts_first_and_last_bounces) {
+        // Remove the shortest device legs so the window is in wall-to-wall path length.
+        double dmin = 1e30;
+        for (auto& p : c.sensor_grid.xyz) dmin = std::min(dmin, length(p - c.sensor_xyz));
+        double lmin = 1e30;
+        for (auto& p : c.laser_grid.xyz) lmin = std::min(lmin, length(p - c.laser_xyz));
+        t0 -= dmin + lmin;
+        t1 -= dmin + lmin;
+    }
+    double vz = std::isnan(s.voxel_z) ? (confocal_depth ? 0.5 * c.delta_t : 0.5 * c.delta_t) : s.voxel_z;
+    if (!(vz > 0)) throw InputError("--voxel-z", "depth voxel size must be positive");
+    double z0 = std::isnan(s.z_min) ? std::max(0.5 * t0, vz) : s.z_min;
+    double z1 = std::isnan(s.z_max) ? 0.5 * t1 : s.z_max;
+    if (!(x1 > x0) && s.nx != 1) throw InputError("--x", "empty or inverted x range");
+    if (!(y1 > y0) && s.ny != 1) throw InputError("--y", "empty or inverted y range");
+    if (!(z1 > z0)) throw InputError("--z", "empty or inverted depth range [" + std::to_string(z0) + ", " + std::to_string(z1) + "]");
+    if (z0 <= 0) throw InputError("--z", "the volume must lie in front of the wall (z > 0)");
+    auto count = [](double a, double b, double d) { return static_cast<std::size_t>(std::llround((b - a) / d)) + 1; };
+    std::size_t nx = s.nx ? s.nx : count(x0, x1, vox);
+    std::size_t ny = s.ny ? s.ny : count(y0, y1, vox);
+    std::size_t nz = s.nz ? s.nz : count(z0, z1, vz);
+    double total = static_cast<double>(nx) * ny * nz;
+    if (nx == 0 || ny == 0 || nz == 0) throw InputError("--volume", "empty voxel grid");
+    if (total > static_cast<double>(max_voxels))
+        throw InputError("--volume", "absurd voxel grid " + std::to_string(nx) + " x " + std::to_string(ny) + " x " +
+                                         std::to_string(nz) + " (more than " + std::to_string(max_voxels) + " voxels)");
+    g.x = linspace(x0, x1, nx);
+    g.y = linspace(y0, y1, ny);
+    g.z = linspace(z0, z1, nz);
+    return g;
+}
+
+Volume make_volume(const Grid3& g, const Params& p) {
+    Volume v;
+    v.x = g.x;
+    v.y = g.y;
+    v.z = g.z;
+    v.info["method"] = p.method;
+    v.info["input"] = p.input_path;
+    v.info["wall_frame"] = {{"center", {g.frame.center.x, g.frame.center.y, g.frame.center.z}},
+                            {"u", {g.frame.u.x, g.frame.u.y, g.frame.u.z}},
+                            {"v", {g.frame.v.x, g.frame.v.y, g.frame.v.z}},
+                            {"n", {g.frame.n.x, g.frame.n.y, g.frame.n.z}}};
+    return v;
+}
+
+}  // namespace nlos::recon
