@@ -61,7 +61,7 @@ struct Capture {
     double t_start = 0;                     // time of bin 0, metres of optical path
     bool t_accounts_first_and_last_bounces = false;
     nlohmann::json scene_info = nlohmann::json::object();  // YAML/JSON dictionary
-    std::string scene_info_text;            // scene_info as it was in the file, when it was not JSON
+    std::string scene_info_text;            // scene_info as read, when it was block YAML (not JSON); written back with scene_info's keys appended
 
     std::size_t nt() const { return shape.empty() ? 0 : shape[0]; }
     // Number of spatial samples per time bin (product of shape[1..]).

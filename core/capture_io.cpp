@@ -396,7 +396,19 @@ void write_capture(const std::string& path, const Capture& c) {
         f.write_bool("t_accounts_first_and_last_bounces", c.t_accounts_first_and_last_bounces);
         nlohmann::json info = c.scene_info;
         if (is_fourier(c.h_format)) info["fourier"]["frequencies"] = c.frequencies;
-        f.write_string("scene_info", c.scene_info_text.empty() ? to_yaml_flow(info) : c.scene_info_text);
+        std::string text;
+        if (c.scene_info_text.empty()) {
+            text = to_yaml_flow(info);
+        } else {
+            // Block YAML kept from the input (e.g. tal's yaml.dump): our keys are appended as
+            // top-level `key: {flow value}` lines, which a YAML reader merges into the same mapping.
+            text = c.scene_info_text;
+            if (!text.empty() && text.back() != '\n') text += '\n';
+            if (info.is_object())
+                for (auto it = info.begin(); it != info.end(); ++it)
+                    text += nlohmann::json(it.key()).dump() + ": " + to_yaml_flow(it.value());
+        }
+        f.write_string("scene_info", text);
     }
     out.commit();
 }

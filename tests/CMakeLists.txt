@@ -24,3 +24,10 @@ foreach(src ${NLOS_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NLOS_EXE="$<TARGET_FILE:nlos>")
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
+
+# Debian's interpreter, which has python3-h5py / -yaml / -numpy (a pyenv python on PATH may not).
+find_program(NLOS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT NLOS_PYTHON)
+  find_program(NLOS_PYTHON NAMES python3 REQUIRED)
+endif()
+add_test(NAME tal_compat COMMAND ${NLOS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tal_compat.py $<TARGET_FILE:nlos>)
