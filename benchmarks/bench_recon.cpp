@@ -1,0 +1,98 @@
+// Reconstruction speed and memory: one method on one synthetic confocal capture per process, so
+// the peak resident memory (VmHWM) belongs to that method alone. Prints one CSV row:
+//   method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor_desc,peak_error_vox
+// fft_floor: the FFTs the method cannot avoid, timed in the same process after the method ran
+// (LCT, f-k: a forward and an inverse 3D c2c FFT of the zero-padded 2Nx x 2Ny x 2Nt cube;
+// RSD: the temporal FFT of every wall point, one forward 2D FFT of the padded wall per kept
+// frequency and one inverse per (frequency, depth plane); the counts come from the volume's info).
+// Usage: bench_recon --method lct --n 64 --bins 512 [--threads 2]
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/fft.h"
+#include "core/progress.h"
+#include "recon/method.h"
+#include "recon/synthetic.h"
+
+using namespace nlos;
+
+static double time_fft(const std::vector<int>& dims, int howmany, int repeats) {
+    std::size_t n = howmany;
+    for (int d : dims) n *= d;
+    FftBuffer buf(n);
+    for (std::size_t i = 0; i < n; ++i) buf[i] = cfloat(static_cast<float>(i % 13), 0.0f);
+    FftPlan fwd(dims, howmany, buf.data(), buf.data(), FFTW_FORWARD);
+    Timer t;
+    for (int r = 0; r < repeats; ++r) fwd.execute(buf.data(), buf.data());
+    return t.seconds();
+}
+
+int main(int argc, char** argv) {
+    CLI::App app{"Reconstruction benchmark on a synthetic confocal capture"};
+    std::string method = "lct";
+    std::size_t n = 64, bins = 512;
+    int threads = 0;
+    app.add_option("--method", method, "Method name (nlos recon --method)");
+    app.add_option("--n", n, "Wall points per side");
+    app.add_option("--bins", bins, "Time bins");
+    app.add_option("--threads", threads, "Threads (0: all)");
+    CLI11_PARSE(app, argc, argv);
+    fft_init_threads(threads);
+
+    // Three point targets inside a 2 m x 2 m wall's view, 32 ps bins (0.96 cm of path).
+    recon::SynthOptions so;
+    so.bins = bins;
+    so.delta_t = 0.0096;
+    so.t_start = 0;
+    double depth_max = 0.5 * so.delta_t * bins;
+    std::vector<recon::PointTarget> pts = {{{0.1, -0.2, 0.45 * depth_max}, 1.0},
+                                           {{-0.3, 0.25, 0.6 * depth_max}, 1.0},
+                                           {{0.0, 0.0, 0.75 * depth_max}, 1.0}};
+    Capture c = recon::synth_confocal(pts, n, n, 2.0, so);
+    double capture_bytes = sizeof(float) * static_cast<double>(c.H.size());
+
+    recon::Params p;
+    p.method = method;
+    p.threads = threads;
+    p.quiet = true;
+    p.input_path = "synthetic";
+    const auto& m = recon::find_method(method);
+    Timer t;
+    Volume v = m.run(c, p);
+    double secs = t.seconds();
+    double peak = peak_memory_bytes();
+
+    // Error of the brightest voxel against the nearest true target, in voxels.
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < v.voxels(); ++i)
+        if (std::abs(v.data[i]) > std::abs(v.data[best])) best = i;
+    std::size_t iz = best % v.nz(), iy = (best / v.nz()) % v.ny(), ix = best / (v.nz() * v.ny());
+    double dx = v.nx() > 1 ? v.x[1] - v.x[0] : 1, dz = v.nz() > 1 ? v.z[1] - v.z[0] : 1;
+    double err = 1e30;
+    for (auto& q : pts) {
+        double ex = (v.x[ix] - q.position.x) / dx, ey = (v.y[iy] - q.position.y) / dx, ez = (v.z[iz] - q.position.z) / dz;
+        err = std::min(err, std::sqrt(ex * ex + ey * ey + ez * ez));
+    }
+
+    double floor_s = 0;
+    std::string floor_desc;
+    int N = static_cast<int>(n), T = static_cast<int>(bins);
+    if (method == "lct" || method == "fk" || method == "pf-lct") {
+        floor_s = time_fft({2 * T, 2 * N, 2 * N}, 1, 2);
+        floor_desc = "2 x 3D FFT " + std::to_string(2 * T) + "x" + std::to_string(2 * N) + "x" + std::to_string(2 * N);
+    } else if (method.rfind("rsd", 0) == 0 && v.info.contains("n_frequencies") && v.info.contains("padded")) {
+        int nf = v.info["n_frequencies"].get<int>();
+        int px = v.info["padded"][0].get<int>(), py = v.info["padded"][1].get<int>();
+        int nz = static_cast<int>(v.nz());
+        floor_s = time_fft({T}, N * N, 1) + time_fft({px, py}, nf, 1) + time_fft({px, py}, nf, nz) ;
+        floor_desc = "temporal FFT + " + std::to_string(nf) + " fwd + " + std::to_string(nf * nz) + " inv 2D FFTs " +
+                     std::to_string(px) + "x" + std::to_string(py);
+    } else {
+        floor_desc = "none (no FFT)";
+    }
+    std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f\n", method.c_str(), n, n, bins, secs, peak, capture_bytes,
+                floor_s, floor_desc.c_str(), err);
+    return 0;
+}
