@@ -35,9 +35,16 @@ int main(int argc, char** argv) {
     }
     try {
         app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        int rc = app.exit(e);
-        return rc == 0 ? 0 : 2;
+        // One line, like every other error; `--help` shows the usage.
+        std::fprintf(stderr, "error: %s (see --help)\n", e.what());
+        return 2;
     }
     try {
         for (auto& [sub, act] : actions)

@@ -259,8 +259,8 @@ std::vector<double> mat_to_double(matvar_t* v, const std::string& where) {
 
 // LCT / f-k captures: a confocal (x, y, t) cube in MATLAB's column-major order, t = 0 when light
 // reaches the wall (f-k's `tofgrid` gives a per-pixel offset in picoseconds that is removed here).
-// Axis convention (LCT's code reads data(y, x, t) with y the first index, top row first): MATLAB
-// index (i, j) is wall point x_j, y_{N-1-i}.
+// Axis convention: MATLAB index (i, j) is wall point (x_{N0-1-i}, y_{N1-1-j}); with it the letters of
+// the authors' "S U" capture read upright and unmirrored seen from the wall (checked on data_s_u.mat).
 Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOptions& opt) {
     MatFile mf(path);
     const char* name = kind == CaptureFileKind::LctMat ? "rect_data" : "meas";
@@ -291,12 +291,12 @@ Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOpt
     if (nt == 0) throw InputError(path + ": " + name, "no time bins");
     Capture c;
     c.h_format = HFormat::T_Sx_Sy;
-    std::size_t nx = n1, ny = n0;
+    std::size_t nx = n0, ny = n1;
     c.shape = {nt, nx, ny};
     c.H.assign(nt * nx * ny, 0.0f);
     for (std::size_t i = 0; i < n0; ++i)
         for (std::size_t j = 0; j < n1; ++j) {
-            std::size_t ix = j, iy = ny - 1 - i;
+            std::size_t ix = n0 - 1 - i, iy = n1 - 1 - j;
             long sh = static_cast<long>(shift[i + n0 * j]);
             for (std::size_t t = 0; t < nt * ds; ++t) {
                 long src_t = static_cast<long>(t) + sh;

@@ -17,6 +17,8 @@ std::mutex& plan_mutex() {
 int g_threads = 0;
 }  // namespace
 
+std::mutex& fft_plan_mutex() { return plan_mutex(); }
+
 void fft_init_threads(int threads) {
     std::lock_guard<std::mutex> lock(plan_mutex());
     static bool inited = false;

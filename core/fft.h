@@ -4,6 +4,7 @@
 #pragma once
 #include <complex>
 #include <cstddef>
+#include <mutex>
 #include <vector>
 
 #include <fftw3.h>
@@ -15,6 +16,11 @@ using cfloat = std::complex<float>;
 // Initialises FFTW's threads once (threads <= 0: TBB's default concurrency).
 void fft_init_threads(int threads);
 int fft_threads();
+
+// The lock that serialises FFTW planning (FFTW's planner is not thread-safe). Hold it around any
+// direct fftwf_plan_* call (real-to-complex, strided or guru plans), then adopt the plan into an
+// FftPlan. Do not call fft_threads() / fft_init_threads() while holding it.
+std::mutex& fft_plan_mutex();
 
 // Aligned complex buffer from fftwf_malloc.
 class FftBuffer {
@@ -46,6 +52,9 @@ public:
     // threads: FFTW threads for this plan (<= 0: fft_threads()).
     FftPlan(const std::vector<int>& dims, int howmany, cfloat* in, cfloat* out, int sign,
             unsigned flags = FFTW_ESTIMATE, int threads = 0);
+    // Takes ownership of a plan made directly with FFTW (under fft_plan_mutex()); run it with
+    // execute() on its planned arrays (any plan kind) or execute(in, out) for complex DFTs.
+    explicit FftPlan(fftwf_plan adopted) : plan_(adopted) {}
     ~FftPlan();
     FftPlan(FftPlan&& o) noexcept;
     FftPlan& operator=(FftPlan&& o) noexcept;

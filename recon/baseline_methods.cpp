@@ -1,8 +1,204 @@
-// Baseline methods register here (bp, fbp, lct, fk, pf-lct).
+// Baseline methods register here (bp, fbp, lct, fk, pf-lct): each resolves its grid, checks the
+// scan type and the memory it will need before any heavy work, runs, resamples its native grid
+// onto the requested one and records every parameter and its run time in Volume.info.
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <memory>
+
+#include "core/error.h"
+#include "core/fft.h"
+#include "core/progress.h"
+#include "recon/bp.h"
+#include "recon/fbp.h"
+#include "recon/fk.h"
+#include "recon/lct.h"
 #include "recon/method.h"
+#include "recon/midpoint.h"
+#include "recon/pf_lct.h"
+#include "recon/resample.h"
 
 namespace nlos::recon {
 
-void register_baseline_methods(std::vector<MethodInfo>& out) {}
+namespace {
+
+// Thread limit for the run (Params::threads > 0), for TBB and FFTW alike.
+struct ThreadScope {
+    std::unique_ptr<tbb::global_control> gc;
+    explicit ThreadScope(int threads) {
+        fft_init_threads(threads);
+        if (threads > 0)
+            gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+    }
+};
+
+void require_time_domain(const Capture& c, const std::string& method) {
+    if (is_fourier(c.h_format))
+        throw InputError("--method " + method, method + " needs time-domain data; this capture is Fourier-domain (" +
+                                                   to_string(c.h_format) + ")");
+}
+
+nlohmann::json spec_json(const VolumeSpec& s) {
+    auto val = [](double x) -> nlohmann::json { return std::isnan(x) ? nlohmann::json("auto") : nlohmann::json(x); };
+    auto cnt = [](std::size_t n) -> nlohmann::json { return n ? nlohmann::json(n) : nlohmann::json("auto"); };
+    return {{"x", {val(s.x_min), val(s.x_max)}}, {"y", {val(s.y_min), val(s.y_max)}}, {"z", {val(s.z_min), val(s.z_max)}},
+            {"voxel", val(s.voxel)}, {"voxel_z", val(s.voxel_z)}, {"counts", {cnt(s.nx), cnt(s.ny), cnt(s.nz)}}};
+}
+
+void record_common(Volume& v, const Capture& c, const Params& p, const Timer& t) {
+    v.info["volume_spec"] = spec_json(p.volume);
+    v.info["scan_type"] = scan_type_name(c);
+    v.info["threads"] = p.threads;
+    v.info["volume_shape"] = {v.nx(), v.ny(), v.nz()};
+    v.info["run_time_s"] = t.seconds();
+    v.info["peak_memory_bytes"] = peak_memory_bytes();
+}
+
+void record_native(Volume& v, const NativeVolume& nv) {
+    v.info["native_grid"] = {{"x0", nv.x0}, {"y0", nv.y0}, {"z0", nv.z0}, {"dx", nv.dx}, {"dy", nv.dy},
+                             {"dz", nv.dz}, {"shape", {nv.nx, nv.ny, nv.nz}}};
+}
+
+// The confocal cube for lct / fk / pf-lct: the capture itself, or its midpoint approximation.
+// Checks the scan type (InputError naming the method, the scan type and --midpoint) and memory
+// (`extra(nx, ny, n)`: the method's own bytes) before building anything heavy.
+template <class Extra>
+ConfocalCube prepare_cube(const Capture& c, const Params& p, const Grid3& g, Extra extra, Volume& v) {
+    const std::string& m = p.method;
+    require_time_domain(c, m);
+    const bool confocal = c.is_confocal();
+    if (!confocal && !p.midpoint)
+        throw InputError("--method " + m, m + " needs confocal data; this capture is " + scan_type_name(c) + " (" +
+                                              to_string(c.h_format) +
+                                              "); pass --midpoint to approximate confocal data at the "
+                                              "laser-sensor midpoints");
+    const double max_path = max_confocal_path(c, g);
+    std::size_t nx, ny, n;
+    double cube_bytes;
+    if (confocal) {
+        nx = c.sensor_grid.nx();
+        ny = c.sensor_grid.ny();
+        n = confocal_cube_bins(c, max_path);
+        cube_bytes = confocal_cube_bytes(c, max_path);
+    } else {
+        midpoint_dims(c, nx, ny);
+        cube_bytes = midpoint_cube_bytes(c, max_path);
+        n = static_cast<std::size_t>(cube_bytes / (4.0 * std::max<std::size_t>(1, nx * ny)));
+    }
+    double out_bytes = 4.0 * g.x.size() * g.y.size() * g.z.size();
+    check_method_memory(cube_bytes + extra(nx, ny, n) + out_bytes, p, m + " on a " + std::to_string(nx) + " x " +
+                                                                         std::to_string(ny) + " x " +
+                                                                         std::to_string(n) + " confocal cube");
+    v.info["midpoint"] = !confocal;
+    if (!confocal)
+        v.info["midpoint_approximation"] =
+            "x_m = (x_l + x_s) / 2 on a regular grid (bilinear splat, averaged), t_c = sqrt(t^2 - |x_l - x_s|^2) "
+            "(normal moveout)";
+    v.info["max_path"] = max_path;
+    return confocal ? confocal_cube(c, "--method " + m, max_path) : midpoint_cube(c, "--method " + m, max_path);
+}
+
+Volume run_lct(const Capture& c, const Params& p) {
+    Timer timer;
+    ThreadScope ts(p.threads);
+    if (!(p.snr > 0)) throw InputError("--snr", "must be positive");
+    Grid3 g = resolve_volume(c, p.volume, true);
+    Volume v = make_volume(g, p);
+    ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
+        return lct_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1), false);
+    }, v);
+    LctOptions o;
+    o.snr = p.snr;
+    o.compensate_falloff = p.compensate_falloff;
+    NativeVolume nv = lct_reconstruct(cube, o, v.info);
+    cube = ConfocalCube();
+    resample_to_grid(nv, g, v);
+    record_native(v, nv);
+    record_common(v, c, p, timer);
+    return v;
+}
+
+Volume run_fk(const Capture& c, const Params& p) {
+    Timer timer;
+    ThreadScope ts(p.threads);
+    Grid3 g = resolve_volume(c, p.volume, true);
+    Volume v = make_volume(g, p);
+    ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
+        return fk_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1));
+    }, v);
+    NativeVolume nv = fk_reconstruct(cube, p.compensate_falloff, v.info);
+    cube = ConfocalCube();
+    resample_to_grid(nv, g, v);
+    record_native(v, nv);
+    record_common(v, c, p, timer);
+    return v;
+}
+
+Volume run_pf_lct(const Capture& c, const Params& p) {
+    Timer timer;
+    ThreadScope ts(p.threads);
+    Grid3 g = resolve_volume(c, p.volume, true);
+    Volume v = make_volume(g, p);
+    require_time_domain(c, p.method);
+    PfLctOptions o;
+    o.cycles = p.cycles;
+    o.compensate_falloff = p.compensate_falloff;
+    // Checked before the cube is built: the wall spacing of the (midpoint) grid sets the wavelength.
+    double spacing = wall_spacing(c) * (!c.is_confocal() && c.laser_grid.size() == 1 ? 0.5 : 1.0);
+    o.wavelength = pf_wavelength(p.wavelength, spacing, c.delta_t);
+    ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
+        return lct_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1), true);
+    }, v);
+    NativeVolume nv = pf_lct_reconstruct(cube, o, v.info);
+    cube = ConfocalCube();
+    resample_to_grid(nv, g, v);
+    record_native(v, nv);
+    record_common(v, c, p, timer);
+    return v;
+}
+
+Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
+    Timer timer;
+    ThreadScope ts(p.threads);
+    require_time_domain(c, p.method);
+    if (filtered && p.filter != "laplacian" && p.filter != "log")
+        throw InputError("--filter", "unknown filter '" + p.filter + "' (known: laplacian, log)");
+    Grid3 g = resolve_volume(c, p.volume, c.is_confocal());
+    Volume v = make_volume(g, p);
+    check_method_memory(bp_memory_bytes(c, g) * (filtered ? 1.5 : 1.0), p,
+                        p.method + " of " + std::to_string(pair_count(c)) + " scan pairs");
+    backproject(c, g, p.compensate_falloff, p.quiet, v, v.info);
+    if (filtered) {
+        double sigma = std::isnan(p.log_sigma) ? (g.x.size() > 1 ? g.x[1] - g.x[0] : g.z[1] - g.z[0]) : p.log_sigma;
+        fbp_filter(v, p.filter, sigma, v.info);
+    }
+    record_common(v, c, p, timer);
+    return v;
+}
+
+// Each entry runs with Params::method set to its own name (it names the method in errors and info).
+template <class F>
+std::function<Volume(const Capture&, const Params&)> named(const char* name, F f) {
+    return [name, f](const Capture& c, const Params& p) {
+        Params q = p;
+        q.method = name;
+        return f(c, q);
+    };
+}
+
+}  // namespace
+
+void register_baseline_methods(std::vector<MethodInfo>& out) {
+    out.push_back({"bp", "direct-integration (ellipsoidal) backprojection, any scan geometry, O(voxels x pairs)",
+                   named("bp", [](const Capture& c, const Params& p) { return run_bp_common(c, p, false); })});
+    out.push_back({"fbp", "filtered backprojection: bp then a 3D Laplacian (--filter laplacian) or LoG (--filter log)",
+                   named("fbp", [](const Capture& c, const Params& p) { return run_bp_common(c, p, true); })});
+    out.push_back({"lct", "light-cone transform with Wiener filter (O'Toole et al. 2018), confocal or --midpoint",
+                   named("lct", run_lct)});
+    out.push_back({"fk", "f-k migration with Stolt interpolation (Lindell et al. 2019), confocal or --midpoint",
+                   named("fk", run_fk)});
+    out.push_back({"pf-lct", "phasor-field filter, then LCT's light-cone backprojection, magnitude; confocal or --midpoint",
+                   named("pf-lct", run_pf_lct)});
+}
 
 }  // namespace nlos::recon

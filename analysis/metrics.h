@@ -1,0 +1,75 @@
+// Scores of a reconstruction against ground truth. The metric functions work on plain arrays
+// (images indexed ix * ny + iy, as core/image.h's front_projection), so they are testable without
+// a renderer; score_volume reads the renderer's ground truth (scene_info.ground_truth: 'depth'
+// X x Y with -1 where empty, 'normals' X x Y x 3, 'albedo' X x Y, orthographic along the wall
+// normal over 'extent', pixel centres) and scores a Volume against it.
+#pragma once
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/volume.h"
+
+namespace nlos::analysis {
+
+struct DepthError {
+    double rmse = 0, mae = 0, median = 0;  // metres over the mask
+    std::size_t count = 0;                 // pixels scored
+    double coverage = 0;                   // scored pixels / pixels with ground truth
+};
+// Pixels are scored where gt >= 0 (the ground truth's hit mask) and est >= 0 and finite (the
+// estimate's own mask, e.g. a thresholded depth map). InputError on size mismatch.
+DepthError depth_error(const std::vector<float>& est, const std::vector<float>& gt);
+
+// Peak signal-to-noise ratio, 10 log10(peak^2 / MSE); +infinity for identical images.
+double psnr(const std::vector<float>& a, const std::vector<float>& b, double peak = 1.0);
+// Mean structural similarity (Wang et al. 2004): Gaussian window sigma 1.5 truncated at 5 pixels,
+// K1 = 0.01, K2 = 0.03, dynamic range `peak`; windows are renormalised at the borders.
+double ssim(const std::vector<float>& a, const std::vector<float>& b, std::size_t nx, std::size_t ny, double peak = 1.0);
+// Divides by the maximum (all-zero stays zero); negative values clamp to 0.
+std::vector<float> normalized(const std::vector<float>& v);
+
+// One group of a bar chart: `bars` bars of width `width` separated by gaps of the same width,
+// bars along y (centred at y, of `length`), the first bar's left edge at x_left.
+struct BarGroup {
+    double width = 0, x_left = 0, y = 0, length = 0;
+    int bars = 3;
+};
+// Groups laid out as scenes/generators.h's bars_scene (unrotated, centred at cx, cy).
+std::vector<BarGroup> bar_chart_groups(const std::vector<double>& widths, int bars, double length, double group_gap,
+                                       double cx, double cy);
+// Dip between bars: 1 - (largest gap value) / (smallest bar value) of the group's profile (image
+// averaged over the central half of the bar length, bilinear on the axes). Resolved when the dip
+// reaches the Rayleigh criterion's 0.265.
+double bar_dip(const std::vector<float>& img, const std::vector<double>& x, const std::vector<double>& y,
+               const BarGroup& g);
+constexpr double kRayleighDip = 0.265;
+// Smallest width among the groups whose dip reaches `dip`; -1 when none is resolved.
+double resolved_line_width(const std::vector<float>& img, const std::vector<double>& x, const std::vector<double>& y,
+                           const std::vector<BarGroup>& groups, double dip = kRayleighDip);
+
+// Ground-truth maps on their own pixel grid (axes in the wall frame).
+struct GroundTruthMaps {
+    std::vector<double> x, y;
+    std::vector<float> depth, albedo;  // -1 where empty
+};
+// Reads scene_info.ground_truth (or the ground_truth object itself); InputError naming `where`
+// and the field for missing or ragged arrays.
+GroundTruthMaps parse_ground_truth(const nlohmann::json& j, const std::string& where);
+
+struct VolumeScore {
+    DepthError depth;
+    double psnr = 0, ssim = 0;
+    double resolved_width = -1;  // only with bar groups
+    std::vector<float> est_image, gt_image, est_depth;  // on the ground truth's grid
+};
+// Front projection and depth map of v (depth masked where the maximum is below depth_threshold of
+// the global maximum), resampled (bilinear) onto the ground truth's grid; the ground truth image is
+// the albedo where the depth map has a hit, 0 elsewhere, both normalised to a peak of 1.
+VolumeScore score_volume(const Volume& v, const GroundTruthMaps& gt, double depth_threshold = 0.2,
+                         const std::vector<BarGroup>& bars = {});
+
+}  // namespace nlos::analysis

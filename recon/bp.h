@@ -1,0 +1,21 @@
+// Direct-integration (ellipsoidal) backprojection for any scan geometry: confocal, single laser,
+// exhaustive, and point lists. Every voxel v sums, over every scan pair p = (x_l, x_s),
+//     w_p(v) * H_p(t),  t = |v - x_l| + |v - x_s|  (wall-to-wall path),
+// with H_p read by linear interpolation between bin centres (bin k's centre at
+// path_offset + (k + 1/2) dt, zero outside the window) and w_p = |v - x_l|^2 |v - x_s|^2 when
+// compensating the measurement equation's 1/r^2 per leg, else 1. O(voxels x pairs), TBB over
+// voxel columns. Peak memory: H transposed to [pair][bin] plus the volume.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include "recon/resample.h"
+
+namespace nlos::recon {
+
+double bp_memory_bytes(const Capture& c, const Grid3& g);
+
+// Fills v (axes from g). Throws InputError for Fourier-domain data.
+void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool quiet, Volume& v,
+                 nlohmann::json& info);
+
+}  // namespace nlos::recon

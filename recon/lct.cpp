@@ -1,0 +1,197 @@
+#include "recon/lct.h"
+
+#include <sys/mman.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <cstdint>
+
+#include "core/error.h"
+#include "core/progress.h"
+
+namespace nlos::recon {
+
+PaddedShape padded_shape(std::size_t nx, std::size_t ny, std::size_t n, double dx, double dy, double dt) {
+    PaddedShape s;
+    s.nx = nx;
+    s.ny = ny;
+    s.n = n;
+    s.px = 2 * next_fast_size(nx);
+    s.py = 2 * next_fast_size(ny);
+    s.pn = 2 * next_fast_size(n);
+    s.dx = dx;
+    s.dy = dy;
+    s.dt = dt;
+    return s;
+}
+
+double lct_memory_bytes(const PaddedShape& s, bool complex_cube) {
+    double cube = 4.0 * s.nx * s.ny * s.n;
+    if (complex_cube) return 2.0 * 8.0 * s.padded() + cube * 3.0;
+    return 2.0 * 8.0 * s.half_padded() + cube * 2.0;
+}
+
+void zero_buffer(FftBuffer& b) {
+    const std::size_t n = b.size(), chunk = std::size_t(1) << 20;
+    tbb::parallel_for(std::size_t(0), (n + chunk - 1) / chunk, [&](std::size_t c) {
+        std::size_t e = std::min(n, (c + 1) * chunk);
+        std::fill(b.data() + c * chunk, b.data() + e, cfloat(0));
+    });
+}
+
+FftBuffer big_buffer(std::size_t n) {
+    FftBuffer b(n);
+#ifdef MADV_HUGEPAGE
+    const std::uintptr_t page = std::uintptr_t(1) << 21;
+    std::uintptr_t lo = reinterpret_cast<std::uintptr_t>(b.data()), hi = lo + n * sizeof(cfloat);
+    std::uintptr_t a = (lo + page - 1) & ~(page - 1), e = hi & ~(page - 1);
+    if (e > a) madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);  // advice only: failure is harmless
+#endif
+    zero_buffer(b);
+    return b;
+}
+
+FftPlan plan_real_3d(const PaddedShape& s, FftBuffer& b, bool forward) {
+    const int threads = fft_threads();  // before taking the planner lock (it may take it itself)
+    std::lock_guard<std::mutex> lock(fft_plan_mutex());
+    fftwf_plan_with_nthreads(threads);
+    float* r = reinterpret_cast<float*>(b.data());
+    fftwf_complex* c = reinterpret_cast<fftwf_complex*>(b.data());
+    const int px = static_cast<int>(s.px), py = static_cast<int>(s.py), pn = static_cast<int>(s.pn);
+    fftwf_plan p = forward ? fftwf_plan_dft_r2c_3d(px, py, pn, r, c, FFTW_ESTIMATE)
+                           : fftwf_plan_dft_c2r_3d(px, py, pn, c, r, FFTW_ESTIMATE);
+    if (!p) throw Error("FFTW could not make a real 3D plan");
+    return FftPlan(p);
+}
+
+namespace {
+
+// The light cone of a voxel at lateral offset (i dx, j dy): u - v = 4 (i^2 dx^2 + j^2 dy^2), in
+// u bins of width n dt^2, split linearly between the two nearest bins. Shifts of n bins or more
+// land beyond the recorded window (and would wrap in the adjoint), so they are left out.
+// Written as real values at floats base[row * (ix * py + iy) + stride * k], normalised to unit l2.
+void build_psf(const PaddedShape& s, float* base, std::size_t row, std::size_t stride) {
+    const double bin = static_cast<double>(s.n) * s.dt * s.dt;
+    const long nx = static_cast<long>(s.nx), ny = static_cast<long>(s.ny);
+    double sum_sq = 0;
+    std::vector<std::pair<std::size_t, float>> taps;
+    taps.reserve(2 * (2 * s.nx) * (2 * s.ny));
+    for (long i = -(nx - 1); i <= nx - 1; ++i)
+        for (long j = -(ny - 1); j <= ny - 1; ++j) {
+            double shift = 4.0 * ((i * s.dx) * (i * s.dx) + (j * s.dy) * (j * s.dy)) / bin;
+            std::size_t k0 = static_cast<std::size_t>(std::floor(shift));
+            if (k0 >= s.n) continue;
+            double f = shift - k0;
+            std::size_t ix = static_cast<std::size_t>(i < 0 ? i + static_cast<long>(s.px) : i);
+            std::size_t iy = static_cast<std::size_t>(j < 0 ? j + static_cast<long>(s.py) : j);
+            std::size_t at = row * (ix * s.py + iy);
+            taps.push_back({at + stride * k0, static_cast<float>(1 - f)});
+            if (k0 + 1 < s.n) taps.push_back({at + stride * (k0 + 1), static_cast<float>(f)});
+            // one column holds both taps: its squared norm is (1-f)^2 + f^2 (or (1-f)^2 at the end)
+            sum_sq += (1 - f) * (1 - f) + (k0 + 1 < s.n ? f * f : 0.0);
+        }
+    const float inv = static_cast<float>(1.0 / std::sqrt(sum_sq));
+    for (auto& t : taps) base[t.first] = t.second * inv;
+}
+
+void multiply_filter(FftBuffer& buf, const FftBuffer& psf, std::size_t n, bool wiener, double alpha, double scale) {
+    const float a = static_cast<float>(alpha), sc = static_cast<float>(scale);
+    const std::size_t chunk = std::size_t(1) << 18;
+    tbb::parallel_for(std::size_t(0), (n + chunk - 1) / chunk, [&](std::size_t c) {
+        std::size_t e = std::min(n, (c + 1) * chunk);
+        for (std::size_t i = c * chunk; i < e; ++i) {
+            cfloat f = std::conj(psf[i]);
+            if (wiener) f /= (std::norm(psf[i]) + a);
+            buf[i] *= f * sc;
+        }
+    });
+}
+
+}  // namespace
+
+void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info) {
+    Timer stage;
+    const std::vector<int> dims = {static_cast<int>(s.px), static_cast<int>(s.py), static_cast<int>(s.pn)};
+    FftBuffer psf = big_buffer(s.padded());
+    build_psf(s, reinterpret_cast<float*>(psf.data()), 2 * s.pn, 2);
+    FftPlan fwd(dims, 1, psf.data(), psf.data(), FFTW_FORWARD);
+    FftPlan inv(dims, 1, buf.data(), buf.data(), FFTW_BACKWARD);
+    info["psf_seconds"] = stage.seconds();
+    Timer t;
+    fwd.execute(psf.data(), psf.data());
+    fwd.execute(buf.data(), buf.data());
+    double fft_s = t.seconds();
+    multiply_filter(buf, psf, s.padded(), wiener, alpha, 1.0 / s.padded());
+    psf = FftBuffer();
+    t.reset();
+    inv.execute(buf.data(), buf.data());
+    fft_s += t.seconds();
+    info["padded_shape"] = {s.px, s.py, s.pn};
+    info["fft_seconds"] = fft_s;
+}
+
+void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info) {
+    Timer stage;
+    FftBuffer psf = big_buffer(s.half_padded());
+    build_psf(s, reinterpret_cast<float*>(psf.data()), 2 * s.half(), 1);
+    FftPlan psf_fwd = plan_real_3d(s, psf, true);
+    FftPlan fwd = plan_real_3d(s, buf, true), inv = plan_real_3d(s, buf, false);
+    info["psf_seconds"] = stage.seconds();
+    Timer t;
+    psf_fwd.execute();
+    fwd.execute();
+    double fft_s = t.seconds();
+    multiply_filter(buf, psf, s.half_padded(), wiener, alpha, 1.0 / s.padded());
+    psf = FftBuffer();
+    t.reset();
+    inv.execute();
+    fft_s += t.seconds();
+    info["padded_shape"] = {s.px, s.py, s.pn};
+    info["fft_seconds"] = fft_s;
+    info["fft_kind"] = "real-to-complex, in place";
+}
+
+NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nlohmann::json& info) {
+    PaddedShape s = padded_shape(cube.nx, cube.ny, cube.nt, cube.dx, cube.dy, cube.dt);
+    SquareResampler rs(s.n);
+    FftBuffer buf = big_buffer(s.half_padded());
+    float* r = reinterpret_cast<float*>(buf.data());
+    tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
+        std::vector<float> tmp(s.n);
+        for (std::size_t iy = 0; iy < s.ny; ++iy) {
+            const float* col = cube.column(ix, iy);
+            for (std::size_t k = 0; k < s.n; ++k) {
+                double t = (k + 0.5) * s.dt;  // bin centre, metres of path
+                tmp[k] = o.compensate_falloff ? static_cast<float>(col[k] * (t * t) * (t * t)) : col[k];
+            }
+            rs.forward(tmp.data(), r + s.rindex(ix, iy, 0));
+        }
+    });
+    lct_filter_real(s, buf, true, 1.0 / o.snr, info);
+    NativeVolume nv;
+    nv.nx = s.nx;
+    nv.ny = s.ny;
+    nv.nz = s.n;
+    nv.x0 = cube.x0;
+    nv.y0 = cube.y0;
+    nv.dx = cube.dx;
+    nv.dy = cube.dy;
+    nv.dz = 0.5 * s.dt;
+    nv.z0 = 0.5 * nv.dz;
+    nv.data.assign(s.nx * s.ny * s.n, 0.0f);
+    tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
+        for (std::size_t iy = 0; iy < s.ny; ++iy) {
+            float* out = nv.data.data() + (ix * s.ny + iy) * s.n;
+            rs.inverse(r + s.rindex(ix, iy, 0), out);
+            for (std::size_t k = 0; k < s.n; ++k) out[k] = std::max(out[k], 0.0f);
+        }
+    });
+    info["snr"] = o.snr;
+    info["wiener_alpha"] = 1.0 / o.snr;
+    info["compensate_falloff"] = o.compensate_falloff;
+    info["radiometric_scale"] = o.compensate_falloff ? "t^4 (diffuse 1/r^4)" : "none";
+    info["psf"] = "light cone u - v = 4 d^2, linear split over u bins, unit l2 norm";
+    return nv;
+}
+
+}  // namespace nlos::recon

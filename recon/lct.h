@@ -1,0 +1,61 @@
+// The light-cone transform (O'Toole, Lindell, Wetzstein, Nature 2018) for confocal data.
+// Pipeline, as the authors' cnlos_reconstruction.m, in this project's units (t metres of path,
+// depth z = t/2): radiometric pre-scale (t^4, the diffuse 1/r^4 falloff, when compensating),
+// resample t -> u = t^2 (SquareResampler), 3D FFT convolution with the light-cone PSF in a domain
+// zero padded to at least 2N per axis, Wiener deconvolution conj(F) / (|F|^2 + 1/snr) (or plain
+// conj(F): LCT's backprojection), inverse resample v -> z, and max(real, 0).
+// Real data go through real-to-complex FFTs: peak memory is two half-spectrum complex64 arrays
+// of px * py * (pn/2 + 1) values (the data in place and the PSF spectrum) plus the cube and the
+// volume; pf-lct's complex data need full complex arrays.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include "core/fft.h"
+#include "recon/resample.h"
+
+namespace nlos::recon {
+
+// The padded FFT domain of an LCT / f-k run: (px, py, pn) >= 2 (nx, ny, n), even fast FFT
+// sizes, layout [x][y][t] (t contiguous). Complex arrays: index(). Real arrays transformed in
+// place by r2c: rows of 2 * half() floats (rindex), whose spectrum has half() values (hindex).
+struct PaddedShape {
+    std::size_t nx = 0, ny = 0, n = 0, px = 0, py = 0, pn = 0;
+    double dx = 0, dy = 0, dt = 0;
+    std::size_t padded() const { return px * py * pn; }
+    std::size_t half() const { return pn / 2 + 1; }
+    std::size_t half_padded() const { return px * py * half(); }
+    std::size_t index(std::size_t ix, std::size_t iy, std::size_t k) const { return (ix * py + iy) * pn + k; }
+    std::size_t hindex(std::size_t ix, std::size_t iy, std::size_t k) const { return (ix * py + iy) * half() + k; }
+    std::size_t rindex(std::size_t ix, std::size_t iy, std::size_t k) const { return (ix * py + iy) * 2 * half() + k; }
+};
+PaddedShape padded_shape(std::size_t nx, std::size_t ny, std::size_t n, double dx, double dy, double dt);
+
+// Bytes LCT holds at its peak for a cube of this shape (complex_cube: pf-lct's complex copy).
+double lct_memory_bytes(const PaddedShape& s, bool complex_cube);
+
+// Zeroes a padded buffer in parallel.
+void zero_buffer(FftBuffer& b);
+// A zeroed buffer of n complex values, backed by transparent huge pages where the kernel allows
+// (first-touch page faults dominate the run time of these methods on small machines).
+FftBuffer big_buffer(std::size_t n);
+// In-place 3D real-to-complex (forward) or complex-to-real (inverse) plan on a buffer of
+// s.half_padded() values.
+FftPlan plan_real_3d(const PaddedShape& s, FftBuffer& b, bool forward);
+
+// The convolution step in the u = t^2 domain. On entry `buf` (s.padded() values) holds the
+// resampled data in its (nx, ny, n) corner and zeros elsewhere; on exit the corner holds the
+// filtered volume in v = (2z)^2. wiener: conj(F) / (|F|^2 + alpha), else conj(F). The PSF is
+// normalised to unit l2 norm over the padded domain, as the authors' definePsf does.
+void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info);
+// The same for real data in the r2c layout (buf: s.half_padded() values, real rows rindex()).
+void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info);
+
+struct LctOptions {
+    bool compensate_falloff = true;
+    double snr = 0.1;  // Wiener term alpha = 1 / snr (the authors' `snr`)
+};
+
+// LCT of a confocal cube. Native grid: the cube's wall points, depths z_m = (m + 1/2) dt / 2.
+NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nlohmann::json& info);
+
+}  // namespace nlos::recon

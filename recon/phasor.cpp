@@ -1,0 +1,222 @@
+#include "recon/phasor.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/units.h"
+
+namespace nlos::recon {
+
+double PhasorPulse::omega_c() const { return 2 * kPi / wavelength; }
+
+double PhasorPulse::spectrum(double omega) const {
+    double d = sigma * (omega - omega_c());
+    return std::exp(-0.5 * d * d);
+}
+
+double PhasorPulse::half_band(double threshold) const {
+    double t = std::clamp(threshold, 1e-300, 1.0);
+    return std::sqrt(-2.0 * std::log(t)) / sigma;
+}
+
+PhasorPulse make_pulse(const Capture& c, const Params& p) {
+    double h = wall_spacing(c);
+    PhasorPulse pulse;
+    if (!(p.cycles > 0) || !std::isfinite(p.cycles)) throw InputError("--cycles", "must be a positive number");
+    if (!(p.spectrum_threshold > 0 && p.spectrum_threshold < 1))
+        throw InputError("--spectrum-threshold", "must lie in (0, 1)");
+    if (std::isnan(p.wavelength)) {
+        pulse.wavelength = 4.0 * h;
+        // The bin width must also resolve the pulse (Sec. 2.2): keep the band's upper edge
+        // Omega_c + sqrt(-2 ln thr) / sigma below 95% of the Nyquist frequency pi / dt.
+        if (!is_fourier(c.h_format) && c.delta_t > 0) {
+            double lam_t = c.delta_t * (2.0 + 6.0 * std::sqrt(-2.0 * std::log(p.spectrum_threshold)) / (kPi * p.cycles)) / 0.95;
+            if (lam_t > pulse.wavelength) {
+                pulse.wavelength = lam_t;
+                pulse.limited_by_bin_width = true;
+            }
+        }
+    } else {
+        if (!(p.wavelength >= 2.0 * h * (1 - 1e-9)))
+            throw InputError("--wavelength", "central wavelength " + std::to_string(p.wavelength) +
+                                                 " m is below twice the wall spacing (" + std::to_string(2 * h) +
+                                                 " m): the wall cannot sample it");
+        pulse.wavelength = p.wavelength;
+    }
+    pulse.cycles = p.cycles;
+    pulse.sigma = p.cycles * pulse.wavelength / 6.0;
+    return pulse;
+}
+
+SpectralBand select_band(const PhasorPulse& pulse, std::size_t n_fft, double dt, double threshold) {
+    SpectralBand b;
+    b.n_fft = n_fft;
+    b.uniform = true;
+    b.d_omega = 2 * kPi / (n_fft * dt);
+    double w = pulse.half_band(threshold);
+    double lo = pulse.omega_c() - w, hi = pulse.omega_c() + w;
+    auto m_lo = static_cast<long>(std::ceil(lo / b.d_omega)), m_hi = static_cast<long>(std::floor(hi / b.d_omega));
+    m_lo = std::max(m_lo, 1L);
+    if (2 * m_hi >= static_cast<long>(n_fft))
+        throw InputError("--wavelength", "the pulse spectrum (lambda_c " + std::to_string(pulse.wavelength) +
+                                             " m, " + std::to_string(pulse.cycles) +
+                                             " cycles) reaches the Nyquist frequency of the bin width " +
+                                             std::to_string(dt) + " m: use a longer wavelength or more cycles");
+    for (long m = m_lo; m <= m_hi; ++m) {
+        double om = m * b.d_omega;
+        b.omega.push_back(om);
+        b.weight.push_back(static_cast<float>(pulse.spectrum(om)));
+        b.rows.push_back(static_cast<std::size_t>(m));
+    }
+    if (b.omega.empty())
+        throw InputError("--wavelength", "no frequency of the capture falls inside the pulse spectrum");
+    return b;
+}
+
+std::size_t source_count(const Capture& c) { return c.is_exhaustive() ? c.laser_grid.size() : 1; }
+
+Vec3 source_position(const Capture& c, std::size_t laser) {
+    return c.laser_grid.xyz.empty() ? Vec3(0, 0, 0) : c.laser_grid.xyz[std::min(laser, c.laser_grid.size() - 1)];
+}
+
+namespace {
+
+// Shortest device legs (laser -> wall + wall -> sensor) when t includes them, else 0.
+double device_leg_offset(const Capture& c) {
+    if (!c.t_accounts_first_and_last_bounces) return 0;
+    double dmin = 1e30, lmin = 1e30;
+    for (auto& p : c.sensor_grid.xyz) dmin = std::min(dmin, length(p - c.sensor_xyz));
+    for (auto& p : c.laser_grid.xyz) lmin = std::min(lmin, length(p - c.laser_xyz));
+    return dmin + lmin;
+}
+
+struct BinRange {
+    std::size_t k0 = 0, k1 = 0, n_fft = 0;
+};
+
+BinRange bins_in_window(const Capture& c, const PhasorPulse& pulse, const TimeWindow& w) {
+    double off = device_leg_offset(c);
+    BinRange r;
+    r.k0 = 0;
+    r.k1 = c.nt();
+    if (std::isfinite(w.lo)) {
+        double k = std::floor((w.lo + off - c.t_start) / c.delta_t);
+        r.k0 = static_cast<std::size_t>(std::clamp(k, 0.0, static_cast<double>(c.nt())));
+    }
+    if (std::isfinite(w.hi)) {
+        double k = std::ceil((w.hi + off - c.t_start) / c.delta_t);
+        r.k1 = static_cast<std::size_t>(std::clamp(k, 0.0, static_cast<double>(c.nt())));
+    }
+    if (r.k1 <= r.k0) r.k1 = std::min(c.nt(), r.k0 + 1);
+    // Zero padding of +-3 sigma keeps the pulse's circular convolution from wrapping around.
+    std::size_t pad = static_cast<std::size_t>(std::ceil(6.0 * pulse.sigma / c.delta_t));
+    r.n_fft = next_fast_size(r.k1 - r.k0 + pad);
+    return r;
+}
+
+SpectralBand select_rows(const Capture& c, const PhasorPulse& pulse, double threshold) {
+    SpectralBand b;
+    for (std::size_t i = 0; i < c.frequencies.size(); ++i) {
+        double om = 2 * kPi * c.frequencies[i];
+        double w = pulse.spectrum(om);
+        if (om > 0 && w >= threshold) {
+            b.omega.push_back(om);
+            b.weight.push_back(static_cast<float>(w));
+            b.rows.push_back(i);
+        }
+    }
+    if (b.omega.empty())
+        throw InputError("scene_info.fourier.frequencies",
+                         "no frequency of the Fourier-domain capture lies inside the pulse spectrum (lambda_c " +
+                             std::to_string(pulse.wavelength) + " m)");
+    b.uniform = b.size() >= 2;
+    if (b.size() >= 2) {
+        b.d_omega = b.omega[1] - b.omega[0];
+        for (std::size_t i = 1; i < b.size(); ++i)
+            if (std::abs(b.omega[i] - b.omega[i - 1] - b.d_omega) > 1e-6 * std::abs(b.d_omega)) b.uniform = false;
+    }
+    return b;
+}
+
+}  // namespace
+
+std::size_t count_band(const Capture& c, const PhasorPulse& pulse, double threshold, const TimeWindow& window) {
+    if (is_fourier(c.h_format)) return select_rows(c, pulse, threshold).size();
+    BinRange r = bins_in_window(c, pulse, window);
+    return select_band(pulse, r.n_fft, c.delta_t, threshold).size();
+}
+
+Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPulse& pulse, double threshold,
+                           const TimeWindow& window) {
+    Wavefronts w;
+    const std::size_t S = c.spatial_size();
+    const std::size_t ns = c.sensor_grid.size();
+    const std::size_t offset = c.is_exhaustive() ? laser * ns : 0;
+    w.npoints = ns;
+    // Device legs per point, removed by a phase (zero unless t includes them).
+    std::vector<double> legs(ns, 0.0);
+    if (c.t_accounts_first_and_last_bounces) {
+        for (std::size_t s = 0; s < ns; ++s) {
+            Vec3 xl = c.is_exhaustive() ? c.laser_grid.xyz[laser]
+                                        : c.laser_grid.xyz[c.laser_grid.size() == ns ? s : 0];
+            legs[s] = length(xl - c.laser_xyz) + length(c.sensor_grid.xyz[s] - c.sensor_xyz);
+        }
+    }
+    if (is_fourier(c.h_format)) {
+        w.band = select_rows(c, pulse, threshold);
+        std::size_t nf = w.band.size();
+        w.data.resize(nf * ns);
+        // Mean spacing of the file's frequencies (one frequency: weight 1).
+        w.quadrature = nf > 1 ? (w.band.omega.back() - w.band.omega.front()) / (nf - 1) / (2 * kPi) : 1.0;
+        for (std::size_t f = 0; f < nf; ++f) {
+            const cfloat* row = &c.Hf[w.band.rows[f] * S + offset];
+            double om = w.band.omega[f];
+            for (std::size_t s = 0; s < ns; ++s) {
+                std::complex<double> ph = std::polar(1.0, om * legs[s]);
+                w.data[f * ns + s] =
+                    static_cast<cfloat>(std::complex<double>(row[s]) * ph * (double(w.band.weight[f]) * w.quadrature));
+            }
+        }
+        return w;
+    }
+    BinRange r = bins_in_window(c, pulse, window);
+    w.bins_used = r.k1 - r.k0;
+    w.band = select_band(pulse, r.n_fft, c.delta_t, threshold);
+    const std::size_t nf = w.band.size(), N = r.n_fft;
+    w.data.resize(nf * ns);
+    const double t0 = c.t_start + (r.k0 + 0.5) * c.delta_t;  // centre of the first bin used
+    // Batched temporal FFTs over blocks of wall points: one plan, per-thread buffers.
+    const std::size_t B = std::min<std::size_t>(256, ns);
+    FftBuffer proto(B * N);
+    FftPlan plan({static_cast<int>(N)}, static_cast<int>(B), proto.data(), proto.data(), FFTW_FORWARD, FFTW_ESTIMATE,
+                 1);
+    tbb::enumerable_thread_specific<FftBuffer> bufs([&] { return FftBuffer(B * N); });
+    w.quadrature = w.band.d_omega / (2 * kPi);
+    std::vector<std::complex<double>> base(nf);
+    for (std::size_t f = 0; f < nf; ++f)
+        base[f] = std::polar(double(w.band.weight[f]) * w.quadrature, -w.band.omega[f] * t0);
+    std::size_t nblocks = (ns + B - 1) / B;
+    tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t blk) {
+        FftBuffer& buf = bufs.local();
+        buf.zero();
+        std::size_t s0 = blk * B, s1 = std::min(ns, s0 + B);
+        for (std::size_t k = r.k0; k < r.k1; ++k) {
+            const float* row = &c.H[k * S + offset];
+            for (std::size_t s = s0; s < s1; ++s) buf[(s - s0) * N + (k - r.k0)] = row[s];
+        }
+        plan.execute(buf.data(), buf.data());
+        for (std::size_t s = s0; s < s1; ++s)
+            for (std::size_t f = 0; f < nf; ++f) {
+                std::complex<double> v = std::complex<double>(buf[(s - s0) * N + w.band.rows[f]]) * base[f];
+                if (legs[s] != 0) v *= std::polar(1.0, w.band.omega[f] * legs[s]);
+                w.data[f * ns + s] = static_cast<cfloat>(v);
+            }
+    });
+    return w;
+}
+
+}  // namespace nlos::recon

@@ -1,0 +1,61 @@
+#include "recon/rsd_movie.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace nlos::recon {
+
+std::string write_transient_movie(const std::string& prefix, const Volume& v, double fps) {
+    if (v.t.empty()) throw InputError(prefix, "a movie needs a 4D (transient) volume");
+    const std::size_t nx = v.nx(), ny = v.ny(), nz = v.nz(), nt = v.t.size(), nvox = v.voxels();
+    std::vector<float> frames(nt * nx * ny, 0.0f);
+    float gmax = 0;
+    for (std::size_t f = 0; f < nt; ++f)
+        for (std::size_t ix = 0; ix < nx; ++ix)
+            for (std::size_t iy = 0; iy < ny; ++iy) {
+                float m = 0;
+                const float* col = &v.data[f * nvox + (ix * ny + iy) * nz];
+                for (std::size_t iz = 0; iz < nz; ++iz) m = std::max(m, std::abs(col[iz]));
+                frames[(f * ny + (ny - 1 - iy)) * nx + ix] = m;  // top row = largest y
+                gmax = std::max(gmax, m);
+            }
+    std::string path = prefix + "_movie.gif";
+    AtomicOutput out(path);
+    std::string tmp = out.temp_path() + ".gif";  // OIIO picks the writer from the extension
+    {
+        auto img = OIIO::ImageOutput::create(path);
+        if (!img) throw Error(path + ": OpenImageIO has no GIF writer here");
+        std::vector<OIIO::ImageSpec> specs(nt, OIIO::ImageSpec(static_cast<int>(nx), static_cast<int>(ny), 3,
+                                                               OIIO::TypeDesc::UINT8));
+        int rate[2] = {static_cast<int>(std::lround(fps)), 1};
+        for (auto& s : specs) {
+            s.attribute("FramesPerSecond", OIIO::TypeRational, rate);
+            s.attribute("oiio:LoopCount", 0);
+        }
+        if (!img->open(tmp, static_cast<int>(nt), specs.data())) throw Error(path + ": " + img->geterror());
+        std::vector<float> rgb(3 * nx * ny);
+        for (std::size_t f = 0; f < nt; ++f) {
+            if (f > 0 && !img->open(tmp, specs[f], OIIO::ImageOutput::AppendSubimage))
+                throw Error(path + ": " + img->geterror());
+            for (std::size_t i = 0; i < nx * ny; ++i) {
+                float a = gmax > 0 ? std::clamp(frames[f * nx * ny + i] / gmax, 0.0f, 1.0f) : 0.0f;
+                rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = a;
+            }
+            if (!img->write_image(OIIO::TypeDesc::FLOAT, rgb.data())) throw Error(path + ": " + img->geterror());
+        }
+        img->close();
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, out.temp_path(), ec);
+    if (ec) throw Error(path + ": " + ec.message());
+    out.commit();
+    return path;
+}
+
+}  // namespace nlos::recon

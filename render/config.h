@@ -1,0 +1,84 @@
+// The capture config (JSON, DESIGN.md "The capture config"), parsed strictly: unknown keys,
+// wrong types and impossible values are InputErrors naming the file and the field.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/capture.h"
+#include "core/units.h"
+#include "render/scene.h"
+
+namespace nlos::render {
+
+enum class ScanType { Confocal, Single, Exhaustive };
+// How the first hidden vertex is sampled: both techniques combined (balance heuristic), or one.
+enum class FirstVertex { Mis, Area, Direction };
+
+struct RenderConfig {
+    std::string file;        // the config file (for messages); "" when built in code
+    std::string scene_path;  // resolved against the config's directory
+    WallSpec wall;
+    bool wall_given = false;  // "relay_wall" present in the config
+
+    ScanType scan_type = ScanType::Confocal;
+    std::size_t sensor_nx = 32, sensor_ny = 32;
+    std::size_t laser_nx = 0, laser_ny = 0;  // exhaustive
+    std::vector<Vec3> laser_points;          // single (world positions on the wall; default its centre)
+    double scan_size_u = 0, scan_size_v = 0; // 0: the wall's size
+    Vec3 laser_position, sensor_position;    // devices (only used with include_wall_legs / device_falloff)
+    bool devices_given = false;
+
+    // Time: bins == 0 / start not given -> derived from the scene's bounds.
+    std::size_t bins = 0;
+    double bin_width = ps_to_m(32.0);         // metres of optical path
+    bool start_given = false;
+    double t_start = 0;                       // metres
+    bool include_wall_legs = false;
+
+    std::size_t samples_per_point = 1024;
+    int max_bounces = 3;
+    int exact_bounces = 0;  // Russian roulette only for bounce orders above this (0: = max_bounces)
+    bool per_bounce = false;
+    std::uint64_t seed = 1;
+    FirstVertex first_vertex = FirstVertex::Mis;
+    double area_fraction = 0.5;   // share of first vertices sampled by area under MIS
+    bool device_falloff = false;  // multiply by the laser and sensor legs' cos/d^2
+
+    double jitter_fwhm_ps = 0;
+    double photons_per_point = 0;
+    double dark_counts_per_bin = 0;
+    double ambient_per_bin = 0;
+    std::vector<double> fourier_frequencies;  // cycles per metre of path; non-empty -> F_ output
+
+    std::size_t gt_resolution = 128;  // ground-truth maps, pixels per side
+    std::string output;               // resolved; "" if absent
+    nlohmann::json json;              // the full config as given
+};
+
+// Parses and validates; throws InputError naming `file` and the key.
+RenderConfig parse_render_config(const nlohmann::json& j, const std::string& file, const std::string& base_dir);
+RenderConfig load_render_config(const std::string& path);
+
+// The scan's wall points. Confocal: laser i pairs with sensor i. Single and exhaustive: every
+// laser point pairs with every sensor point.
+struct ScanGeometry {
+    ScanType type = ScanType::Confocal;
+    WallGrid laser_grid, sensor_grid;
+    Vec3 wall_normal;
+    std::size_t sensors_per_laser() const { return type == ScanType::Confocal ? 1 : sensor_grid.size(); }
+};
+ScanGeometry make_scan(const RenderConfig& c, const WallSpec& wall);
+
+// Path-length bounds [lo, hi] (metres) of every path up to `max_bounces` between the scan's laser
+// and sensor points through the scene's hidden bounding boxes (wall legs excluded).
+void path_length_bounds(const Scene& s, const ScanGeometry& scan, int max_bounces, double& lo, double& hi);
+// InputError (naming time.bins or sensor.fourier_frequencies) if H would exceed 2^34 entries or
+// the memory available.
+void check_h_size(const RenderConfig& c);
+// Fills bins / t_start where the config left them out; checks the H size fits in memory.
+void resolve_time_window(RenderConfig& c, const Scene& s, const ScanGeometry& scan);
+
+}  // namespace nlos::render

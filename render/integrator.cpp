@@ -1,0 +1,285 @@
+#include "render/integrator.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/units.h"
+#include "render/bsdf.h"
+#include "render/sampling.h"
+
+namespace nlos::render {
+
+namespace {
+
+constexpr double kSpawn = 1e-5;       // ray origin offset from a surface, metres
+constexpr double kShadowShrink = 1e-4; // shadow rays stop this fraction short of their target
+
+// Everything a path needs that is fixed for the whole render.
+struct Setup {
+    const Scene& scene;
+    const ScanGeometry& scan;
+    const IntegratorOptions& opt;
+    std::size_t slots, bins, nfreq, sensors_per_laser;
+    bool fourier;
+    double rho_w;
+    std::vector<double> sensor_leg, sensor_fall;  // per sensor point
+    std::vector<double> omega;                    // 2 pi f
+    std::uint64_t n_area;                         // samples per point given to area sampling
+    double c_area;                                // n_area / N
+};
+
+struct Counters {
+    std::uint64_t rays = 0;
+};
+
+// One time-domain contribution: entry [slot][sensor][bin] of the laser point's block of H.
+struct Deposit {
+    std::uint64_t index;
+    double w;
+};
+
+// Adds one contribution to the accumulator of (slot, sensor).
+inline void deposit(const Setup& S, std::vector<Deposit>* list, std::complex<double>* facc, std::size_t slot,
+                    std::size_t j, std::size_t bin, double t, double w) {
+    if (!S.fourier) {
+        list->push_back({(slot * S.sensors_per_laser + j) * S.bins + bin, w});  // capacity is kept across tasks
+    } else {
+        std::complex<double>* f = facc + (slot * S.sensors_per_laser + j) * S.nfreq;
+        for (std::size_t k = 0; k < S.nfreq; ++k) {
+            double ph = S.omega[k] * t;
+            f[k] += std::complex<double>(w * std::cos(ph), -w * std::sin(ph));
+        }
+    }
+}
+
+// One path from laser point `l`, sample index `i`; adds to the block accumulators.
+void trace_path(const Setup& S, std::size_t l, std::uint64_t i, double rot[4], std::vector<Deposit>* acc,
+                std::complex<double>* facc, Counters& cnt) {
+    const Scene& scene = S.scene;
+    const IntegratorOptions& opt = S.opt;
+    const Vec3 xp = S.scan.laser_grid.xyz[l];
+    const Vec3 np = S.scan.laser_grid.normals[l];
+    const std::uint64_t N = opt.samples_per_point;
+    Pcg32 rng(hash_seed_point(opt.seed, l), i);
+
+    // Technique of this sample: a fixed share n_area of the N samples uses area sampling.
+    std::uint64_t ia = static_cast<std::uint64_t>((static_cast<unsigned __int128>(i) * S.n_area) / N);
+    std::uint64_t ib = static_cast<std::uint64_t>((static_cast<unsigned __int128>(i + 1) * S.n_area) / N);
+    bool by_area = ib > ia;
+
+    double laser_leg = 0, laser_fall = 1;
+    if (opt.include_wall_legs || opt.device_falloff) {
+        Vec3 d = opt.laser_position - xp;
+        double dl = length(d);
+        laser_leg = opt.include_wall_legs ? dl : 0;
+        if (opt.device_falloff) laser_fall = std::max(0.0, dot(np, d / dl)) / (dl * dl);
+    }
+
+    Vec3 y, w;
+    double r = 0;
+    std::uint32_t prim = 0;
+    if (by_area) {
+        double u0, u1;
+        r2_point(ia, rot[0], rot[1], u0, u1);
+        y = scene.sample_hidden(u0, u1, prim);
+        Vec3 d = y - xp;
+        r = length(d);
+        if (!(r > 0)) return;
+        w = d / r;
+        if (dot(np, w) <= 0) return;
+        ++cnt.rays;
+        if (scene.occluded(xp + np * kSpawn, w, 0.0, r * (1 - kShadowShrink))) return;
+    } else {
+        double u0, u1;
+        r2_point(i - ia, rot[2], rot[3], u0, u1);
+        w = cosine_direction(np, u0, u1);
+        Hit h;
+        ++cnt.rays;
+        if (!scene.intersect(xp + np * kSpawn, w, 0.0, 1e30, h)) return;
+        y = h.p;
+        prim = h.prim;
+        r = length(y - xp);
+        if (!(r > 0)) return;
+    }
+    const Triangle* tri = &scene.triangles()[prim];
+    const Material* mat = &scene.materials()[tri->material];
+    double cos_p = dot(np, w);
+    double cos_y = -dot(tri->n, w);
+    if (cos_y <= 0 && !mat->two_sided) return;  // the back of a one-sided surface absorbs
+    Vec3 ns = cos_y > 0 ? tri->n : -tri->n;
+    cos_y = std::abs(cos_y);
+    if (!(cos_p > 0) || !(cos_y > 0)) return;
+    double inv_r2 = 1.0 / (r * r);
+    double pdf_area = tri->wall ? 0.0 : 1.0 / scene.hidden_area();
+    double pdf_dir = cos_p * kInvPi * cos_y * inv_r2;
+    double p_mix = S.c_area * pdf_area + (1 - S.c_area) * pdf_dir;
+    if (!(p_mix > 0)) return;
+    double beta = S.rho_w * kInvPi * cos_p * cos_y * inv_r2 / p_mix * laser_fall;
+    double path = laser_leg + r;
+    Vec3 wi = -w;
+
+    const int max_k = opt.max_bounces - 2;  // vertices y_1..y_K: the connection from y_k is order k + 2
+    const std::size_t j0 = S.scan.type == ScanType::Confocal ? l : 0;
+    const std::size_t nj = S.sensors_per_laser;
+    const auto& sxyz = S.scan.sensor_grid.xyz;
+    const auto& snrm = S.scan.sensor_grid.normals;
+    for (int k = 1; k <= max_k; ++k) {
+        std::size_t slot = opt.per_bounce ? static_cast<std::size_t>(k - 1) : 0;
+        double base = beta * S.rho_w * kInvPi;
+        for (std::size_t jj = 0; jj < nj; ++jj) {
+            std::size_t js = j0 + jj;
+            Vec3 v = sxyz[js] - y;
+            double r2 = length_sq(v);
+            double rs = std::sqrt(r2);
+            Vec3 wo = v / rs;
+            double co = dot(ns, wo);
+            if (co <= 0) continue;
+            double cc = -dot(snrm[js], wo);
+            if (cc <= 0) continue;
+            double t = path + rs + S.sensor_leg[js];
+            std::size_t bin = 0;
+            if (!S.fourier) {
+                double b = std::floor((t - opt.t_start) / opt.delta_t);
+                if (!(b >= 0 && b < static_cast<double>(S.bins))) continue;
+                bin = static_cast<std::size_t>(b);
+            }
+            double f = bsdf_eval(*mat, ns, wi, wo);
+            double contrib = base * f * co * cc / r2 * S.sensor_fall[js];
+            if (!(contrib > 0)) continue;
+            ++cnt.rays;
+            if (scene.occluded(y + ns * kSpawn, wo, 0.0, rs * (1 - kShadowShrink))) continue;
+            deposit(S, acc, facc, slot, jj, bin, t, contrib);
+        }
+        if (k == max_k) break;
+        // Continue by sampling the BSDF.
+        double u0 = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+        Vec3 wo;
+        double wgt = bsdf_sample(*mat, ns, wi, u0, u1, u2, wo);
+        if (!(wgt > 0)) return;
+        beta *= wgt;
+        if (k + 3 > opt.exact_bounces) {
+            double q = std::clamp(wgt, 0.05, 0.95);
+            if (rng.uniform() >= q) return;
+            beta /= q;
+        }
+        Hit h;
+        ++cnt.rays;
+        if (!scene.intersect(y + ns * kSpawn, wo, 0.0, 1e30, h)) return;
+        tri = &scene.triangles()[h.prim];
+        mat = &scene.materials()[tri->material];
+        double c = -dot(tri->n, wo);
+        if (c <= 0 && !mat->two_sided) return;
+        ns = c > 0 ? tri->n : -tri->n;
+        path += length(h.p - y);
+        y = h.p;
+        wi = -wo;
+    }
+}
+
+}  // namespace
+
+IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const IntegratorOptions& opt) {
+    Timer timer;
+    if (opt.samples_per_point == 0) throw InputError("render.samples_per_point", "must be positive");
+    if (opt.max_bounces < 3) throw InputError("render.max_bounces", "must be at least 3");
+    Setup S{scene, scan, opt, 0, 0, 0, 0, false, scene.wall().albedo, {}, {}, {}, 0, 0};
+    S.fourier = !opt.frequencies.empty();
+    S.slots = opt.per_bounce ? static_cast<std::size_t>(opt.max_bounces - 2) : 1;
+    S.bins = S.fourier ? 0 : opt.bins;
+    S.nfreq = opt.frequencies.size();
+    S.sensors_per_laser = scan.sensors_per_laser();
+    for (double f : opt.frequencies) S.omega.push_back(2 * kPi * f);
+    const std::size_t ns_all = scan.sensor_grid.size();
+    S.sensor_leg.assign(ns_all, 0.0);
+    S.sensor_fall.assign(ns_all, 1.0);
+    for (std::size_t j = 0; j < ns_all; ++j) {
+        Vec3 d = opt.sensor_position - scan.sensor_grid.xyz[j];
+        double dl = length(d);
+        if (opt.include_wall_legs) S.sensor_leg[j] = dl;
+        if (opt.device_falloff) S.sensor_fall[j] = std::max(0.0, dot(scan.sensor_grid.normals[j], d / dl)) / (dl * dl);
+    }
+    const std::uint64_t N = opt.samples_per_point;
+    if (scene.hidden_area() <= 0 || opt.first_vertex == FirstVertex::Direction) S.n_area = 0;
+    else if (opt.first_vertex == FirstVertex::Area) S.n_area = N;
+    else S.n_area = std::min<std::uint64_t>(N, static_cast<std::uint64_t>(std::llround(opt.area_fraction * N)));
+    S.c_area = static_cast<double>(S.n_area) / static_cast<double>(N);
+
+    IntegratorResult res;
+    res.slots = S.slots;
+    res.lasers = scan.laser_grid.size();
+    res.sensors_per_laser = S.sensors_per_laser;
+    res.bins = S.fourier ? S.nfreq : S.bins;
+    const std::size_t per_point = S.slots * S.sensors_per_laser * res.bins;
+    if (S.fourier) res.F.assign(res.lasers * per_point, {0.0, 0.0});
+    else res.H.assign(res.lasers * per_point, 0.0);
+
+    // Samples per block: fixed by the scan alone (never by the thread count). Paths that serve many
+    // sensors get smaller blocks so that a single laser point still spreads over many tasks.
+    std::size_t block = opt.block_size;
+    if (S.sensors_per_laser > 16) block = std::max<std::size_t>(16, block * 16 / S.sensors_per_laser);
+    const std::size_t B = (N + block - 1) / block;  // blocks per laser point
+    const std::size_t tasks = res.lasers * B;
+    // Tasks run in chunks whose accumulators fit a fixed budget; the chunking does not change the
+    // summation order, so it does not change the output either. Time-domain tasks record their
+    // contributions as (entry, value) lists, replayed into H in task order and, within a task, in
+    // sample order (cheap when a path serves many sensors: no dense per-task histograms); Fourier
+    // tasks accumulate densely per frequency.
+    const double budget = 64.0 * 1024 * 1024;
+    double task_bytes = S.fourier ? double(per_point) * sizeof(std::complex<double>)
+                                  : double(block) * double(S.sensors_per_laser) * double(S.slots) * sizeof(Deposit);
+    std::size_t chunk = static_cast<std::size_t>(std::max(8.0, budget / task_bytes));
+    chunk = std::min<std::size_t>({chunk, tasks, 4096});
+    std::vector<std::vector<Deposit>> lists(S.fourier ? 0 : chunk);
+    std::vector<std::complex<double>> facc(S.fourier ? chunk * per_point : 0);
+    std::atomic<std::uint64_t> rays{0};
+    Progress progress("render", tasks, opt.quiet);
+
+    for (std::size_t c0 = 0; c0 < tasks; c0 += chunk) {
+        std::size_t c1 = std::min(tasks, c0 + chunk);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 1), [&](const tbb::blocked_range<std::size_t>& rg) {
+            for (std::size_t task = rg.begin(); task != rg.end(); ++task) {
+                std::size_t l = task / B, b = task % B;
+                std::vector<Deposit>* a = S.fourier ? nullptr : &lists[task - c0];
+                std::complex<double>* fa = S.fourier ? facc.data() + (task - c0) * per_point : nullptr;
+                if (a) a->clear();
+                if (fa) std::fill(fa, fa + per_point, std::complex<double>(0, 0));
+                // QMC rotations for this laser point (area, direction), from the seed.
+                Pcg32 rr(hash_seed_point(opt.seed, l), 0xFFFFFFFFFFFFFFFFULL);
+                double rot[4] = {rr.uniform(), rr.uniform(), rr.uniform(), rr.uniform()};
+                Counters cnt;
+                std::uint64_t i0 = static_cast<std::uint64_t>(b) * block;
+                std::uint64_t i1 = std::min<std::uint64_t>(N, i0 + block);
+                for (std::uint64_t i = i0; i < i1; ++i) trace_path(S, l, i, rot, a, fa, cnt);
+                rays += cnt.rays;
+                progress.advance();
+            }
+        });
+        // Fixed reduction order: tasks (point-major, block-minor) in index order.
+        const double inv_n = 1.0 / static_cast<double>(N);
+        for (std::size_t task = c0; task < c1; ++task) {
+            std::size_t l = task / B;
+            if (!S.fourier) {
+                double* out = res.H.data() + l * per_point;
+                for (const Deposit& d : lists[task - c0]) out[d.index] += d.w * inv_n;
+            } else {
+                const std::complex<double>* a = facc.data() + (task - c0) * per_point;
+                std::complex<double>* out = res.F.data() + l * per_point;
+                for (std::size_t k = 0; k < per_point; ++k) out[k] += a[k] * inv_n;
+            }
+        }
+    }
+    progress.finish();
+    res.paths = static_cast<std::uint64_t>(res.lasers) * N;
+    res.rays = rays.load();
+    res.seconds = timer.seconds();
+    return res;
+}
+
+}  // namespace nlos::render

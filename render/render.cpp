@@ -1,0 +1,220 @@
+#include "render/render.h"
+
+#include <filesystem>
+#include <memory>
+
+#include <tbb/global_control.h>
+
+#include "core/error.h"
+#include "core/units.h"
+#include "render/integrator.h"
+#include "render/sensor.h"
+
+namespace nlos::render {
+
+nlohmann::json ground_truth(const Scene& scene, std::size_t res) {
+    const WallSpec& w = scene.wall();
+    Vec3 n = normalize(w.normal), u = w.u(), v = w.v();
+    nlohmann::json depth = nlohmann::json::array(), normals = nlohmann::json::array(), albedo = nlohmann::json::array();
+    std::size_t hits = 0;
+    for (std::size_t i = 0; i < res; ++i) {
+        nlohmann::json drow = nlohmann::json::array(), nrow = nlohmann::json::array(), arow = nlohmann::json::array();
+        for (std::size_t j = 0; j < res; ++j) {
+            double a = ((i + 0.5) / res - 0.5) * w.size_u, b = ((j + 0.5) / res - 0.5) * w.size_v;
+            Vec3 p = w.center + u * a + v * b;
+            Hit h;
+            bool hit = scene.intersect(p + n * 1e-5, n, 0.0, 1e30, h) && !scene.triangles()[h.prim].wall;
+            if (hit) {
+                const Triangle& t = scene.triangles()[h.prim];
+                Vec3 nn = dot(t.n, n) > 0 ? -t.n : t.n;  // the face seen from the wall
+                drow.push_back(dot(h.p - w.center, n));
+                nrow.push_back({nn.x, nn.y, nn.z});
+                arow.push_back(scene.materials()[t.material].albedo);
+                ++hits;
+            } else {
+                drow.push_back(-1.0);
+                nrow.push_back({0.0, 0.0, 0.0});
+                arow.push_back(-1.0);
+            }
+        }
+        depth.push_back(std::move(drow));
+        normals.push_back(std::move(nrow));
+        albedo.push_back(std::move(arow));
+    }
+    nlohmann::json gt;
+    gt["format"] = "depth_normals";
+    gt["projection"] = "orthographic along the relay-wall normal";
+    gt["resolution"] = {res, res};
+    gt["extent"] = {w.size_u, w.size_v};
+    gt["axes"] = "X along the wall's u axis, Y along its v axis; pixel centres";
+    gt["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(res * res);
+    gt["depth"] = std::move(depth);
+    gt["normals"] = std::move(normals);
+    gt["albedo"] = std::move(albedo);
+    return gt;
+}
+
+std::string bounce_path(const std::string& path, int order) {
+    std::filesystem::path p(path);
+    std::string name = p.stem().string() + "_bounce" + std::to_string(order) + p.extension().string();
+    return (p.parent_path() / name).string();
+}
+
+static nlohmann::json vec_json(const Vec3& v) { return {v.x, v.y, v.z}; }
+
+static nlohmann::json box_json(const Box& b) {
+    return {{"min", vec_json(b.lo)}, {"max", vec_json(b.hi)}};
+}
+
+RenderOutput render_capture(RenderConfig cfg, const RenderRun& run) {
+    Scene scene = Scene::load_gltf(cfg.scene_path, cfg.wall, cfg.wall_given);
+    return render_scene(scene, std::move(cfg), run);
+}
+
+RenderOutput render_scene(const Scene& scene, RenderConfig cfg, const RenderRun& run) {
+    std::unique_ptr<tbb::global_control> gc;
+    if (run.threads > 0)
+        gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, run.threads);
+    cfg.wall = scene.wall();
+    const WallSpec& w = cfg.wall;
+    if (!cfg.devices_given) {
+        // Devices beside the wall on its visible side, out of the scanned area's way.
+        cfg.laser_position = w.center + normalize(w.normal) * 1.0 - w.u() * (0.5 * w.size_u + 0.5);
+        cfg.sensor_position = cfg.laser_position;
+    }
+    ScanGeometry scan = make_scan(cfg, w);
+    resolve_time_window(cfg, scene, scan);
+
+    IntegratorOptions opt;
+    opt.samples_per_point = cfg.samples_per_point;
+    opt.seed = cfg.seed;
+    opt.max_bounces = cfg.max_bounces;
+    opt.exact_bounces = cfg.exact_bounces;
+    opt.first_vertex = cfg.first_vertex;
+    opt.area_fraction = cfg.area_fraction;
+    opt.bins = cfg.bins;
+    opt.t_start = cfg.t_start;
+    opt.delta_t = cfg.bin_width;
+    opt.frequencies = cfg.fourier_frequencies;
+    opt.per_bounce = cfg.per_bounce;
+    opt.include_wall_legs = cfg.include_wall_legs;
+    opt.device_falloff = cfg.device_falloff;
+    opt.laser_position = cfg.laser_position;
+    opt.sensor_position = cfg.sensor_position;
+    opt.quiet = run.quiet;
+    IntegratorResult R = integrate(scene, scan, opt);
+
+    const bool fourier = !cfg.fourier_frequencies.empty();
+    const std::size_t L = scan.laser_grid.size(), P = R.sensors_per_laser, nb = R.bins;
+    Capture base;
+    if (scan.type == ScanType::Confocal || (scan.type == ScanType::Single && L == 1)) {
+        base.h_format = fourier ? HFormat::F_Sx_Sy : HFormat::T_Sx_Sy;
+        base.shape = {nb, scan.sensor_grid.nx(), scan.sensor_grid.ny()};
+    } else if (scan.type == ScanType::Single) {
+        base.h_format = fourier ? HFormat::F_Li_Si : HFormat::T_Li_Si;
+        base.shape = {nb, L, scan.sensor_grid.size()};
+    } else {
+        base.h_format = fourier ? HFormat::F_Lx_Ly_Sx_Sy : HFormat::T_Lx_Ly_Sx_Sy;
+        base.shape = {nb, scan.laser_grid.nx(), scan.laser_grid.ny(), scan.sensor_grid.nx(), scan.sensor_grid.ny()};
+    }
+    base.sensor_grid = scan.sensor_grid;
+    base.laser_grid = scan.laser_grid;
+    base.sensor_xyz = cfg.sensor_position;
+    base.laser_xyz = cfg.laser_position;
+    base.delta_t = cfg.bin_width;
+    base.t_start = cfg.t_start;
+    base.t_accounts_first_and_last_bounces = cfg.include_wall_legs;
+    if (fourier) base.frequencies = cfg.fourier_frequencies;
+
+    nlohmann::json info;
+    info["tool"] = "nlos render";
+    info["version"] = NLOS_VERSION;
+    info["config"] = cfg.json;
+    info["config_file"] = cfg.file;
+    info["scene_file"] = scene.source();
+    Box hb = scene.hidden_bounds();
+    nlohmann::json objs = nlohmann::json::array();
+    for (auto& b : scene.object_boxes()) objs.push_back(box_json(b));
+    info["scene_bounds"] = {{"hidden", box_json(hb)}, {"objects", objs}, {"all", box_json(scene.all_bounds())}};
+    info["relay_wall"] = {{"center", vec_json(w.center)}, {"normal", vec_json(w.normal)}, {"up", vec_json(w.up)},
+                          {"size", {w.size_u, w.size_v}}, {"albedo", w.albedo}};
+    info["H_units"] = "unit laser power; each time bin holds the integral of H over the bin; t in metres of optical path";
+    info["t_includes_wall_legs"] = cfg.include_wall_legs;
+    info["device_legs"] = {{"laser_cos_dsqr", cfg.device_falloff}, {"sensor_cos_dsqr", cfg.device_falloff}};
+    info["sensor_point"] = "point";
+    info["render"] = {{"samples_per_point", cfg.samples_per_point},
+                      {"seed", cfg.seed},
+                      {"max_bounces", cfg.max_bounces},
+                      {"exact_bounces", cfg.exact_bounces},
+                      {"first_vertex", cfg.first_vertex == FirstVertex::Mis ? "mis" : cfg.first_vertex == FirstVertex::Area ? "area" : "direction"},
+                      {"area_fraction", cfg.area_fraction},
+                      {"binning", "box"},
+                      {"bins", cfg.bins},
+                      {"paths", R.paths},
+                      {"rays", R.rays},
+                      {"seconds", R.seconds}};
+    if (fourier)
+        info["fourier"] = {{"convention", "F(f) = sum over bins of H(t) exp(-i 2 pi f t), t absolute path length (m)"},
+                           {"frequencies_per_m", cfg.fourier_frequencies}};
+    info["ground_truth"] = ground_truth(scene, cfg.gt_resolution);
+
+    SensorModel sm;
+    sm.jitter_fwhm = ps_to_m(cfg.jitter_fwhm_ps);
+    sm.photons_per_point = cfg.photons_per_point;
+    sm.dark_counts_per_bin = cfg.dark_counts_per_bin;
+    sm.ambient_per_bin = cfg.ambient_per_bin;
+    sm.seed = cfg.seed;
+
+    // One capture per slot (per bounce order), plus the total.
+    auto build = [&](int slot_lo, int slot_hi, int order) {
+        Capture c = base;
+        std::size_t spatial = L * P;
+        if (fourier) c.Hf.assign(nb * spatial, {0.f, 0.f});
+        else c.H.assign(nb * spatial, 0.f);
+        for (std::size_t l = 0; l < L; ++l)
+            for (std::size_t s = 0; s < P; ++s) {
+                std::size_t col = scan.type == ScanType::Confocal ? l : l * P + s;
+                for (std::size_t b = 0; b < nb; ++b) {
+                    if (fourier) {
+                        std::complex<double> v = 0;
+                        for (int sl = slot_lo; sl <= slot_hi; ++sl)
+                            v += R.F[R.index(static_cast<std::size_t>(sl), l, s, b)];
+                        c.Hf[b * spatial + col] = std::complex<float>(static_cast<float>(v.real()), static_cast<float>(v.imag()));
+                    } else {
+                        double v = 0;
+                        for (int sl = slot_lo; sl <= slot_hi; ++sl) v += R.at(sl, l, s, b);
+                        c.H[b * spatial + col] = static_cast<float>(v);
+                    }
+                }
+            }
+        nlohmann::json inf = info;
+        if (order > 0) inf["bounce_order"] = order;
+        else inf["bounce_orders"] = {3, cfg.max_bounces};
+        if (!fourier) {
+            SensorResult sr = apply_sensor_model(c.H, nb, spatial, cfg.bin_width, sm);
+            if (order == 0) sm.counts_per_unit_H = sr.counts_per_unit_H;  // shared by the per-bounce captures
+            inf["sensor_model"] = {{"jitter_fwhm_ps", cfg.jitter_fwhm_ps},
+                                   {"photons_per_point", cfg.photons_per_point},
+                                   {"dark_counts_per_bin", cfg.dark_counts_per_bin},
+                                   {"ambient_per_bin", cfg.ambient_per_bin},
+                                   {"counts_per_unit_H", sr.counts_per_unit_H},
+                                   {"H_holds", cfg.photons_per_point > 0 ? "photon counts" : "expected H"}};
+        }
+        c.scene_info = std::move(inf);
+        return c;
+    };
+    RenderOutput out;
+    int last = static_cast<int>(R.slots) - 1;
+    out.capture = build(0, last, 0);
+    if (cfg.per_bounce)
+        for (int sl = 0; sl <= last; ++sl) {
+            out.bounce_orders.push_back(sl + 3);
+            out.per_bounce.push_back(build(sl, sl, sl + 3));
+        }
+    out.paths = R.paths;
+    out.rays = R.rays;
+    out.seconds = R.seconds;
+    return out;
+}
+
+}  // namespace nlos::render
