@@ -80,7 +80,7 @@ const nlos::app::Registration reg(
         app.add_option("--sections", p.sections, "rsd*: depth sections [default: " + num(d.sections) + "]");
         app.add_option("--frames", p.frames, "rsd-transient: output frames (0: every bin) [default: 0]");
         // Baselines
-        app.add_option("--snr", p.snr, "LCT Wiener filter noise-to-signal ratio [default: " + num(d.snr) + "]");
+        app.add_option("--snr", p.snr, "LCT Wiener filter signal-to-noise ratio; the regulariser is 1/snr, as in the authors' code [default: " + num(d.snr) + "]");
         app.add_option("--filter", p.filter, "fbp filter: laplacian | log [default: " + d.filter + "]");
         app.add_option("--log-sigma", p.log_sigma, "fbp LoG sigma, m [default: auto, 1 voxel]");
         app.add_flag("--midpoint", p.midpoint, "Non-confocal data: midpoint approximation to confocal (LCT, f-k)");

@@ -2,14 +2,15 @@
 // the peak resident memory (VmHWM) belongs to that method alone. Prints one CSV row:
 //   method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor_desc,peak_error_vox
 // fft_floor: the FFTs the method cannot avoid, timed in the same process after the method ran
-// (LCT, f-k: a forward and an inverse 3D c2c FFT of the zero-padded 2Nx x 2Ny x 2Nt cube;
+// (LCT, f-k: a forward r2c and an inverse c2r 3D FFT of the zero-padded 2Nt x 2Nx x 2Ny cube;
 // RSD: the temporal FFT of every wall point, one forward 2D FFT of the padded wall per kept
-// frequency and one inverse per (frequency, depth plane); the counts come from the volume's info).
-// Usage: bench_recon --method lct --n 64 --bins 512 [--threads 2]
+// frequency and the inverse 2D FFTs its camera needs; the counts come from the volume's info).
+// Usage: bench_recon --method lct --n 64 --bins 512 [--threads 2] [--sections S]
 #include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 
 #include "core/fft.h"
 #include "core/progress.h"
@@ -18,14 +19,39 @@
 
 using namespace nlos;
 
+// Seconds for `repeats` executions of a batched c2c FFT, after one untimed warm-up run (page faults).
 static double time_fft(const std::vector<int>& dims, int howmany, int repeats) {
     std::size_t n = howmany;
     for (int d : dims) n *= d;
     FftBuffer buf(n);
     for (std::size_t i = 0; i < n; ++i) buf[i] = cfloat(static_cast<float>(i % 13), 0.0f);
     FftPlan fwd(dims, howmany, buf.data(), buf.data(), FFTW_FORWARD);
+    fwd.execute(buf.data(), buf.data());
     Timer t;
     for (int r = 0; r < repeats; ++r) fwd.execute(buf.data(), buf.data());
+    return t.seconds();
+}
+
+// Seconds for one forward r2c and one inverse c2r 3D FFT of real data (what LCT and f-k need at
+// least), in place, after an untimed warm-up.
+static double time_r2c_pair(int n0, int n1, int n2) {
+    std::size_t nc = static_cast<std::size_t>(n0) * n1 * (n2 / 2 + 1);
+    FftBuffer buf(nc);
+    float* r = reinterpret_cast<float*>(buf.data());
+    for (std::size_t i = 0; i < 2 * nc; ++i) r[i] = static_cast<float>(i % 7);
+    fftwf_plan f, b;
+    {
+        std::lock_guard<std::mutex> lock(fft_plan_mutex());
+        fftwf_plan_with_nthreads(fft_threads());
+        f = fftwf_plan_dft_r2c_3d(n0, n1, n2, r, reinterpret_cast<fftwf_complex*>(buf.data()), FFTW_ESTIMATE);
+        b = fftwf_plan_dft_c2r_3d(n0, n1, n2, reinterpret_cast<fftwf_complex*>(buf.data()), r, FFTW_ESTIMATE);
+    }
+    FftPlan pf(f), pb(b);
+    pf.execute();
+    pb.execute();
+    Timer t;
+    pf.execute();
+    pb.execute();
     return t.seconds();
 }
 
@@ -33,8 +59,9 @@ int main(int argc, char** argv) {
     CLI::App app{"Reconstruction benchmark on a synthetic confocal capture"};
     std::string method = "lct";
     std::size_t n = 64, bins = 512;
-    int threads = 0;
+    int threads = 0, sections = 1;
     app.add_option("--method", method, "Method name (nlos recon --method)");
+    app.add_option("--sections", sections, "rsd*: depth sections");
     app.add_option("--n", n, "Wall points per side");
     app.add_option("--bins", bins, "Time bins");
     app.add_option("--threads", threads, "Threads (0: all)");
@@ -56,6 +83,7 @@ int main(int argc, char** argv) {
     recon::Params p;
     p.method = method;
     p.threads = threads;
+    p.sections = sections;
     p.quiet = true;
     p.input_path = "synthetic";
     const auto& m = recon::find_method(method);
@@ -80,18 +108,22 @@ int main(int argc, char** argv) {
     std::string floor_desc;
     int N = static_cast<int>(n), T = static_cast<int>(bins);
     if (method == "lct" || method == "fk" || method == "pf-lct") {
-        floor_s = time_fft({2 * T, 2 * N, 2 * N}, 1, 2);
-        floor_desc = "2 x 3D FFT " + std::to_string(2 * T) + "x" + std::to_string(2 * N) + "x" + std::to_string(2 * N);
-    } else if (method.rfind("rsd", 0) == 0 && v.info.contains("n_frequencies") && v.info.contains("padded")) {
-        int nf = v.info["n_frequencies"].get<int>();
-        int px = v.info["padded"][0].get<int>(), py = v.info["padded"][1].get<int>();
+        floor_s = time_r2c_pair(2 * T, 2 * N, 2 * N);
+        floor_desc = "r2c + c2r 3D FFT " + std::to_string(2 * T) + "x" + std::to_string(2 * N) + "x" + std::to_string(2 * N);
+    } else if (method.rfind("rsd", 0) == 0 && v.info.contains("frequencies") && v.info.contains("padded_grid")) {
+        // Confocal rsd / rsd-fresnel sum frequencies in the spectral domain: one inverse 2D FFT per
+        // plane. rsd-photo and rsd-perspective need one per (frequency, plane).
+        int nf = v.info["frequencies"].get<int>();
+        int px = v.info["padded_grid"][0].get<int>(), py = v.info["padded_grid"][1].get<int>();
         int nz = static_cast<int>(v.nz());
-        floor_s = time_fft({T}, N * N, 1) + time_fft({px, py}, nf, 1) + time_fft({px, py}, nf, nz) ;
-        floor_desc = "temporal FFT + " + std::to_string(nf) + " fwd + " + std::to_string(nf * nz) + " inv 2D FFTs " +
+        int ninv = (method == "rsd" || method == "rsd-fresnel") ? nz : nf * nz;
+        floor_s = time_fft({T}, N * N, 1) + time_fft({px, py}, nf, 1) + time_fft({px, py}, 1, ninv);
+        floor_desc = "temporal FFT + " + std::to_string(nf) + " fwd + " + std::to_string(ninv) + " inv 2D FFTs " +
                      std::to_string(px) + "x" + std::to_string(py);
     } else {
         floor_desc = "none (no FFT)";
     }
+    if (sections > 1) method += "(sections=" + std::to_string(sections) + ")";
     std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f\n", method.c_str(), n, n, bins, secs, peak, capture_bytes,
                 floor_s, floor_desc.c_str(), err);
     return 0;

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}
 shift || true
-METHODS=${*:-"rsd rsd-fresnel rsd-perspective rsd-photo lct fk pf-lct fbp bp"}
+METHODS=${*:-"rsd lct fk rsd-fresnel pf-lct rsd-photo rsd-perspective fbp bp"}
 OUT=benchmarks/results/recon.csv
 echo "method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor,peak_error_vox" > "$OUT"
 for n in 64 256; do

@@ -96,17 +96,7 @@ NativeVolume fk_reconstruct(const ConfocalCube& cube, bool compensate_falloff, n
     double stolt_s = ts.seconds();
     t.reset();
     inv_xy.execute();
-    NativeVolume nv;
-    nv.nx = s.nx;
-    nv.ny = s.ny;
-    nv.nz = s.n;
-    nv.x0 = cube.x0;
-    nv.y0 = cube.y0;
-    nv.dx = cube.dx;
-    nv.dy = cube.dy;
-    nv.dz = 0.5 * s.dt;
-    nv.z0 = 0;
-    nv.data.assign(s.nx * s.ny * s.n, 0.0f);
+    NativeVolume nv = native_volume(cube, s, 0);
     const double scale = 1.0 / s.padded();
     const std::size_t h = s.half();
     tbb::enumerable_thread_specific<FftBuffer> temps([&] { return FftBuffer(s.pn); });

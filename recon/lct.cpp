@@ -168,17 +168,7 @@ NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nloh
         }
     });
     lct_filter_real(s, buf, true, 1.0 / o.snr, info);
-    NativeVolume nv;
-    nv.nx = s.nx;
-    nv.ny = s.ny;
-    nv.nz = s.n;
-    nv.x0 = cube.x0;
-    nv.y0 = cube.y0;
-    nv.dx = cube.dx;
-    nv.dy = cube.dy;
-    nv.dz = 0.5 * s.dt;
-    nv.z0 = 0.5 * nv.dz;
-    nv.data.assign(s.nx * s.ny * s.n, 0.0f);
+    NativeVolume nv = native_volume(cube, s, 0.25 * s.dt);
     tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
         for (std::size_t iy = 0; iy < s.ny; ++iy) {
             float* out = nv.data.data() + (ix * s.ny + iy) * s.n;
@@ -191,6 +181,21 @@ NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nloh
     info["compensate_falloff"] = o.compensate_falloff;
     info["radiometric_scale"] = o.compensate_falloff ? "t^4 (diffuse 1/r^4)" : "none";
     info["psf"] = "light cone u - v = 4 d^2, linear split over u bins, unit l2 norm";
+    return nv;
+}
+
+NativeVolume native_volume(const ConfocalCube& cube, const PaddedShape& s, double z0) {
+    NativeVolume nv;
+    nv.nx = s.nx;
+    nv.ny = s.ny;
+    nv.nz = s.n;
+    nv.x0 = cube.x0;
+    nv.y0 = cube.y0;
+    nv.dx = cube.dx;
+    nv.dy = cube.dy;
+    nv.dz = 0.5 * s.dt;
+    nv.z0 = z0;
+    nv.data.assign(s.nx * s.ny * s.n, 0.0f);
     return nv;
 }
 

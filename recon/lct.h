@@ -29,6 +29,9 @@ struct PaddedShape {
     std::size_t rindex(std::size_t ix, std::size_t iy, std::size_t k) const { return (ix * py + iy) * 2 * half() + k; }
 };
 PaddedShape padded_shape(std::size_t nx, std::size_t ny, std::size_t n, double dx, double dy, double dt);
+// The (nx, ny, n) volume LCT-family methods produce on the cube's lateral grid, depth step half
+// the bin width starting at z0, zero-filled.
+NativeVolume native_volume(const ConfocalCube& cube, const PaddedShape& s, double z0);
 
 // Bytes LCT holds at its peak for a cube of this shape (complex_cube: pf-lct's complex copy).
 double lct_memory_bytes(const PaddedShape& s, bool complex_cube);

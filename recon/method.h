@@ -42,7 +42,7 @@ struct Params {
     // rsd-transient: number of output frames (0: every bin of the time window).
     int frames = 0;
     // LCT / f-k / FBP
-    double snr = 0.1;                 // LCT Wiener filter: noise-to-signal ratio (alpha in LCT code: 1/snr)
+    double snr = 0.1;                 // LCT Wiener filter: signal-to-noise ratio (regulariser 1/snr, as in the LCT code)
     std::string filter = "laplacian"; // fbp: laplacian | log
     double log_sigma = kAuto;         // fbp LoG sigma (metres; auto: 1 voxel)
     bool midpoint = false;            // non-confocal data -> midpoint confocal approximation

@@ -58,17 +58,7 @@ NativeVolume pf_lct_reconstruct(const ConfocalCube& cube, const PfLctOptions& o,
         }
     });
     lct_filter(s, buf, false, 0.0, info);
-    NativeVolume nv;
-    nv.nx = s.nx;
-    nv.ny = s.ny;
-    nv.nz = s.n;
-    nv.x0 = cube.x0;
-    nv.y0 = cube.y0;
-    nv.dx = cube.dx;
-    nv.dy = cube.dy;
-    nv.dz = 0.5 * s.dt;
-    nv.z0 = 0.5 * nv.dz;
-    nv.data.assign(s.nx * s.ny * s.n, 0.0f);
+    NativeVolume nv = native_volume(cube, s, 0.25 * s.dt);
     tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
         std::vector<float> v(s.n), z(s.n);
         for (std::size_t iy = 0; iy < s.ny; ++iy) {
