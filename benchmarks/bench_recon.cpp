@@ -59,9 +59,10 @@ int main(int argc, char** argv) {
     CLI::App app{"Reconstruction benchmark on a synthetic confocal capture"};
     std::string method = "lct";
     std::size_t n = 64, bins = 512;
-    int threads = 0, sections = 1;
+    int threads = 0, sections = 1, fblock = 0;
     app.add_option("--method", method, "Method name (nlos recon --method)");
     app.add_option("--sections", sections, "rsd*: depth sections");
+    app.add_option("--frequency-block", fblock, "rsd*: frequencies propagated at a time (0: all)");
     app.add_option("--n", n, "Wall points per side");
     app.add_option("--bins", bins, "Time bins");
     app.add_option("--threads", threads, "Threads (0: all)");
@@ -84,6 +85,7 @@ int main(int argc, char** argv) {
     p.method = method;
     p.threads = threads;
     p.sections = sections;
+    p.frequency_block = fblock;
     p.quiet = true;
     p.input_path = "synthetic";
     const auto& m = recon::find_method(method);
@@ -116,7 +118,8 @@ int main(int argc, char** argv) {
         int nf = v.info["frequencies"].get<int>();
         int px = v.info["padded_grid"][0].get<int>(), py = v.info["padded_grid"][1].get<int>();
         int nz = static_cast<int>(v.nz());
-        int ninv = (method == "rsd" || method == "rsd-fresnel") ? nz : nf * nz;
+        int nblocks = v.info.value("frequency_blocks", 1);
+        int ninv = (method == "rsd" || method == "rsd-fresnel") ? nz * nblocks : nf * nz;
         floor_s = time_fft({T}, N * N, 1) + time_fft({px, py}, nf, 1) + time_fft({px, py}, 1, ninv);
         floor_desc = "temporal FFT + " + std::to_string(nf) + " fwd + " + std::to_string(ninv) + " inv 2D FFTs " +
                      std::to_string(px) + "x" + std::to_string(py);
@@ -124,6 +127,7 @@ int main(int argc, char** argv) {
         floor_desc = "none (no FFT)";
     }
     if (sections > 1) method += "(sections=" + std::to_string(sections) + ")";
+    if (fblock > 0) method += "(frequency_block=" + std::to_string(fblock) + ")";
     std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f\n", method.c_str(), n, n, bins, secs, peak, capture_bytes,
                 floor_s, floor_desc.c_str(), err);
     return 0;

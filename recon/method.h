@@ -39,6 +39,10 @@ struct Params {
     double perspective_alpha = 0.5;
     // rsd: number of depth sections (the seed's "spatial sections"), 1 = one section.
     int sections = 1;
+    // rsd, rsd-fresnel, rsd-perspective, rsd-photo: propagate at most this many frequencies at a
+    // time (0: all at once). Lowers peak memory to one block's padded spectra, at the cost of one
+    // more inverse FFT per depth plane per block.
+    int frequency_block = 0;
     // rsd-transient: number of output frames (0: every bin of the time window).
     int frames = 0;
     // LCT / f-k / FBP

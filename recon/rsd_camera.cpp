@@ -86,6 +86,22 @@ long lattice_offset(double out0, double in0, double d, const char* axis, const s
     return r;
 }
 
+// Frequencies [f0, f0 + n) of w: a block propagated on its own (Params::frequency_block).
+Wavefronts sub_band(const Wavefronts& w, std::size_t f0, std::size_t n) {
+    Wavefronts b;
+    b.npoints = w.npoints;
+    b.bins_used = w.bins_used;
+    b.quadrature = w.quadrature;
+    b.band.n_fft = w.band.n_fft;
+    b.band.uniform = w.band.uniform;
+    b.band.d_omega = w.band.d_omega;
+    b.band.omega.assign(w.band.omega.begin() + f0, w.band.omega.begin() + f0 + n);
+    b.band.weight.assign(w.band.weight.begin() + f0, w.band.weight.begin() + f0 + n);
+    b.band.rows.assign(w.band.rows.begin() + f0, w.band.rows.begin() + f0 + n);
+    b.data.assign(w.data.begin() + f0 * w.npoints, w.data.begin() + (f0 + n) * w.npoints);
+    return b;
+}
+
 // Per-thread camera scratch.
 struct CamWork {
     std::vector<cfloat> field, A, T;
@@ -201,6 +217,15 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
 
     // Memory before heavy work.
     const std::size_t nf_max = count_band(c, pulse, p.spectrum_threshold);
+    // Frequency blocks: the gated and photography cameras are sums over frequencies, so they can
+    // propagate a block of frequencies at a time (holding that block's padded spectra only); the
+    // gated camera then sums its complex field over blocks before the magnitude.
+    if (p.frequency_block < 0) throw InputError("--frequency-block", "must be >= 0 (0: all frequencies at once)");
+    const std::size_t fblock = (o.camera == RsdCamera::Transient || p.frequency_block == 0 || nf_max == 0)
+                                   ? std::max<std::size_t>(nf_max, 1)
+                                   : std::min<std::size_t>(nf_max, static_cast<std::size_t>(p.frequency_block));
+    const std::size_t nblocks = (std::max<std::size_t>(nf_max, 1) + fblock - 1) / fblock;
+    const bool accumulate = o.camera == RsdCamera::Gated && (nsrc > 1 || nblocks > 1);
     const std::size_t threads = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
     std::size_t frames = 1, n_tr = 0;
     std::vector<std::size_t> frame_bins;
@@ -209,8 +234,8 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         for (std::size_t i = 0; i < frames; ++i) frame_bins.push_back(i * c.nt() / frames);
         n_tr = next_fast_size(c.nt() + static_cast<std::size_t>(std::ceil(6.0 * pulse.sigma / c.delta_t)));
     }
-    double bytes = 8.0 * nf_max * c.sensor_grid.size() + engine->loaded_bytes(nf_max) + 4.0 * frames * nout * nz +
-                   (nsrc > 1 ? 8.0 * nout * nz : 0.0) +
+    double bytes = 8.0 * nf_max * c.sensor_grid.size() + engine->loaded_bytes(fblock) + 4.0 * frames * nout * nz +
+                   (nblocks > 1 ? 8.0 * fblock * c.sensor_grid.size() : 0.0) + (accumulate ? 8.0 * nout * nz : 0.0) +
                    threads * (engine->work_bytes() + 56.0 * nout + 8.0 * nf_max * nout * (n_tr ? 1 : 0) +
                               8.0 * nyo * n_tr + 8.0 * 256 * (n_tr ? n_tr : 2 * c.nt()));
     if (p.max_memory_bytes > 0 && bytes > p.max_memory_bytes)
@@ -226,7 +251,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     if (o.camera == RsdCamera::Transient)
         for (std::size_t i = 0; i < frames; ++i) v.t.push_back(tau0 + frame_bins[i] * c.delta_t);
     v.allocate();
-    std::vector<cfloat> cvol(o.camera == RsdCamera::Gated && nsrc > 1 ? nout * nz : 0);
+    std::vector<cfloat> cvol(accumulate ? nout * nz : 0);
 
     tbb::enumerable_thread_specific<std::unique_ptr<EngineWork>> works([&] { return engine->make_work(); });
     tbb::enumerable_thread_specific<CamWork> cams([&] {
@@ -250,25 +275,30 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                           FFTW_ESTIMATE, 1);
     }
 
-    Progress progress(method, nz * nsrc, p.quiet);
+    Progress progress(method, nz * nsrc * nblocks, p.quiet);
     nlohmann::json sec_info = nlohmann::json::array();
     std::size_t nf_used_max = 0;
     for (std::size_t s = 0; s < nsec; ++s) {
         const std::size_t za = s * nz / nsec, zb = (s + 1) * nz / nsec;
         for (std::size_t l = 0; l < nsrc; ++l) {
             TimeWindow win = window(s, l);
-            Wavefronts W = make_wavefronts(c, l, pulse, p.spectrum_threshold, win);
-            flip_wavefronts(W, L);
+            Wavefronts Wall = make_wavefronts(c, l, pulse, p.spectrum_threshold, win);
+            flip_wavefronts(Wall, L);
+            const std::size_t nf_all = Wall.band.size();
+            nf_used_max = std::max(nf_used_max, nf_all);
+            for (std::size_t fb0 = 0; fb0 < std::max<std::size_t>(nf_all, 1); fb0 += fblock) {
+            Wavefronts Wblock;  // lives until the next load (the engine keeps a reference)
+            if (fblock < nf_all) Wblock = sub_band(Wall, fb0, std::min(fblock, nf_all - fb0));
+            const Wavefronts& W = fblock < nf_all ? Wblock : Wall;
             engine->load(W);
             const SpectralBand& band = W.band;
             const std::size_t nf = band.size();
-            nf_used_max = std::max(nf_used_max, nf);
             if (n_tr && (band.n_fft != n_tr || nf > nf_max)) throw Error("rsd-transient: unexpected FFT length");
-            if (l == 0)
+            if (l == 0 && fb0 == 0)
                 sec_info.push_back({{"z", {grid.z[za], grid.z[zb - 1]}},
                                     {"window", {std::isfinite(win.lo) ? win.lo : c.t_start,
                                                 std::isfinite(win.hi) ? win.hi : c.t_start + c.nt() * c.delta_t}},
-                                    {"frequencies", nf},
+                                    {"frequencies", nf_all},
                                     {"bins", W.bins_used}});
             const Vec3 xl = frame.to_local(source_position(c, l));
             tbb::parallel_for(za, zb, [&](std::size_t iz) {
@@ -331,7 +361,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                 const std::size_t nvox = nout * nz;
                 if (o.camera == RsdCamera::Gated) {
                     for (std::size_t q = 0; q < nout; ++q) {
-                        if (nsrc > 1) cvol[q * nz + iz] += cw.A[q];
+                        if (accumulate) cvol[q * nz + iz] += cw.A[q];
                         else v.data[q * nz + iz] = std::abs(cw.A[q]);
                     }
                 } else if (o.camera == RsdCamera::Photo) {
@@ -357,6 +387,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                 }
                 progress.advance();
             });
+            }
         }
     }
     progress.finish();
@@ -381,6 +412,8 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     v.info["sigma"] = pulse.sigma;
     v.info["spectrum_threshold"] = p.spectrum_threshold;
     v.info["frequencies"] = nf_used_max;
+    v.info["frequency_block"] = fblock;
+    v.info["frequency_blocks"] = nblocks;
     v.info["padded_grid"] = {engine->mx(), engine->my()};
     v.info["sections"] = sec_info;
     v.info["depth_step_auto"] = auto_dz;

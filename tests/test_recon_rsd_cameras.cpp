@@ -234,3 +234,32 @@ TEST_CASE("rsd-transient, single laser: the virtual source's wave reaches the ta
     CHECK(diff(pk.iy, nearest(v.y, kTarget.y)) <= 1);
     CHECK(diff(pk.iz, nearest(v.z, kTarget.z)) <= 1);
 }
+
+TEST_CASE("frequency blocks give the volume of all frequencies at once", "[rsd][memory]") {
+    // The gated and photography cameras are sums over frequencies; splitting the sum into blocks
+    // only reorders float additions (and, for the gated camera, adds one inverse FFT per block),
+    // so the volumes agree to float32 rounding: a relative l2 difference of a few 1e-7 per
+    // operation, bounded here by 1e-5 (an index or quadrature-weight error is of order 1).
+    Capture conf = synth_confocal({{kTarget, 1.0}}, 24, 24, 0.5, synth_opts());
+    Capture single = synth_single_laser({{kTarget, 1.0}}, Vec3(0.1, 0, 0), 24, 24, 0.5, synth_opts());
+    struct Case { const char* method; const Capture* c; };
+    for (Case k : {Case{"rsd", &conf}, Case{"rsd", &single}, Case{"rsd-photo", &conf}, Case{"rsd-fresnel", &conf}}) {
+        Params all = params(k.method);
+        Params blk = params(k.method);
+        blk.frequency_block = 7;
+        Volume a = find_method(k.method).run(*k.c, all);
+        Volume b = find_method(k.method).run(*k.c, blk);
+        REQUIRE(a.data.size() == b.data.size());
+        REQUIRE(b.info["frequency_blocks"].get<int>() > 1);
+        double num = 0, den = 0;
+        for (std::size_t i = 0; i < a.data.size(); ++i) {
+            num += (a.data[i] - b.data[i]) * double(a.data[i] - b.data[i]);
+            den += a.data[i] * double(a.data[i]);
+        }
+        INFO(k.method << (k.c == &single ? " single-laser" : " confocal"));
+        CHECK(std::sqrt(num / den) < 1e-5);
+    }
+    Params bad = params("rsd");
+    bad.frequency_block = -1;
+    CHECK_THROWS_AS(find_method("rsd").run(conf, bad), InputError);
+}
