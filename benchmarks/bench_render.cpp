@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
         cfg.json = nlohmann::json::object();
         cfg.scene_path = scene_path;
         cfg.sensor_nx = cfg.sensor_ny = 32;
-        cfg.samples_per_point = 2048;
+        cfg.samples_per_point = 16384;  // about a second of tracing: long enough for a stable rate
         cfg.gt_resolution = 4;
         cfg.bins = 512;
         Scene scene = Scene::load_gltf(scene_path, cfg.wall, false);
