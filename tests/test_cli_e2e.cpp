@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_run.h"
 #include "core/capture_io.h"
 #include "core/image.h"
 #include "core/volume.h"
@@ -21,28 +22,11 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string dir() {
-    static std::string d = [] {
-        auto p = fs::temp_directory_path() / ("nlos_test_cli_e2e_" + std::to_string(::getpid()));
-        fs::create_directories(p);
-        return p.string();
-    }();
+    static const std::string d = nlos::test::scratch_dir("test_cli_e2e");
     return d;
 }
 
-struct Run {
-    int code;
-    std::string err;
-};
-
-Run run_nlos(const std::string& args) {
-    std::string errf = dir() + "/stderr.txt";
-    std::string cmd = std::string(NLOS_EXE) + " " + args + " 2> " + errf + " > /dev/null";
-    int st = std::system(cmd.c_str());
-    std::ifstream f(errf);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
-}
+nlos::test::CliRun run_nlos(const std::string& args) { return nlos::test::run_cli(args, dir()); }
 
 }  // namespace
 

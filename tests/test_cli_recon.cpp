@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_run.h"
 #include "core/capture_io.h"
 #include "core/hdf5_file.h"
 #include "core/volume.h"
@@ -24,33 +25,14 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string dir() {
-    static std::string d = [] {
-        std::string p = (fs::temp_directory_path() / ("nlos_test_cli_recon_" + std::to_string(getpid()))).string();
-        fs::create_directories(p);
-        return p;
-    }();
+    static const std::string d = nlos::test::scratch_dir("test_cli_recon");
     return d;
 }
 std::string path(const std::string& name) { return dir() + "/" + name; }
 
-struct Run {
-    int code;
-    std::string out, err;
-};
+using Run = nlos::test::CliRun;
 
-std::string slurp(const std::string& p) {
-    std::ifstream f(p);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
-
-Run run_nlos(const std::string& args) {
-    std::string cmd = std::string(NLOS_EXE) + " recon " + args + " --threads 2 > " + path("stdout.txt") + " 2> " +
-                      path("stderr.txt");
-    int st = std::system(cmd.c_str());
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(path("stdout.txt")), slurp(path("stderr.txt"))};
-}
+Run run_nlos(const std::string& args) { return nlos::test::run_cli("recon " + args + " --threads 2", dir()); }
 
 int lines(const std::string& s) {
     int n = 0;

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli_run.h"
 #include "core/capture_io.h"
 
 namespace fs = std::filesystem;
@@ -18,11 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string dir() {
-    static std::string d = [] {
-        auto p = fs::temp_directory_path() / ("nlos_test_cli_render_" + std::to_string(::getpid()));
-        fs::create_directories(p);
-        return p.string();
-    }();
+    static const std::string d = nlos::test::scratch_dir("test_cli_render");
     return d;
 }
 
@@ -43,20 +40,9 @@ void write_scene(const std::string& path) {
                {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
 }
 
-struct Run {
-    int code;
-    std::string err;
-};
+using Run = nlos::test::CliRun;
 
-Run run_nlos(const std::string& args) {
-    std::string errf = dir() + "/stderr.txt";
-    std::string cmd = std::string(NLOS_EXE) + " " + args + " 2> " + errf + " > /dev/null";
-    int st = std::system(cmd.c_str());
-    std::ifstream f(errf);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
-}
+Run run_nlos(const std::string& args) { return nlos::test::run_cli(args, dir()); }
 
 std::string config(const std::string& extra_scan = "", const std::string& time = R"("bins": 96, "bin_width_ps": 32)") {
     return std::string(R"({"scene": "quad.gltf", "scan": {"type": "confocal", "sensor_grid": [4, 4])") + extra_scan +
