@@ -150,8 +150,18 @@ std::size_t count_band(const Capture& c, const PhasorPulse& pulse, double thresh
     return select_band(pulse, r.n_fft, c.delta_t, threshold).size();
 }
 
+// Keeps frequencies [f_begin, f_end) of a band (clamped to its size).
+static void trim_band(SpectralBand& b, std::size_t f_begin, std::size_t f_end) {
+    f_end = std::min(f_end, b.size());
+    f_begin = std::min(f_begin, f_end);
+    if (f_begin == 0 && f_end == b.size()) return;
+    b.omega = std::vector<double>(b.omega.begin() + f_begin, b.omega.begin() + f_end);
+    b.weight = std::vector<float>(b.weight.begin() + f_begin, b.weight.begin() + f_end);
+    b.rows = std::vector<std::size_t>(b.rows.begin() + f_begin, b.rows.begin() + f_end);
+}
+
 Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPulse& pulse, double threshold,
-                           const TimeWindow& window) {
+                           const TimeWindow& window, std::size_t f_begin, std::size_t f_end) {
     Wavefronts w;
     const std::size_t S = c.spatial_size();
     const std::size_t ns = c.sensor_grid.size();
@@ -169,9 +179,11 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
     if (is_fourier(c.h_format)) {
         w.band = select_rows(c, pulse, threshold);
         std::size_t nf = w.band.size();
-        w.data.resize(nf * ns);
-        // Mean spacing of the file's frequencies (one frequency: weight 1).
+        // Mean spacing of the file's frequencies (one frequency: weight 1), over the whole band.
         w.quadrature = nf > 1 ? (w.band.omega.back() - w.band.omega.front()) / (nf - 1) / (2 * kPi) : 1.0;
+        trim_band(w.band, f_begin, f_end);
+        nf = w.band.size();
+        w.data.resize(nf * ns);
         for (std::size_t f = 0; f < nf; ++f) {
             const cfloat* row = &c.Hf[w.band.rows[f] * S + offset];
             double om = w.band.omega[f];
@@ -186,6 +198,7 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
     BinRange r = bins_in_window(c, pulse, window);
     w.bins_used = r.k1 - r.k0;
     w.band = select_band(pulse, r.n_fft, c.delta_t, threshold);
+    trim_band(w.band, f_begin, f_end);
     const std::size_t nf = w.band.size(), N = r.n_fft;
     w.data.resize(nf * ns);
     const double t0 = c.t_start + (r.k0 + 0.5) * c.delta_t;  // centre of the first bin used

@@ -75,8 +75,11 @@ struct Wavefronts {
     // data, so results do not depend on the frequency spacing (i.e. on the time window's length).
     double quadrature = 1;
 };
+// Only frequencies [f_begin, f_end) of the selected band are kept (a frequency block); the
+// quadrature weight stays that of the whole band.
 Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPulse& pulse, double threshold,
-                           const TimeWindow& window = {});
+                           const TimeWindow& window = {}, std::size_t f_begin = 0,
+                           std::size_t f_end = std::numeric_limits<std::size_t>::max());
 
 // Number of frequencies make_wavefronts would keep (for memory estimates before heavy work).
 std::size_t count_band(const Capture& c, const PhasorPulse& pulse, double threshold, const TimeWindow& window = {});

@@ -86,22 +86,6 @@ long lattice_offset(double out0, double in0, double d, const char* axis, const s
     return r;
 }
 
-// Frequencies [f0, f0 + n) of w: a block propagated on its own (Params::frequency_block).
-Wavefronts sub_band(const Wavefronts& w, std::size_t f0, std::size_t n) {
-    Wavefronts b;
-    b.npoints = w.npoints;
-    b.bins_used = w.bins_used;
-    b.quadrature = w.quadrature;
-    b.band.n_fft = w.band.n_fft;
-    b.band.uniform = w.band.uniform;
-    b.band.d_omega = w.band.d_omega;
-    b.band.omega.assign(w.band.omega.begin() + f0, w.band.omega.begin() + f0 + n);
-    b.band.weight.assign(w.band.weight.begin() + f0, w.band.weight.begin() + f0 + n);
-    b.band.rows.assign(w.band.rows.begin() + f0, w.band.rows.begin() + f0 + n);
-    b.data.assign(w.data.begin() + f0 * w.npoints, w.data.begin() + (f0 + n) * w.npoints);
-    return b;
-}
-
 // Per-thread camera scratch.
 struct CamWork {
     std::vector<cfloat> field, A, T;
@@ -234,8 +218,8 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         for (std::size_t i = 0; i < frames; ++i) frame_bins.push_back(i * c.nt() / frames);
         n_tr = next_fast_size(c.nt() + static_cast<std::size_t>(std::ceil(6.0 * pulse.sigma / c.delta_t)));
     }
-    double bytes = 8.0 * nf_max * c.sensor_grid.size() + engine->loaded_bytes(fblock) + 4.0 * frames * nout * nz +
-                   (nblocks > 1 ? 8.0 * fblock * c.sensor_grid.size() : 0.0) + (accumulate ? 8.0 * nout * nz : 0.0) +
+    double bytes = 8.0 * fblock * c.sensor_grid.size() + engine->loaded_bytes(fblock) + 4.0 * frames * nout * nz +
+                   (accumulate ? 8.0 * nout * nz : 0.0) +
                    threads * (engine->work_bytes() + 56.0 * nout + 8.0 * nf_max * nout * (n_tr ? 1 : 0) +
                               8.0 * nyo * n_tr + 8.0 * 256 * (n_tr ? n_tr : 2 * c.nt()));
     if (p.max_memory_bytes > 0 && bytes > p.max_memory_bytes)
@@ -250,7 +234,9 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     double tau0 = c.t_start + 0.5 * c.delta_t;
     if (o.camera == RsdCamera::Transient)
         for (std::size_t i = 0; i < frames; ++i) v.t.push_back(tau0 + frame_bins[i] * c.delta_t);
-    v.allocate();
+    // With a complex accumulator the float volume is filled only at the end, after the propagation's
+    // buffers are gone, so the two never peak together with them.
+    if (!accumulate) v.allocate();
     std::vector<cfloat> cvol(accumulate ? nout * nz : 0);
 
     tbb::enumerable_thread_specific<std::unique_ptr<EngineWork>> works([&] { return engine->make_work(); });
@@ -282,14 +268,12 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         const std::size_t za = s * nz / nsec, zb = (s + 1) * nz / nsec;
         for (std::size_t l = 0; l < nsrc; ++l) {
             TimeWindow win = window(s, l);
-            Wavefronts Wall = make_wavefronts(c, l, pulse, p.spectrum_threshold, win);
-            flip_wavefronts(Wall, L);
-            const std::size_t nf_all = Wall.band.size();
+            const std::size_t nf_all = count_band(c, pulse, p.spectrum_threshold, win);
             nf_used_max = std::max(nf_used_max, nf_all);
+            Wavefronts W;  // one frequency block; lives until the next load (the engine keeps a reference)
             for (std::size_t fb0 = 0; fb0 < std::max<std::size_t>(nf_all, 1); fb0 += fblock) {
-            Wavefronts Wblock;  // lives until the next load (the engine keeps a reference)
-            if (fblock < nf_all) Wblock = sub_band(Wall, fb0, std::min(fblock, nf_all - fb0));
-            const Wavefronts& W = fblock < nf_all ? Wblock : Wall;
+            W = make_wavefronts(c, l, pulse, p.spectrum_threshold, win, fb0, fb0 + fblock);
+            flip_wavefronts(W, L);
             engine->load(W);
             const SpectralBand& band = W.band;
             const std::size_t nf = band.size();
@@ -391,15 +375,22 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         }
     }
     progress.finish();
-    if (!cvol.empty())
+    const std::string solver = engine->name();
+    const std::size_t padded_x = engine->mx(), padded_y = engine->my();
+    if (!cvol.empty()) {
+        works.clear();
+        cams.clear();
+        engine.reset();
+        v.allocate();
         for (std::size_t q = 0; q < cvol.size(); ++q) v.data[q] = std::abs(cvol[q]);
+    }
 
     // Record everything used.
     const char* cam = o.camera == RsdCamera::Gated ? "time-gated (focused)"
                       : o.camera == RsdCamera::Photo ? "photography" : "transient";
     v.info["camera"] = cam;
     v.info["kernel"] = o.kernel == KernelKind::Rsd ? "rsd" : "fresnel";
-    v.info["solver"] = engine->name();
+    v.info["solver"] = solver;
     v.info["scan"] = scan;
     v.info["value"] = o.camera == RsdCamera::Photo ? "sum over frequencies of |P_F|^2" : "|P| (magnitude, not squared)";
     if (confocal) v.info["confocal_model"] = "RSD with doubled distances (Eq. 2.20), gate t = 0";
@@ -414,7 +405,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     v.info["frequencies"] = nf_used_max;
     v.info["frequency_block"] = fblock;
     v.info["frequency_blocks"] = nblocks;
-    v.info["padded_grid"] = {engine->mx(), engine->my()};
+    v.info["padded_grid"] = {padded_x, padded_y};
     v.info["sections"] = sec_info;
     v.info["depth_step_auto"] = auto_dz;
     v.info["voxel"] = {vox, nyo > 1 ? grid.y[1] - grid.y[0] : L.dy, nz > 1 ? grid.z[1] - grid.z[0] : 0.0};
