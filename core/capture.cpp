@@ -135,8 +135,6 @@ void Capture::validate(const std::string& where) const {
         return n == g.size();
     };
     std::vector<std::size_t> spatial(shape.begin() + 1, shape.end());
-    bool two_d = (h_format == HFormat::T_Sx_Sy || h_format == HFormat::F_Sx_Sy || h_format == HFormat::T_Lx_Ly_Sx_Sy ||
-                  h_format == HFormat::F_Lx_Ly_Sx_Sy);
     if (is_exhaustive()) {
         std::size_t half = spatial.size() / 2;
         std::vector<std::size_t> ld(spatial.begin(), spatial.begin() + half), sd(spatial.begin() + half, spatial.end());
@@ -148,7 +146,6 @@ void Capture::validate(const std::string& where) const {
         if (laser_grid.size() != sensor_grid.size() && laser_grid.size() != 1)
             fail("laser_grid_xyz", "must hold one point per sensor point (confocal) or a single point");
     }
-    (void)two_d;
 }
 
 static double read_proc_kb(const char* file, const char* key) {

@@ -102,7 +102,7 @@ Volume run_lct(const Capture& c, const Params& p) {
     Timer timer;
     ThreadScope ts(p.threads);
     if (!(p.snr > 0)) throw InputError("--snr", "must be positive");
-    Grid3 g = resolve_volume(c, p.volume, true);
+    Grid3 g = resolve_volume(c, p.volume);
     Volume v = make_volume(g, p);
     ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
         return lct_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1), false);
@@ -121,7 +121,7 @@ Volume run_lct(const Capture& c, const Params& p) {
 Volume run_fk(const Capture& c, const Params& p) {
     Timer timer;
     ThreadScope ts(p.threads);
-    Grid3 g = resolve_volume(c, p.volume, true);
+    Grid3 g = resolve_volume(c, p.volume);
     Volume v = make_volume(g, p);
     ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
         return fk_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1));
@@ -137,7 +137,7 @@ Volume run_fk(const Capture& c, const Params& p) {
 Volume run_pf_lct(const Capture& c, const Params& p) {
     Timer timer;
     ThreadScope ts(p.threads);
-    Grid3 g = resolve_volume(c, p.volume, true);
+    Grid3 g = resolve_volume(c, p.volume);
     Volume v = make_volume(g, p);
     require_time_domain(c, p.method);
     PfLctOptions o;
@@ -163,7 +163,7 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
     require_time_domain(c, p.method);
     if (filtered && p.filter != "laplacian" && p.filter != "log")
         throw InputError("--filter", "unknown filter '" + p.filter + "' (known: laplacian, log)");
-    Grid3 g = resolve_volume(c, p.volume, c.is_confocal());
+    Grid3 g = resolve_volume(c, p.volume);
     Volume v = make_volume(g, p);
     check_method_memory(bp_memory_bytes(c, g) * (filtered ? 1.5 : 1.0), p,
                         p.method + " of " + std::to_string(pair_count(c)) + " scan pairs");

@@ -76,10 +76,10 @@ struct Grid3 {
     WallFrame frame;
     std::vector<double> x, y, z;
 };
-// Resolves "auto" entries. `confocal_depth` halves the path length to depth (round trip).
-// Throws InputError for empty, inverted or absurd grids (more than `max_voxels` voxels).
-Grid3 resolve_volume(const Capture& c, const VolumeSpec& spec, bool confocal_depth,
-                     std::size_t max_voxels = std::size_t(1) << 31);
+// Resolves "auto" entries: depth from half the (wall-to-wall) path length of the time window,
+// depth step half a bin. Throws InputError for empty, inverted or absurd grids (more than
+// `max_voxels` voxels).
+Grid3 resolve_volume(const Capture& c, const VolumeSpec& spec, std::size_t max_voxels = std::size_t(1) << 31);
 // Mean spacing of the sensor grid along its axes (metres).
 double wall_spacing(const Capture& c);
 

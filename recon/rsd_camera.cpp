@@ -124,7 +124,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     VolumeSpec spec = p.volume;
     bool auto_dz = std::isnan(spec.voxel_z) && spec.nz == 0;
     if (auto_dz) spec.voxel_z = std::max(0.5 * (L.dx + L.dy), 0.25 * pulse.wavelength);
-    Grid3 grid = resolve_volume(c, spec, confocal);
+    Grid3 grid = resolve_volume(c, spec);
     if (std::isnan(p.volume.voxel) && p.volume.nx == 0 && p.volume.ny == 0 && std::isnan(p.volume.x_min) &&
         std::isnan(p.volume.x_max) && std::isnan(p.volume.y_min) && std::isnan(p.volume.y_max)) {
         grid.x = linspace(L.x0, L.x0 + (L.nx - 1) * L.dx, L.nx);  // exactly the lattice (dx may differ from dy)

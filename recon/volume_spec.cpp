@@ -8,7 +8,6 @@ namespace nlos::recon {
 
 double wall_spacing(const Capture& c) {
     const WallGrid& g = c.sensor_grid;
-    WallFrame f = wall_frame_of(g);
     if (g.format == GridFormat::X_Y_3 && g.nx() > 1 && g.ny() > 1) {
         double dx = length(g.xyz[(g.nx() - 1) * g.ny()] - g.xyz[0]) / (g.nx() - 1.0);
         double dy = length(g.xyz[g.ny() - 1] - g.xyz[0]) / (g.ny() - 1.0);
@@ -24,11 +23,10 @@ double wall_spacing(const Capture& c) {
             if (j != i) best = std::min(best, length(g.xyz[i] - g.xyz[j]));
         sum += best;
     }
-    (void)f;
     return sum / n;
 }
 
-Grid3 resolve_volume(const Capture& c, const VolumeSpec& s, bool confocal_depth, std::size_t max_voxels) {
+Grid3 resolve_volume(const Capture& c, const VolumeSpec& s, std::size_t max_voxels) {
     Grid3 g;
     g.frame = wall_frame_of(c.sensor_grid);
     double lo_x = 1e30, hi_x = -1e30, lo_y = 1e30, hi_y = -1e30;
@@ -55,7 +53,7 @@ Grid3 resolve_volume(const Capture& c, const VolumeSpec& s, bool confocal_depth,
         t0 -= dmin + lmin;
         t1 -= dmin + lmin;
     }
-    double vz = std::isnan(s.voxel_z) ? (confocal_depth ? 0.5 * c.delta_t : 0.5 * c.delta_t) : s.voxel_z;
+    double vz = std::isnan(s.voxel_z) ? 0.5 * c.delta_t : s.voxel_z;
     if (!(vz > 0)) throw InputError("--voxel-z", "depth voxel size must be positive");
     double z0 = std::isnan(s.z_min) ? std::max(0.5 * t0, vz) : s.z_min;
     double z1 = std::isnan(s.z_max) ? 0.5 * t1 : s.z_max;
