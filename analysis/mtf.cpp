@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/units.h"
+#include "analysis/window.h"
 
 namespace nlos::analysis {
 
@@ -62,7 +63,7 @@ Mtf3 numerical_mtf(const Vec3& p, const Layout& layout, const MtfOptions& o) {
 
     FftBuffer buf(n * n * n);
     buf.zero();
-    auto taper = [&](std::size_t i) { return 0.5 - 0.5 * std::cos(2 * kPi * (i + 0.5) / n); };
+    auto taper = [&](std::size_t i) { return hann(i, n); };
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t ix = r.begin(); ix < r.end(); ++ix)
             for (std::size_t iy = 0; iy < n; ++iy)

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/units.h"
+#include "analysis/window.h"
 #include "recon/method.h"
 #include "recon/synthetic.h"
 
@@ -88,7 +89,7 @@ double band_energy(const Volume& v, double f_lo, double f_hi, double& total) {
     std::size_t nx = v.nx(), ny = v.ny(), nz = v.nz(), nvox = v.voxels();
     if (nx < 2 || ny < 2 || nz < 2) throw InputError("volume", "the scored box needs at least 2 voxels per axis");
     FftBuffer buf(nvox);
-    auto taper = [](std::size_t i, std::size_t n) { return 0.5 - 0.5 * std::cos(2 * kPi * (i + 0.5) / n); };
+    auto taper = [](std::size_t i, std::size_t n) { return hann(i, n); };
     total = 0;
     for (std::size_t ix = 0; ix < nx; ++ix)
         for (std::size_t iy = 0; iy < ny; ++iy)
@@ -134,7 +135,7 @@ SpectralVisibility spectral_visibility(const Feature& f, const Layout& layout, c
                                        " cycles/m, beyond the voxel Nyquist " + std::to_string(0.5 / voxel));
     Frame fr = feature_frame(f.n);
     FftBuffer buf(n * n * n);
-    auto taper = [&](std::size_t i) { return 0.5 - 0.5 * std::cos(2 * kPi * (i + 0.5) / n); };
+    auto taper = [&](std::size_t i) { return hann(i, n); };
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t ix = r.begin(); ix < r.end(); ++ix)
             for (std::size_t iy = 0; iy < n; ++iy)
