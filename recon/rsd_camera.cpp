@@ -210,6 +210,13 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                                    : std::min<std::size_t>(nf_max, static_cast<std::size_t>(p.frequency_block));
     const std::size_t nblocks = (std::max<std::size_t>(nf_max, 1) + fblock - 1) / fblock;
     const bool accumulate = o.camera == RsdCamera::Gated && (nsrc > 1 || nblocks > 1);
+    // The confocal gated camera sums the spectra over frequencies before one inverse FFT per plane.
+    const bool sum_first = o.camera == RsdCamera::Gated && confocal;
+    // With several depth sections the complex accumulator spans one section at a time and the float
+    // volume is filled section by section; with one, the volume is filled at the end instead.
+    std::size_t sec_planes = 0;
+    for (std::size_t s = 0; s < nsec; ++s) sec_planes = std::max(sec_planes, (s + 1) * nz / nsec - s * nz / nsec);
+    const std::size_t acc_planes = accumulate ? (nsec > 1 ? sec_planes : nz) : 0;
     const std::size_t threads = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
     std::size_t frames = 1, n_tr = 0;
     std::vector<std::size_t> frame_bins;
@@ -219,8 +226,8 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         n_tr = next_fast_size(c.nt() + static_cast<std::size_t>(std::ceil(6.0 * pulse.sigma / c.delta_t)));
     }
     double bytes = 8.0 * fblock * c.sensor_grid.size() + engine->loaded_bytes(fblock) + 4.0 * frames * nout * nz +
-                   (accumulate ? 8.0 * nout * nz : 0.0) +
-                   threads * (engine->work_bytes() + 56.0 * nout + 8.0 * nf_max * nout * (n_tr ? 1 : 0) +
+                   8.0 * nout * acc_planes +
+                   threads * (engine->work_bytes(sum_first) + 56.0 * nout + 8.0 * nf_max * nout * (n_tr ? 1 : 0) +
                               8.0 * nyo * n_tr + 8.0 * 256 * (n_tr ? n_tr : 2 * c.nt()));
     if (p.max_memory_bytes > 0 && bytes > p.max_memory_bytes)
         throw InputError("--max-memory", "method '" + method + "' needs " + format_bytes(bytes) + " for a " +
@@ -236,10 +243,10 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         for (std::size_t i = 0; i < frames; ++i) v.t.push_back(tau0 + frame_bins[i] * c.delta_t);
     // With a complex accumulator the float volume is filled only at the end, after the propagation's
     // buffers are gone, so the two never peak together with them.
-    if (!accumulate) v.allocate();
-    std::vector<cfloat> cvol(accumulate ? nout * nz : 0);
+    if (!accumulate || nsec > 1) v.allocate();
+    std::vector<cfloat> cvol(nout * acc_planes);
 
-    tbb::enumerable_thread_specific<std::unique_ptr<EngineWork>> works([&] { return engine->make_work(); });
+    tbb::enumerable_thread_specific<std::unique_ptr<EngineWork>> works([&] { return engine->make_work(sum_first); });
     tbb::enumerable_thread_specific<CamWork> cams([&] {
         CamWork w;
         w.field.resize(nout);
@@ -266,6 +273,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     std::size_t nf_used_max = 0;
     for (std::size_t s = 0; s < nsec; ++s) {
         const std::size_t za = s * nz / nsec, zb = (s + 1) * nz / nsec;
+        const std::size_t cz0 = nsec > 1 ? za : 0;  // first plane the accumulator holds
         for (std::size_t l = 0; l < nsrc; ++l) {
             TimeWindow win = window(s, l);
             const std::size_t nf_all = count_band(c, pulse, p.spectrum_threshold, win);
@@ -290,7 +298,6 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                 CamWork& cw = cams.local();
                 const double z = grid.z[iz], scl = scale[iz];
                 engine->begin_plane(z, scl, kfactor, ew);
-                const bool sum_first = o.camera == RsdCamera::Gated && confocal;
                 if (o.camera == RsdCamera::Gated && !confocal) {
                     for (std::size_t i = 0; i < nxo; ++i)
                         for (std::size_t j = 0; j < nyo; ++j) {
@@ -345,7 +352,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                 const std::size_t nvox = nout * nz;
                 if (o.camera == RsdCamera::Gated) {
                     for (std::size_t q = 0; q < nout; ++q) {
-                        if (accumulate) cvol[q * nz + iz] += cw.A[q];
+                        if (accumulate) cvol[(iz - cz0) * nout + q] += cw.A[q];
                         else v.data[q * nz + iz] = std::abs(cw.A[q]);
                     }
                 } else if (o.camera == RsdCamera::Photo) {
@@ -373,16 +380,22 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
             });
             }
         }
+        if (accumulate && nsec > 1) {
+            for (std::size_t iz = za; iz < zb; ++iz)
+                for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] = std::abs(cvol[(iz - za) * nout + q]);
+            std::fill(cvol.begin(), cvol.end(), cfloat(0));
+        }
     }
     progress.finish();
     const std::string solver = engine->name();
     const std::size_t padded_x = engine->mx(), padded_y = engine->my();
-    if (!cvol.empty()) {
+    if (accumulate && nsec == 1) {
         works.clear();
         cams.clear();
         engine.reset();
         v.allocate();
-        for (std::size_t q = 0; q < cvol.size(); ++q) v.data[q] = std::abs(cvol[q]);
+        for (std::size_t iz = 0; iz < nz; ++iz)
+            for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] = std::abs(cvol[iz * nout + q]);
     }
 
     // Record everything used.

@@ -40,10 +40,12 @@ public:
         if (spectra_.size() != n) spectra_ = FftBuffer(n);
         prop_.input_spectra(w.data.data(), band_.size(), w.npoints, spectra_.data());
     }
-    std::unique_ptr<EngineWork> make_work() const override {
+    std::unique_ptr<EngineWork> make_work(bool sum_only) const override {
         auto w = std::make_unique<EngineWork>();
-        w->batch = FftBuffer(batch() * plane());
-        w->batch.zero();
+        if (!(sum_only && sym_)) {  // the even-kernel path with `acc` works in rows / cols only
+            w->batch = FftBuffer(batch() * plane());
+            w->batch.zero();
+        }
         w->acc = FftBuffer(plane());
         w->table = std::make_unique<KernelTable>(prop_);
         if (sym_) {
@@ -93,7 +95,10 @@ public:
         prop_.crop(padded, out, static_cast<float>(g.dx * g.dy / plane()));
     }
     double loaded_bytes(std::size_t nf) const override { return 8.0 * nf * plane(); }
-    double work_bytes() const override { return 8.0 * (batch() + 1) * plane() + 2.0 * 32 * plane() / 4; }
+    double work_bytes(bool sum_only) const override {
+        double table = 2.0 * 32 * plane() / 4, halves = sym_ ? 8.0 * batch() * plane() : 0.0;
+        return 8.0 * ((sum_only && sym_ ? 0 : batch()) + 1) * plane() + halves + table;
+    }
 
 private:
     // Even kernel: FFT the unique rows along y, fold the unique columns out and FFT them along x,
@@ -160,7 +165,9 @@ public:
         };
         mx_ = need(g.nx_out, g.nx_in, g.dx_in, g.cx);
         my_ = need(g.ny_out, g.ny_in, g.dy_in, g.cy);
-        sdft_ = std::make_unique<ScaledDft2>(mx_, my_);
+        // The wall lattice sits at positions [M/2 - n_in/2, + n_in) of the centred grid (the input
+        // sample of index n_in/2 at the centre), zero elsewhere: the scaled DFT transforms that block.
+        sdft_ = std::make_unique<ScaledDft2>(mx_, my_, mx_ / 2 - g.nx_in / 2, g.nx_in, my_ / 2 - g.ny_in / 2, g.ny_in);
         std::vector<int> dims = {static_cast<int>(mx_), static_cast<int>(my_)};
         FftBuffer b(batch_ * plane()), b1(plane());
         fwd_ = FftPlan(dims, static_cast<int>(batch_), b.data(), b.data(), FFTW_FORWARD, FFTW_ESTIMATE, 1);
@@ -178,15 +185,9 @@ public:
 
     void load(const Wavefronts& w) override {
         band_ = w.band;
-        inputs_.assign(band_.size() * plane(), cfloat(0));
-        long hx = static_cast<long>(mx_ / 2) - static_cast<long>(g_.nx_in / 2);
-        long hy = static_cast<long>(my_ / 2) - static_cast<long>(g_.ny_in / 2);
-        for (std::size_t f = 0; f < band_.size(); ++f)
-            for (std::size_t i = 0; i < g_.nx_in; ++i)
-                for (std::size_t j = 0; j < g_.ny_in; ++j)
-                    inputs_[f * plane() + (i + hx) * my_ + (j + hy)] = w.data[f * w.npoints + i * g_.ny_in + j];
+        wf_ = &w;
     }
-    std::unique_ptr<EngineWork> make_work() const override {
+    std::unique_ptr<EngineWork> make_work(bool) const override {
         auto w = std::make_unique<EngineWork>();
         w->batch = FftBuffer(batch_ * plane());
         w->batch.zero();
@@ -240,7 +241,8 @@ public:
         fwd_.execute(w.batch.data(), w.batch.data());
         double d = g_.voxel * w.scale;
         for (std::size_t b = 0; b < nb; ++b) {
-            sdft_->apply(g_.dx_in / d, g_.dy_in / d, inputs_.data() + (f0 + b) * plane(), w.scaled.data(), *w.sdft);
+            sdft_->apply_block(g_.dx_in / d, g_.dy_in / d, wf_->data.data() + (f0 + b) * wf_->npoints, g_.ny_in,
+                               w.scaled.data(), *w.sdft);
             cfloat* k = w.batch.data() + b * plane();
             for (std::size_t qx = 0; qx < mx_; ++qx) {
                 const cfloat* s = w.scaled.data() + shx_[qx] * my_;
@@ -262,8 +264,9 @@ public:
             }
         }
     }
-    double loaded_bytes(std::size_t nf) const override { return 8.0 * nf * plane(); }
-    double work_bytes() const override { return 8.0 * (batch_ + 2) * plane() + 48.0 * plane() + 16.0 * 2 * plane() * 2; }
+    // The wavefronts are read in place (counted by the camera).
+    double loaded_bytes(std::size_t) const override { return 0; }
+    double work_bytes(bool) const override { return 8.0 * (batch_ + 3) * plane() + 48.0 * plane() + 16.0 * 2 * plane() * 2; }
 
 private:
     PerspectiveGeometry g_;
@@ -273,7 +276,7 @@ private:
     FftPlan fwd_, inv_, inv1_;
     std::vector<std::size_t> shx_, shy_;
     SpectralBand band_;
-    std::vector<cfloat> inputs_;
+    const Wavefronts* wf_ = nullptr;
 };
 
 }  // namespace
@@ -297,7 +300,7 @@ std::vector<cfloat> perspective_propagate(const PerspectiveGeometry& g, KernelKi
     w.band.weight = {1.0f};
     w.band.rows = {0};
     e.load(w);
-    auto work = e.make_work();
+    auto work = e.make_work(false);
     e.begin_plane(z, scale, 1.0, *work);
     e.products(0, 1, *work, nullptr);
     e.inverse_batch(*work);

@@ -40,7 +40,9 @@ public:
     virtual std::string name() const = 0;
     // Per section and source: takes the wavefronts (kept by reference until the next load).
     virtual void load(const Wavefronts& w) = 0;
-    virtual std::unique_ptr<EngineWork> make_work() const = 0;
+    // `sum_only`: the caller only ever passes `acc` to products() (the confocal gated camera), so
+    // scratch that only the per-frequency outputs need may be left out.
+    virtual std::unique_ptr<EngineWork> make_work(bool sum_only = false) const = 0;
     // Starts plane z for wavenumbers kfactor * omega_f (kfactor 2: confocal doubled distances).
     virtual void begin_plane(double z, double scale, double kfactor, EngineWork& w) const = 0;
     // S_f for f = f0 .. f0 + nb - 1 into w.batch (frequencies must be visited in increasing order);
@@ -52,7 +54,7 @@ public:
     virtual void crop(const cfloat* padded, cfloat* out) const = 0;
     // Bytes of the loaded spectra and of one EngineWork (memory estimates).
     virtual double loaded_bytes(std::size_t nf) const = 0;
-    virtual double work_bytes() const = 0;
+    virtual double work_bytes(bool sum_only = false) const = 0;
 };
 
 // When the kernel offsets are symmetric (output window = input window, the default volume) the

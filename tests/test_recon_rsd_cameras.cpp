@@ -242,10 +242,13 @@ TEST_CASE("frequency blocks give the volume of all frequencies at once", "[rsd][
     // operation, bounded here by 1e-5 (an index or quadrature-weight error is of order 1).
     Capture conf = synth_confocal({{kTarget, 1.0}}, 24, 24, 0.5, synth_opts());
     Capture single = synth_single_laser({{kTarget, 1.0}}, Vec3(0.1, 0, 0), 24, 24, 0.5, synth_opts());
-    struct Case { const char* method; const Capture* c; };
-    for (Case k : {Case{"rsd", &conf}, Case{"rsd", &single}, Case{"rsd-photo", &conf}, Case{"rsd-fresnel", &conf}}) {
+    // With depth sections the gated camera's complex accumulator spans one section at a time.
+    struct Case { const char* method; const Capture* c; int sections; };
+    for (Case k : {Case{"rsd", &conf, 1}, Case{"rsd", &single, 1}, Case{"rsd-photo", &conf, 1},
+                   Case{"rsd-fresnel", &conf, 1}, Case{"rsd", &conf, 3}, Case{"rsd", &single, 3}}) {
         Params all = params(k.method);
-        Params blk = params(k.method);
+        all.sections = k.sections;
+        Params blk = all;
         blk.frequency_block = 7;
         Volume a = find_method(k.method).run(*k.c, all);
         Volume b = find_method(k.method).run(*k.c, blk);
@@ -256,7 +259,7 @@ TEST_CASE("frequency blocks give the volume of all frequencies at once", "[rsd][
             num += (a.data[i] - b.data[i]) * double(a.data[i] - b.data[i]);
             den += a.data[i] * double(a.data[i]);
         }
-        INFO(k.method << (k.c == &single ? " single-laser" : " confocal"));
+        INFO(k.method << (k.c == &single ? " single-laser" : " confocal") << ", sections " << k.sections);
         CHECK(std::sqrt(num / den) < 1e-5);
     }
     Params bad = params("rsd");
