@@ -1,5 +1,6 @@
 #include "recon/rsd_engine.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -19,9 +20,7 @@ public:
             hx_ = mx / 2 + 1;
             hy_ = my / 2 + 1;
             fold_x_.resize(mx);
-            fold_y_.resize(my);
             for (std::size_t q = 0; q < mx; ++q) fold_x_[q] = std::min(q, mx - q == mx ? 0 : mx - q);
-            for (std::size_t q = 0; q < my; ++q) fold_y_[q] = std::min(q, my - q == my ? 0 : my - q);
             FftBuffer r(prop_.batch() * hx_ * my), cl(prop_.batch() * hy_ * mx);
             row_plan_ = FftPlan({static_cast<int>(my)}, static_cast<int>(prop_.batch() * hx_), r.data(), r.data(),
                                 FFTW_FORWARD, FFTW_ESTIMATE, 1);
@@ -102,36 +101,65 @@ public:
 
 private:
     // Even kernel: FFT the unique rows along y, fold the unique columns out and FFT them along x,
-    // then read K^[qx][qy] = C[fold(qy)][fold(qx)].
+    // then read K^[qx][qy] = C[fold(qy)][fold(qx)] through the quarter Q[a][b] = C[b][a] (a < hx,
+    // b < hy), so the product loop reads it row by row. The two reorderings are blocked transposes.
     void symmetric_products(std::size_t f0, std::size_t nb, EngineWork& w, cfloat* acc) const {
+        constexpr std::size_t T = 16;
         const std::size_t mx = this->mx(), my = this->my();
         row_plan_.execute(w.rows.data(), w.rows.data());
         for (std::size_t b = 0; b < nb; ++b) {
             const cfloat* r = w.rows.data() + b * hx_ * my;
             cfloat* cl = w.cols.data() + b * hy_ * mx;
-            for (std::size_t qy = 0; qy < hy_; ++qy)
-                for (std::size_t jx = 0; jx < mx; ++jx) cl[qy * mx + jx] = r[fold_x_[jx] * my + qy];
+            for (std::size_t j0 = 0; j0 < mx; j0 += T)
+                for (std::size_t q0 = 0; q0 < hy_; q0 += T)
+                    for (std::size_t jx = j0; jx < std::min(j0 + T, mx); ++jx) {
+                        const cfloat* src = r + fold_x_[jx] * my;
+                        for (std::size_t qy = q0; qy < std::min(q0 + T, hy_); ++qy) cl[qy * mx + jx] = src[qy];
+                    }
         }
         col_plan_.execute(w.cols.data(), w.cols.data());
+        if (w.quarter.size() != hx_ * hy_) w.quarter.resize(hx_ * hy_);
+        cfloat* Q = w.quarter.data();
         for (std::size_t b = 0; b < nb; ++b) {
             const cfloat* cl = w.cols.data() + b * hy_ * mx;
-            const float* u = reinterpret_cast<const float*>(spectra_.data() + (f0 + b) * plane());
-            float* out = reinterpret_cast<float*>(acc ? acc : w.batch.data() + b * plane());
-            for (std::size_t qx = 0; qx < mx; ++qx) {
-                const cfloat* col = cl + fold_x_[qx];
-                for (std::size_t qy = 0; qy < my; ++qy) {
-                    std::size_t q = 2 * (qx * my + qy);
-                    cfloat k = col[fold_y_[qy] * mx];
-                    float re = u[q] * k.real() - u[q + 1] * k.imag(), im = u[q] * k.imag() + u[q + 1] * k.real();
-                    if (acc) {
-                        out[q] += re;
-                        out[q + 1] += im;
-                    } else {
-                        out[q] = re;
-                        out[q + 1] = im;
+            for (std::size_t a0 = 0; a0 < hx_; a0 += T)
+                for (std::size_t b0 = 0; b0 < hy_; b0 += T)
+                    for (std::size_t qb = b0; qb < std::min(b0 + T, hy_); ++qb) {
+                        const cfloat* src = cl + qb * mx;
+                        for (std::size_t a = a0; a < std::min(a0 + T, hx_); ++a) Q[a * hy_ + qb] = src[a];
                     }
+            const cfloat* u = spectra_.data() + (f0 + b) * plane();
+            cfloat* out = acc ? acc : w.batch.data() + b * plane();
+            for (std::size_t qx = 0; qx < mx; ++qx) {
+                const float* k = reinterpret_cast<const float*>(Q + fold_x_[qx] * hy_);
+                const float* ur = reinterpret_cast<const float*>(u + qx * my);
+                float* o = reinterpret_cast<float*>(out + qx * my);
+                // qy < hy reads the quarter row forwards, qy >= hy backwards (fold(qy) = my - qy).
+                if (acc) {
+                    mac_row(o, ur, k, hy_, 0);
+                    mac_row(o + 2 * hy_, ur + 2 * hy_, k, my - hy_, my - hy_);
+                } else {
+                    mul_row(o, ur, k, hy_, 0);
+                    mul_row(o + 2 * hy_, ur + 2 * hy_, k, my - hy_, my - hy_);
                 }
             }
+        }
+    }
+    // o[i] (+)= u[i] * k[idx(i)], idx(i) = i (rev == 0) or rev - i, over n complex values.
+    static void mac_row(float* o, const float* u, const float* k, std::size_t n, std::size_t rev) {
+        for (std::size_t i = 0; i < n; ++i) {
+            std::size_t j = rev ? rev - i : i;
+            float kr = k[2 * j], ki = k[2 * j + 1], a = u[2 * i], bb = u[2 * i + 1];
+            o[2 * i] += a * kr - bb * ki;
+            o[2 * i + 1] += a * ki + bb * kr;
+        }
+    }
+    static void mul_row(float* o, const float* u, const float* k, std::size_t n, std::size_t rev) {
+        for (std::size_t i = 0; i < n; ++i) {
+            std::size_t j = rev ? rev - i : i;
+            float kr = k[2 * j], ki = k[2 * j + 1], a = u[2 * i], bb = u[2 * i + 1];
+            o[2 * i] = a * kr - bb * ki;
+            o[2 * i + 1] = a * ki + bb * kr;
         }
     }
 
@@ -140,7 +168,7 @@ private:
     FftBuffer spectra_;
     bool sym_ = false;
     std::size_t hx_ = 0, hy_ = 0;
-    std::vector<std::size_t> fold_x_, fold_y_;
+    std::vector<std::size_t> fold_x_;
     FftPlan row_plan_, col_plan_;
 };
 

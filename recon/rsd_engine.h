@@ -21,6 +21,7 @@ struct EngineWork {
     FftBuffer batch;  // batch x plane
     FftBuffer acc;    // one plane
     FftBuffer rows, cols;  // symmetric-kernel path: half-grid row and column transforms
+    std::vector<cfloat> quarter;  // symmetric-kernel path: the unique quarter of one kernel spectrum
     std::unique_ptr<KernelTable> table;
     std::unique_ptr<ScaledDft2::Work> sdft;
     std::vector<cfloat> scaled;  // one plane (perspective)

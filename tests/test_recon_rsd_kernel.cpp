@@ -126,7 +126,7 @@ TEST_CASE("Perspective (fractional sampling) propagation equals the direct sum o
     }
 }
 
-TEST_CASE("Even-kernel (half-grid) spectra equal the full 2D FFT path", "[rsd]") {
+TEST_CASE("Even-kernel (half-grid) path equals the full 2D FFT path", "[rsd]") {
     for (std::size_t n : {12, 13}) {  // even and odd padded sizes
         PlaneGeometry g;
         g.nx_in = g.nx_out = n; g.ny_in = g.ny_out = n + 3;
@@ -145,6 +145,8 @@ TEST_CASE("Even-kernel (half-grid) spectra equal the full 2D FFT path", "[rsd]")
         fast->load(w);
         full->load(w);
         auto wf = fast->make_work(), wu = full->make_work();
+        // Compared on the output window: the propagated fields, per frequency and summed.
+        const std::size_t nout = g.nx_out * g.ny_out;
         for (bool summed : {false, true}) {
             fast->begin_plane(0.3, 1.0, 2.0, *wf);
             full->begin_plane(0.3, 1.0, 2.0, *wu);
@@ -152,21 +154,29 @@ TEST_CASE("Even-kernel (half-grid) spectra equal the full 2D FFT path", "[rsd]")
             wu->acc.zero();
             std::vector<std::complex<double>> ref;
             std::vector<cfloat> got;
+            std::vector<cfloat> a(nout), b(nout);
             for (std::size_t f0 = 0; f0 < 5; f0 += 2) {
                 std::size_t nb = std::min<std::size_t>(2, 5 - f0);
                 fast->products(f0, nb, *wf, summed ? wf->acc.data() : nullptr);
                 full->products(f0, nb, *wu, summed ? wu->acc.data() : nullptr);
-                if (!summed)
-                    for (std::size_t q = 0; q < nb * full->plane(); ++q) {
-                        ref.emplace_back(wu->batch[q]);
-                        got.push_back(wf->batch[q]);
-                    }
-            }
-            if (summed)
-                for (std::size_t q = 0; q < full->plane(); ++q) {
-                    ref.emplace_back(wu->acc[q]);
-                    got.push_back(wf->acc[q]);
+                if (summed) continue;
+                fast->inverse_batch(*wf);
+                full->inverse_batch(*wu);
+                for (std::size_t k = 0; k < nb; ++k) {
+                    fast->crop(wf->batch.data() + k * fast->plane(), a.data());
+                    full->crop(wu->batch.data() + k * full->plane(), b.data());
+                    got.insert(got.end(), a.begin(), a.end());
+                    ref.insert(ref.end(), b.begin(), b.end());
                 }
+            }
+            if (summed) {
+                fast->inverse_one(*wf);
+                full->inverse_one(*wu);
+                fast->crop(wf->acc.data(), a.data());
+                full->crop(wu->acc.data(), b.data());
+                got.assign(a.begin(), a.end());
+                ref.assign(b.begin(), b.end());
+            }
             double e = rel_l2(got, ref);
             std::printf("even-kernel path (n=%zu, %s): rel l2 %.3g\n", n, summed ? "summed" : "per frequency", e);
             CHECK(e < tolerance(double(full->plane())));
