@@ -234,8 +234,13 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                                              std::to_string(nxo) + " x " + std::to_string(nyo) + " x " +
                                              std::to_string(nz) + " volume, above the limit of " +
                                              format_bytes(p.max_memory_bytes));
-    check_fits_in_memory(bytes, "--volume", "method '" + method + "' on a " + std::to_string(nxo) + " x " +
-                                                std::to_string(nyo) + " x " + std::to_string(nz) + " volume");
+    if (o.camera == RsdCamera::Transient)
+        check_fits_in_memory(bytes, "--frames", "method '" + method + "' writing " + std::to_string(frames) +
+                                                    " frames of a " + std::to_string(nxo) + " x " + std::to_string(nyo) +
+                                                    " x " + std::to_string(nz) + " volume (ask for fewer --frames)");
+    else
+        check_fits_in_memory(bytes, "--volume", "method '" + method + "' on a " + std::to_string(nxo) + " x " +
+                                                    std::to_string(nyo) + " x " + std::to_string(nz) + " volume");
 
     Volume v = make_volume(grid, p);
     double tau0 = c.t_start + 0.5 * c.delta_t;
