@@ -154,6 +154,7 @@ std::size_t count_band(const Capture& c, const PhasorPulse& pulse, double thresh
 static void trim_band(SpectralBand& b, std::size_t f_begin, std::size_t f_end) {
     f_end = std::min(f_end, b.size());
     f_begin = std::min(f_begin, f_end);
+    for (double om : b.omega) b.omega_max = std::max(b.omega_max, std::abs(om));
     if (f_begin == 0 && f_end == b.size()) return;
     b.omega = std::vector<double>(b.omega.begin() + f_begin, b.omega.begin() + f_end);
     b.weight = std::vector<float>(b.weight.begin() + f_begin, b.weight.begin() + f_end);

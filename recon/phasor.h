@@ -49,6 +49,7 @@ struct SpectralBand {
     std::size_t n_fft = 0;         // 0 for F_ data
     bool uniform = false;
     double d_omega = 0;
+    double omega_max = 0;          // largest |omega| of the whole band, also when this is one block of it
     std::size_t size() const { return omega.size(); }
 };
 

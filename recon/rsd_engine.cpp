@@ -58,7 +58,10 @@ public:
         w.scale = scale;
         w.kfactor = kfactor;
         w.fidx = 0;
-        w.table->init(z);
+        // One band limit for every frequency block: the whole band's largest wavenumber.
+        double k_max = band_.omega_max;
+        for (double om : band_.omega) k_max = std::max(k_max, std::abs(om));
+        w.table->init(z, kfactor * k_max);
         if (band_.uniform) {
             w.table->set(kfactor * band_.omega[0]);
             w.table->set_step(kfactor * band_.d_omega);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/units.h"
 #include "recon/rsd_simd.h"
 
 namespace nlos::recon {
@@ -97,14 +98,15 @@ KernelTable::KernelTable(const RsdPropagator& p) : p_(&p) {
     step_.resize(tx_ * ty_);
 }
 
-void KernelTable::init(double z) {
+void KernelTable::init(double z, double k_max) {
     const auto& g = p_->geometry();
     for (std::size_t i = 0; i < tx_; ++i)
         for (std::size_t j = 0; j < ty_; ++j) {
             double x = i * g.dx, y = j * g.dy;
             if (p_->kind() == KernelKind::Fresnel) {
+                bool aliased = k_max > 0 && (k_max * x / z > kPi / g.dx || k_max * y / z > kPi / g.dy);
                 len_[i * ty_ + j] = z + (x * x + y * y) / (2 * z);
-                amp_[i * ty_ + j] = 1.0 / z;
+                amp_[i * ty_ + j] = aliased ? 0.0 : 1.0 / z;
             } else {
                 double r = std::sqrt(x * x + y * y + z * z);
                 len_[i * ty_ + j] = r;

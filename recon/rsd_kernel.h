@@ -83,7 +83,12 @@ class KernelTable {
 public:
     explicit KernelTable(const RsdPropagator& p);  // allocates; init() fills a depth
     KernelTable(const RsdPropagator& p, double z) : KernelTable(p) { init(z); }
-    void init(double z);
+    // `k_max` > 0 band-limits the Fresnel kernel for wavenumbers up to k_max: offsets where its
+    // chirp's local frequency k |x| / z passes the lattice's Nyquist pi / dx (likewise y) are
+    // dropped, since their samples alias (near the wall they would add up to a spurious 1/z
+    // maximum). The RSD kernel's local frequency is below k, so it never aliases at
+    // lambda >= 2 dx and is left whole.
+    void init(double z, double k_max = 0);
     void set(double k);       // direct evaluation at wavenumber k
     void set_step(double dk);
     void advance();           // k -> k + dk

@@ -63,9 +63,9 @@ Params params(const char* method) {
     return p;
 }
 
-void check_found(const Volume& v, const char* what, bool lateral_only = false) {
+void check_found(const Volume& v, const char* what, bool lateral_only = false, const Vec3& target = kTarget) {
     Peak pk = find_peak(v);
-    std::size_t ex = nearest(v.x, kTarget.x), ey = nearest(v.y, kTarget.y), ez = nearest(v.z, kTarget.z);
+    std::size_t ex = nearest(v.x, target.x), ey = nearest(v.y, target.y), ez = nearest(v.z, target.z);
     std::printf("%s: peak (%zu, %zu, %zu) = (%.3f, %.3f, %.3f) m, expected (%zu, %zu, %zu)\n", what, pk.ix, pk.iy,
                 pk.iz, v.x[pk.ix], v.y[pk.iy], v.z[pk.iz], ex, ey, ez);
     CHECK(diff(pk.ix, ex) <= 1);
@@ -101,6 +101,19 @@ TEST_CASE("rsd-fresnel finds a point target in confocal data", "[rsd]") {
     Capture c = synth_confocal({{kTarget, 1.0}}, 32, 32, 0.5, synth_opts());
     Volume v = find_method("rsd-fresnel").run(c, params("rsd-fresnel"));
     check_found(v, "rsd-fresnel confocal");
+    // The auto volume reaches down to the wall, where the paraxial kernel's samples alias over a
+    // large wall (here 96 x 96 points over 2 m, a target at 0.92 m): without the kernel's band
+    // limit the 1/z amplitude of the aliased sum puts the maximum on the nearest plane (checked).
+    SynthOptions so;
+    so.bins = 256;
+    so.delta_t = 0.0096;
+    const Vec3 far(0.0, 0.0, 0.92);
+    Capture wide = synth_confocal({{far, 1.0}}, 96, 96, 2.0, so);
+    Params p;
+    p.method = "rsd-fresnel";
+    p.quiet = true;
+    Volume a = find_method("rsd-fresnel").run(wide, p);
+    check_found(a, "rsd-fresnel confocal, auto volume, 96 x 96 wall", false, far);
 }
 
 TEST_CASE("rsd-photo finds a point target laterally", "[rsd]") {
