@@ -24,6 +24,12 @@ pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_library(FFTW3F_THREADS_LIB fftw3f_threads REQUIRED)
+# MPI is optional: `nlos dataset` distributes items / scan points over ranks when it is built in.
+find_package(MPI COMPONENTS C QUIET)
+option(NLOS_MPI "Build the MPI mode of nlos dataset" ${MPI_C_FOUND})
+if(NLOS_MPI AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "NLOS_MPI is ON but no MPI C library was found")
+endif()
 
 add_compile_definitions(NLOS_VERSION="${PROJECT_VERSION}")
 
@@ -45,6 +51,7 @@ add_subdirectory(render)
 add_subdirectory(recon)
 add_subdirectory(analysis)
 add_subdirectory(scenes)
+add_subdirectory(dataset)
 add_subdirectory(apps)
 add_subdirectory(benchmarks)
 

@@ -1,5 +1,5 @@
 # Every apps/cmd_*.cpp registers one subcommand of `nlos` through apps/command.h.
 file(GLOB NLOS_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(nlos ${NLOS_APP_SOURCES})
-target_link_libraries(nlos PRIVATE nlos_core nlos_render nlos_recon nlos_analysis nlos_scenes CLI11::CLI11)
+target_link_libraries(nlos PRIVATE nlos_core nlos_render nlos_recon nlos_analysis nlos_scenes nlos_dataset CLI11::CLI11)
 set_target_properties(nlos PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -43,6 +43,15 @@ hid_t complex_type() {
     H5Tinsert(t, "i", sizeof(float), H5T_NATIVE_FLOAT);
     return t;
 }
+// Dataset creation without object modification times: the same content gives the same bytes
+// (as h5py writes by default), so files can be compared byte for byte.
+struct UntimedDcpl {
+    hid_t id;
+    UntimedDcpl() : id(H5Pcreate(H5P_DATASET_CREATE)) { H5Pset_obj_track_times(id, 0); }
+    ~UntimedDcpl() { if (id >= 0) H5Pclose(id); }
+    UntimedDcpl(const UntimedDcpl&) = delete;
+    operator hid_t() const { return id; }
+};
 hid_t make_space(const std::vector<std::size_t>& dims) {
     if (dims.empty()) return H5Screate(H5S_SCALAR);
     std::vector<hsize_t> d(dims.begin(), dims.end());
@@ -206,7 +215,7 @@ std::string H5File::read_string(const std::string& name) const {
 
 void H5File::write_float(const std::string& name, const float* data, const std::vector<std::size_t>& dims) {
     Handle s(make_space(dims), H5Sclose);
-    Handle d(H5Dcreate2(id_, name.c_str(), H5T_IEEE_F32LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), H5T_IEEE_F32LE, s, H5P_DEFAULT, UntimedDcpl(), H5P_DEFAULT), H5Dclose);
     if (d < 0 || H5Dwrite(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
         throw Error(where(name) + ": cannot write dataset");
 }
@@ -214,14 +223,14 @@ void H5File::write_float(const std::string& name, const float* data, const std::
 void H5File::write_complex(const std::string& name, const std::complex<float>* data, const std::vector<std::size_t>& dims) {
     Handle s(make_space(dims), H5Sclose);
     Handle ct(complex_type(), H5Tclose);
-    Handle d(H5Dcreate2(id_, name.c_str(), ct, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), ct, s, H5P_DEFAULT, UntimedDcpl(), H5P_DEFAULT), H5Dclose);
     if (d < 0 || H5Dwrite(d, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
         throw Error(where(name) + ": cannot write dataset");
 }
 
 void H5File::write_double_scalar(const std::string& name, double v) {
     Handle s(H5Screate(H5S_SCALAR), H5Sclose);
-    Handle d(H5Dcreate2(id_, name.c_str(), H5T_IEEE_F64LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), H5T_IEEE_F64LE, s, H5P_DEFAULT, UntimedDcpl(), H5P_DEFAULT), H5Dclose);
     if (d < 0 || H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
         throw Error(where(name) + ": cannot write dataset");
 }
@@ -234,7 +243,7 @@ void H5File::write_enum(const std::string& name, int value, const std::vector<st
     }
     hsize_t one = 1;
     Handle s(H5Screate_simple(1, &one, nullptr), H5Sclose);
-    Handle d(H5Dcreate2(id_, name.c_str(), t, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), t, s, H5P_DEFAULT, UntimedDcpl(), H5P_DEFAULT), H5Dclose);
     int32_t v = value;
     if (d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
         throw Error(where(name) + ": cannot write dataset");
@@ -246,7 +255,7 @@ void H5File::write_bool(const std::string& name, bool b) {
     H5Tenum_insert(t, "FALSE", &f);
     H5Tenum_insert(t, "TRUE", &tr);
     Handle s(H5Screate(H5S_SCALAR), H5Sclose);
-    Handle d(H5Dcreate2(id_, name.c_str(), t, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), t, s, H5P_DEFAULT, UntimedDcpl(), H5P_DEFAULT), H5Dclose);
     int8_t v = b ? 1 : 0;
     if (d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) < 0)
         throw Error(where(name) + ": cannot write dataset");
@@ -257,7 +266,7 @@ void H5File::write_string(const std::string& name, const std::string& str) {
     H5Tset_size(t, H5T_VARIABLE);
     H5Tset_cset(t, H5T_CSET_UTF8);
     Handle s(H5Screate(H5S_SCALAR), H5Sclose);
-    Handle d(H5Dcreate2(id_, name.c_str(), t, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    Handle d(H5Dcreate2(id_, name.c_str(), t, s, H5P_DEFAULT, UntimedDcpl(), H5P_DEFAULT), H5Dclose);
     const char* p = str.c_str();
     if (d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p) < 0)
         throw Error(where(name) + ": cannot write dataset");

@@ -213,7 +213,12 @@ IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const I
 
     IntegratorResult res;
     res.slots = S.slots;
-    res.lasers = scan.laser_grid.size();
+    const std::size_t all_lasers = scan.laser_grid.size();
+    const std::size_t l_end = opt.laser_end == 0 ? all_lasers : opt.laser_end;
+    if (opt.laser_begin > l_end || l_end > all_lasers) throw Error("integrate: laser range out of bounds");
+    const std::size_t l_begin = opt.laser_begin;
+    res.laser_begin = l_begin;
+    res.lasers = l_end - l_begin;
     res.sensors_per_laser = S.sensors_per_laser;
     res.bins = S.fourier ? S.nfreq : S.bins;
     const std::size_t per_point = S.slots * S.sensors_per_laser * res.bins;
@@ -245,7 +250,7 @@ IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const I
         std::size_t c1 = std::min(tasks, c0 + chunk);
         tbb::parallel_for(tbb::blocked_range<std::size_t>(c0, c1, 1), [&](const tbb::blocked_range<std::size_t>& rg) {
             for (std::size_t task = rg.begin(); task != rg.end(); ++task) {
-                std::size_t l = task / B, b = task % B;
+                std::size_t l = l_begin + task / B, b = task % B;
                 std::vector<Deposit>* a = S.fourier ? nullptr : &lists[task - c0];
                 std::complex<double>* fa = S.fourier ? facc.data() + (task - c0) * per_point : nullptr;
                 if (a) a->clear();
@@ -264,7 +269,7 @@ IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const I
         // Fixed reduction order: tasks (point-major, block-minor) in index order.
         const double inv_n = 1.0 / static_cast<double>(N);
         for (std::size_t task = c0; task < c1; ++task) {
-            std::size_t l = task / B;
+            std::size_t l = task / B;  // local to the range
             if (!S.fourier) {
                 double* out = res.H.data() + l * per_point;
                 for (const Deposit& d : lists[task - c0]) out[d.index] += d.w * inv_n;

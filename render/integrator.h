@@ -41,11 +41,17 @@ struct IntegratorOptions {
     bool quiet = true;
     std::size_t block_size = 256;         // samples per block (fixed: part of the output's definition;
                                           // scans with more than 16 sensors per laser use fewer)
+    // Only laser points [laser_begin, laser_end) (laser_end 0: to the last). Each point's entries
+    // are exactly those of the full render, so ranges rendered apart and concatenated in laser
+    // order give the full result.
+    std::size_t laser_begin = 0, laser_end = 0;
 };
 
 struct IntegratorResult {
     std::size_t slots = 1, lasers = 0, sensors_per_laser = 0, bins = 0;
-    // [laser][slot][sensor][bin] (time) or [laser][slot][sensor][frequency] (Fourier).
+    std::size_t laser_begin = 0;  // global index of the first laser point held (laser ranges)
+    // [laser][slot][sensor][bin] (time) or [laser][slot][sensor][frequency] (Fourier), laser
+    // counted from laser_begin.
     std::vector<double> H;
     std::vector<std::complex<double>> F;
     std::uint64_t paths = 0, rays = 0;

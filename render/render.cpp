@@ -72,9 +72,17 @@ RenderOutput render_capture(RenderConfig cfg, const RenderRun& run) {
 }
 
 RenderOutput render_scene(const Scene& scene, RenderConfig cfg, const RenderRun& run) {
-    std::unique_ptr<tbb::global_control> gc;
-    if (run.threads > 0)
-        gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, run.threads);
+    RenderPlan plan = plan_render(scene, std::move(cfg), run);
+    IntegratorResult R = integrate_range(scene, plan, 0, plan.scan.laser_grid.size());
+    return finish_render(scene, plan, R);
+}
+
+static std::unique_ptr<tbb::global_control> limit_threads(int threads) {
+    if (threads <= 0) return nullptr;
+    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+}
+
+RenderPlan plan_render(const Scene& scene, RenderConfig cfg, const RenderRun& run) {
     cfg.wall = scene.wall();
     const WallSpec& w = cfg.wall;
     if (!cfg.devices_given) {
@@ -85,7 +93,9 @@ RenderOutput render_scene(const Scene& scene, RenderConfig cfg, const RenderRun&
     ScanGeometry scan = make_scan(cfg, w);
     resolve_time_window(cfg, scene, scan);
 
-    IntegratorOptions opt;
+    RenderPlan plan;
+    plan.threads = run.threads;
+    IntegratorOptions& opt = plan.opt;
     opt.samples_per_point = cfg.samples_per_point;
     opt.seed = cfg.seed;
     opt.max_bounces = cfg.max_bounces;
@@ -102,7 +112,33 @@ RenderOutput render_scene(const Scene& scene, RenderConfig cfg, const RenderRun&
     opt.laser_position = cfg.laser_position;
     opt.sensor_position = cfg.sensor_position;
     opt.quiet = run.quiet;
-    IntegratorResult R = integrate(scene, scan, opt);
+    plan.scan = std::move(scan);
+    plan.cfg = std::move(cfg);
+    return plan;
+}
+
+IntegratorResult integrate_range(const Scene& scene, const RenderPlan& plan, std::size_t begin, std::size_t end) {
+    auto gc = limit_threads(plan.threads);
+    IntegratorOptions opt = plan.opt;
+    opt.laser_begin = begin;
+    opt.laser_end = end;
+    if (begin == end) {  // an empty range (more processes than laser points)
+        IntegratorResult r;
+        r.slots = opt.per_bounce ? static_cast<std::size_t>(opt.max_bounces - 2) : 1;
+        r.laser_begin = begin;
+        r.sensors_per_laser = plan.scan.sensors_per_laser();
+        r.bins = opt.frequencies.empty() ? opt.bins : opt.frequencies.size();
+        return r;
+    }
+    return integrate(scene, plan.scan, opt);
+}
+
+RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const IntegratorResult& R) {
+    auto gc = limit_threads(plan.threads);
+    const RenderConfig& cfg = plan.cfg;
+    const ScanGeometry& scan = plan.scan;
+    const WallSpec& w = cfg.wall;
+    if (R.laser_begin != 0 || R.lasers != scan.laser_grid.size()) throw Error("finish_render: needs every laser point");
 
     const bool fourier = !cfg.fourier_frequencies.empty();
     const std::size_t L = scan.laser_grid.size(), P = R.sensors_per_laser, nb = R.bins;

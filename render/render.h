@@ -9,6 +9,7 @@
 
 #include "core/capture.h"
 #include "render/config.h"
+#include "render/integrator.h"
 #include "render/scene.h"
 
 namespace nlos::render {
@@ -35,6 +36,21 @@ nlohmann::json ground_truth(const Scene& scene, std::size_t res);
 RenderOutput render_capture(RenderConfig cfg, const RenderRun& run);
 // Renders an already loaded scene (tests build scenes in code).
 RenderOutput render_scene(const Scene& scene, RenderConfig cfg, const RenderRun& run);
+
+// render_scene in three steps, so that several processes can each trace a range of one capture's
+// laser points (plan_render and integrate_range are pure functions of the scene and config; the
+// ranges concatenated in laser order equal the full integration) and one of them finishes.
+struct RenderPlan {
+    RenderConfig cfg;  // with the wall, devices and time window resolved
+    ScanGeometry scan;
+    IntegratorOptions opt;
+    int threads = 0;
+};
+RenderPlan plan_render(const Scene& scene, RenderConfig cfg, const RenderRun& run);
+// Laser points [begin, end) of the plan's scan.
+IntegratorResult integrate_range(const Scene& scene, const RenderPlan& plan, std::size_t begin, std::size_t end);
+// Sensor model and captures from the integration of every laser point (laser_begin 0).
+RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const IntegratorResult& R);
 
 // "<stem>_bounce<k><ext>" beside `path`: where per-bounce captures are written.
 std::string bounce_path(const std::string& path, int order);

@@ -1,0 +1,5 @@
+nlos_module(nlos_dataset nlos_render nlos_scenes nlos_core)
+if(NLOS_MPI)
+  target_link_libraries(nlos_dataset PUBLIC MPI::MPI_C)
+  target_compile_definitions(nlos_dataset PUBLIC NLOS_HAVE_MPI=1)
+endif()
