@@ -70,6 +70,8 @@ const nlos::app::Registration reg(
         // Phasor field
         app.add_option("--wavelength", p.wavelength,
                        "Phasor-field central wavelength, m (>= 2x wall spacing) [default: auto, 4x the wall spacing]");
+        app.add_flag("--allow-aliasing", p.allow_aliasing,
+                     "Accept a --wavelength below twice the wall spacing (undersampled wavefront; sampling studies)");
         app.add_option("--cycles", p.cycles, "Cycles of the Gaussian-modulated pulse [default: " + num(d.cycles) + "]");
         app.add_option("--spectrum-threshold", p.spectrum_threshold,
                        "Propagate frequencies whose pulse spectrum exceeds this fraction of its peak [default: " +

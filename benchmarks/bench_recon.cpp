@@ -1,11 +1,14 @@
 // Reconstruction speed and memory: one method on one synthetic confocal capture per process, so
 // the peak resident memory (VmHWM) belongs to that method alone. Prints one CSV row:
-//   method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor_desc,peak_error_vox
+//   method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor_desc,peak_error_vox,voxels
 // fft_floor: the FFTs the method cannot avoid, timed in the same process after the method ran
 // (LCT, f-k: a forward r2c and an inverse c2r 3D FFT of the zero-padded 2Nt x 2Nx x 2Ny cube;
 // RSD: the temporal FFT of every wall point, one forward 2D FFT of the padded wall per kept
 // frequency and the inverse 2D FFTs its camera needs; the counts come from the volume's info).
-// Usage: bench_recon --method lct --n 64 --bins 512 [--threads 2] [--sections S]
+// --wall-size scales the wall and the targets' lateral positions together (default 2 m), so a
+// scaling run can keep the wall spacing fixed while N grows.
+// Usage: bench_recon --method lct --n 64 --bins 512 [--threads 2] [--sections S] [--frequency-block F]
+//        [--wall-size 2] [--filter laplacian|log] [--frames F]
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -60,12 +63,19 @@ int main(int argc, char** argv) {
     std::string method = "lct";
     std::size_t n = 64, bins = 512;
     int threads = 0, sections = 1, fblock = 0;
+    double wall = 2.0;
+    std::string filter = "laplacian";
     app.add_option("--method", method, "Method name (nlos recon --method)");
     app.add_option("--sections", sections, "rsd*: depth sections");
     app.add_option("--frequency-block", fblock, "rsd*: frequencies propagated at a time (0: all)");
     app.add_option("--n", n, "Wall points per side");
     app.add_option("--bins", bins, "Time bins");
     app.add_option("--threads", threads, "Threads (0: all)");
+    app.add_option("--wall-size", wall, "Wall side (m); the targets' lateral positions scale with it")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--filter", filter, "fbp: laplacian | log");
+    int frames = 0;
+    app.add_option("--frames", frames, "rsd-transient: output frames (0: every bin)");
     CLI11_PARSE(app, argc, argv);
     fft_init_threads(threads);
 
@@ -75,10 +85,11 @@ int main(int argc, char** argv) {
     so.delta_t = 0.0096;
     so.t_start = 0;
     double depth_max = 0.5 * so.delta_t * bins;
-    std::vector<recon::PointTarget> pts = {{{0.1, -0.2, 0.45 * depth_max}, 1.0},
-                                           {{-0.3, 0.25, 0.6 * depth_max}, 1.0},
+    double s = wall / 2.0;
+    std::vector<recon::PointTarget> pts = {{{0.1 * s, -0.2 * s, 0.45 * depth_max}, 1.0},
+                                           {{-0.3 * s, 0.25 * s, 0.6 * depth_max}, 1.0},
                                            {{0.0, 0.0, 0.75 * depth_max}, 1.0}};
-    Capture c = recon::synth_confocal(pts, n, n, 2.0, so);
+    Capture c = recon::synth_confocal(pts, n, n, wall, so);
     double capture_bytes = sizeof(float) * static_cast<double>(c.H.size());
 
     recon::Params p;
@@ -86,6 +97,8 @@ int main(int argc, char** argv) {
     p.threads = threads;
     p.sections = sections;
     p.frequency_block = fblock;
+    p.filter = filter;
+    p.frames = frames;
     p.quiet = true;
     p.input_path = "synthetic";
     const auto& m = recon::find_method(method);
@@ -95,14 +108,22 @@ int main(int argc, char** argv) {
     double peak = peak_memory_bytes();
 
     // Error of the brightest voxel against the nearest true target, in voxels.
+    // (rsd-transient: the brightest voxel of the whole movie.)
     std::size_t best = 0;
-    for (std::size_t i = 0; i < v.voxels(); ++i)
+    for (std::size_t i = 0; i < v.data.size(); ++i)
         if (std::abs(v.data[i]) > std::abs(v.data[best])) best = i;
+    best %= v.voxels();
     std::size_t iz = best % v.nz(), iy = (best / v.nz()) % v.ny(), ix = best / (v.nz() * v.ny());
     double dx = v.nx() > 1 ? v.x[1] - v.x[0] : 1, dz = v.nz() > 1 ? v.z[1] - v.z[0] : 1;
+    // rsd-perspective: plane iz's lateral axes are x[nx/2] + (x - x[nx/2]) * scale[iz] (likewise y),
+    // and its voxel is dx * scale[iz].
+    double sc = 1;
+    if (v.info.contains("perspective")) sc = v.info["perspective"]["scale"][iz].get<double>();
+    double px = v.x[v.nx() / 2] + (v.x[ix] - v.x[v.nx() / 2]) * sc;
+    double py = v.y[v.ny() / 2] + (v.y[iy] - v.y[v.ny() / 2]) * sc;
     double err = 1e30;
     for (auto& q : pts) {
-        double ex = (v.x[ix] - q.position.x) / dx, ey = (v.y[iy] - q.position.y) / dx, ez = (v.z[iz] - q.position.z) / dz;
+        double ex = (px - q.position.x) / (dx * sc), ey = (py - q.position.y) / (dx * sc), ez = (v.z[iz] - q.position.z) / dz;
         err = std::min(err, std::sqrt(ex * ex + ey * ey + ez * ez));
     }
 
@@ -128,7 +149,9 @@ int main(int argc, char** argv) {
     }
     if (sections > 1) method += "(sections=" + std::to_string(sections) + ")";
     if (fblock > 0) method += "(frequency_block=" + std::to_string(fblock) + ")";
-    std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f\n", method.c_str(), n, n, bins, secs, peak, capture_bytes,
-                floor_s, floor_desc.c_str(), err);
+    if (method == "fbp") method += "(" + filter + ")";
+    if (frames > 0) method += "(frames=" + std::to_string(frames) + ")";
+    std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f,%zu\n", method.c_str(), n, n, bins, secs, peak, capture_bytes,
+                floor_s, floor_desc.c_str(), err, v.voxels());
     return 0;
 }

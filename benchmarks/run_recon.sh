@@ -8,7 +8,7 @@ BUILD=${1:-build}
 shift || true
 METHODS=${*:-"rsd lct fk rsd-fresnel pf-lct rsd-photo rsd-perspective fbp bp"}
 OUT=benchmarks/results/recon.csv
-echo "method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor,peak_error_vox" > "$OUT"
+echo "method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor,peak_error_vox,voxels" > "$OUT"
 for n in 64 256; do
   for m in $METHODS; do
     # direct backprojection is O(voxels x wall points): only at the small size
@@ -16,7 +16,7 @@ for n in 64 256; do
     if row=$("$BUILD/benchmarks/bench_recon" --method "$m" --n "$n" --bins 512 2>/dev/null); then
       echo "$row" | tee -a "$OUT"
     else
-      echo "$m,$n,$n,512,failed,,,,," | tee -a "$OUT"
+      echo "$m,$n,$n,512,failed,,,,,," | tee -a "$OUT"
     fi
   done
 done

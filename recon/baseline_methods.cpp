@@ -145,7 +145,7 @@ Volume run_pf_lct(const Capture& c, const Params& p) {
     o.compensate_falloff = p.compensate_falloff;
     // Checked before the cube is built: the wall spacing of the (midpoint) grid sets the wavelength.
     double spacing = wall_spacing(c) * (!c.is_confocal() && c.laser_grid.size() == 1 ? 0.5 : 1.0);
-    o.wavelength = pf_wavelength(p.wavelength, spacing, c.delta_t);
+    o.wavelength = pf_wavelength(p.wavelength, spacing, c.delta_t, p.allow_aliasing);
     ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
         return lct_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1), true);
     }, v);

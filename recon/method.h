@@ -32,6 +32,9 @@ struct Params {
     // below 2x) and the number of cycles of the Gaussian-modulated sinusoid.
     double wavelength = kAuto;
     double cycles = 4.0;
+    // Accept a wavelength below twice the wall spacing (an undersampled, aliased wavefront: for
+    // sampling studies; without it such a wavelength is an InputError).
+    bool allow_aliasing = false;
     // Spectral energy threshold: frequencies whose pulse-spectrum magnitude is below this fraction
     // of the peak are not propagated.
     double spectrum_threshold = 1e-3;

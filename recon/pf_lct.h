@@ -18,7 +18,7 @@ namespace nlos::recon {
 
 // Resolves the wavelength: auto (NaN) = 4 x the wall spacing; InputError when an explicit value
 // is below twice the spacing or below two bins (aliased).
-double pf_wavelength(double requested, double spacing, double dt);
+double pf_wavelength(double requested, double spacing, double dt, bool allow_aliasing = false);
 
 struct PfLctOptions {
     double wavelength = 0;

@@ -41,10 +41,13 @@ PhasorPulse make_pulse(const Capture& c, const Params& p) {
             }
         }
     } else {
-        if (!(p.wavelength >= 2.0 * h * (1 - 1e-9)))
+        if (!(p.wavelength > 0) || !std::isfinite(p.wavelength))
+            throw InputError("--wavelength", "must be a positive number of metres");
+        if (!p.allow_aliasing && !(p.wavelength >= 2.0 * h * (1 - 1e-9)))
             throw InputError("--wavelength", "central wavelength " + std::to_string(p.wavelength) +
                                                  " m is below twice the wall spacing (" + std::to_string(2 * h) +
-                                                 " m): the wall cannot sample it");
+                                                 " m): the wall cannot sample it (--allow-aliasing to "
+                                                 "reconstruct anyway)");
         pulse.wavelength = p.wavelength;
     }
     pulse.cycles = p.cycles;

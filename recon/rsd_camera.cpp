@@ -416,6 +416,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     else v.info["gate"] = "t = |x_v - x_ls| (Eq. 2.16)";
     v.info["wavelength"] = pulse.wavelength;
     v.info["wavelength_auto"] = std::isnan(p.wavelength);
+    v.info["wavelength_undersampled"] = pulse.wavelength < 2.0 * std::max(L.dx, L.dy) * (1 - 1e-9);
     if (pulse.limited_by_bin_width) v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
     v.info["cycles"] = pulse.cycles;
     v.info["sigma"] = pulse.sigma;

@@ -24,8 +24,13 @@ for psi in $PSIS; do
   "output": "patch$psi.h5" }
 JSON
   $NLOS render "$OUT/patch$psi.json" --quiet
+  # The equal-sampling RSD cameras compute on the wall lattice (2.1 cm here): only the depth range.
+  case "$METHOD" in
+    rsd|rsd-photo|rsd-fresnel|rsd-transient) lateral=() ;;
+    *) lateral=(--x-min -0.15 --x-max 0.15 --y-min -0.15 --y-max 0.15 --voxel 0.01) ;;
+  esac
   $NLOS recon "$OUT/patch$psi.h5" --method "$METHOD" --quiet -o "$OUT/vol_${METHOD}_$psi.h5" \
-    --x-min -0.15 --x-max 0.15 --y-min -0.15 --y-max 0.15 --z-min 0.65 --z-max 0.95 --voxel 0.01 --voxel-z 0.01
+    "${lateral[@]}" --z-min 0.65 --z-max 0.95 --voxel-z 0.01
   vols+=("$OUT/vol_${METHOD}_$psi.h5")
 done
 $NLOS analyze visibility --layout confocal --aperture 1,1 --grid 48,48 --point 0,0,0.8 --size 0.2 \

@@ -170,6 +170,9 @@ TEST_CASE("rsd rejects bad parameters before heavy work", "[rsd]") {
     Params p = params("rsd");
     p.wavelength = 1.5 * wall_spacing(c);  // below 2x the spacing
     CHECK_THROWS_AS(find_method("rsd").run(c, p), InputError);
+    p.allow_aliasing = true;  // asked for: reconstructs, and says the wavefront was undersampled
+    Volume aliased = find_method("rsd").run(c, p);
+    CHECK(aliased.info["wavelength_undersampled"].get<bool>());
     p = params("rsd");
     p.max_memory_bytes = 1e5;
     CHECK_THROWS_AS(find_method("rsd").run(c, p), InputError);
