@@ -61,6 +61,19 @@ ItemPlan plan_item(const DatasetSpec& s, std::size_t i) {
     return p;
 }
 
+void write_text(const std::string& path, const std::string& text) {
+    AtomicOutput out(path);
+    {
+        std::FILE* f = std::fopen(out.temp_path().c_str(), "wb");
+        if (!f) throw Error(path + ": cannot create file");
+        bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+        ok = std::fflush(f) == 0 && ok;
+        ok = std::fclose(f) == 0 && ok;
+        if (!ok) throw Error(path + ": cannot write (disk full?)");
+    }
+    out.commit();
+}
+
 namespace {
 
 std::string rel(const DatasetSpec& s, const std::string& path) {
@@ -76,18 +89,6 @@ bool readable_json(const std::string& path, nlohmann::json* out = nullptr) {
     return true;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-    AtomicOutput out(path);
-    {
-        std::FILE* f = std::fopen(out.temp_path().c_str(), "wb");
-        if (!f) throw Error(path + ": cannot create file");
-        bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-        ok = std::fflush(f) == 0 && ok;
-        ok = std::fclose(f) == 0 && ok;
-        if (!ok) throw Error(path + ": cannot write (disk full?)");
-    }
-    out.commit();
-}
 
 // Temporary files of an interrupted write of this item (".<name>.tmp<pid>").
 void remove_stale(const ItemPaths& p) {

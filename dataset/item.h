@@ -51,4 +51,7 @@ bool item_complete(const DatasetSpec& s, const ItemPlan& plan);
 // the laser points and rank 0 gathers them and writes the files (others return null).
 nlohmann::json render_item(const DatasetSpec& s, const ItemPlan& plan, const render::RenderRun& run, Comm* comm = nullptr);
 
+// Writes `text` to `path` atomically (temporary file, then rename); Error naming the path on failure.
+void write_text(const std::string& path, const std::string& text);
+
 }  // namespace nlos::dataset

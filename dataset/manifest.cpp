@@ -1,10 +1,8 @@
 #include "dataset/manifest.h"
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
-#include "core/atomic_file.h"
 #include "core/error.h"
 #include "dataset/item.h"
 
@@ -20,17 +18,6 @@ bool parse_file(const std::string& path, nlohmann::json& out) {
     return !out.is_discarded() && out.is_object();
 }
 
-void write_atomic(const std::string& path, const std::string& text) {
-    AtomicOutput out(path);
-    {
-        std::FILE* f = std::fopen(out.temp_path().c_str(), "wb");
-        if (!f) throw Error(path + ": cannot create file");
-        bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-        ok = std::fclose(f) == 0 && ok;
-        if (!ok) throw Error(path + ": cannot write (disk full?)");
-    }
-    out.commit();
-}
 }  // namespace
 
 nlohmann::json rebuild_manifest(const DatasetSpec& s, const nlohmann::json& last_run) {
@@ -69,7 +56,7 @@ nlohmann::json rebuild_manifest(const DatasetSpec& s, const nlohmann::json& last
             if (first_missing.size() < 20) first_missing.push_back(i);
         }
     }
-    write_atomic((fs::path(s.output_dir) / "manifest.jsonl").string(), lines);
+    write_text((fs::path(s.output_dir) / "manifest.jsonl").string(), lines);
     nlohmann::json summary = {{"dataset", s.name},
                               {"config", s.file},
                               {"config_digest", s.digest},
@@ -86,7 +73,7 @@ nlohmann::json rebuild_manifest(const DatasetSpec& s, const nlohmann::json& last
                               {"h_entries_total", h_entries},
                               {"failures", failures},
                               {"last_run", last_run}};
-    write_atomic((fs::path(s.output_dir) / "summary.json").string(), summary.dump(1) + "\n");
+    write_text((fs::path(s.output_dir) / "summary.json").string(), summary.dump(1) + "\n");
     return summary;
 }
 
