@@ -49,6 +49,7 @@ PhasorPulse make_pulse(const Capture& c, const Params& p) {
                                                  " m): the wall cannot sample it (--allow-aliasing to "
                                                  "reconstruct anyway)");
         pulse.wavelength = p.wavelength;
+        pulse.undersampled = !(p.wavelength >= 2.0 * h * (1 - 1e-9));
     }
     pulse.cycles = p.cycles;
     pulse.sigma = p.cycles * pulse.wavelength / 6.0;

@@ -25,6 +25,7 @@ struct PhasorPulse {
     double cycles = 4;
     double sigma = 0;       // metres of path
     bool limited_by_bin_width = false;  // auto wavelength raised above 4x spacing by the bin width
+    bool undersampled = false;          // below twice the wall spacing (only with allow_aliasing)
 
     double omega_c() const;
     // |P_F(Omega)| / |P_F(Omega_c)|

@@ -243,6 +243,11 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                                                     std::to_string(nyo) + " x " + std::to_string(nz) + " volume");
 
     Volume v = make_volume(grid, p);
+    // |accumulator| of planes [za, zb) into the float volume; the accumulator's first plane is cz0.
+    auto fill_from_accumulator = [&](const std::vector<cfloat>& cvol, std::size_t za, std::size_t zb, std::size_t cz0) {
+        for (std::size_t iz = za; iz < zb; ++iz)
+            for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] = std::abs(cvol[(iz - cz0) * nout + q]);
+    };
     double tau0 = c.t_start + 0.5 * c.delta_t;
     if (o.camera == RsdCamera::Transient)
         for (std::size_t i = 0; i < frames; ++i) v.t.push_back(tau0 + frame_bins[i] * c.delta_t);
@@ -386,8 +391,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
             }
         }
         if (accumulate && nsec > 1) {
-            for (std::size_t iz = za; iz < zb; ++iz)
-                for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] = std::abs(cvol[(iz - za) * nout + q]);
+            fill_from_accumulator(cvol, za, zb, za);
             std::fill(cvol.begin(), cvol.end(), cfloat(0));
         }
     }
@@ -399,8 +403,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         cams.clear();
         engine.reset();
         v.allocate();
-        for (std::size_t iz = 0; iz < nz; ++iz)
-            for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] = std::abs(cvol[iz * nout + q]);
+        fill_from_accumulator(cvol, 0, nz, 0);
     }
 
     // Record everything used.
@@ -416,7 +419,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     else v.info["gate"] = "t = |x_v - x_ls| (Eq. 2.16)";
     v.info["wavelength"] = pulse.wavelength;
     v.info["wavelength_auto"] = std::isnan(p.wavelength);
-    v.info["wavelength_undersampled"] = pulse.wavelength < 2.0 * std::max(L.dx, L.dy) * (1 - 1e-9);
+    v.info["wavelength_undersampled"] = pulse.undersampled;
     if (pulse.limited_by_bin_width) v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
     v.info["cycles"] = pulse.cycles;
     v.info["sigma"] = pulse.sigma;
