@@ -93,7 +93,7 @@ Mtf3 numerical_mtf(const Vec3& p, const Layout& layout, const MtfOptions& o) {
                 }
     });
     int nn = static_cast<int>(n);
-    FftPlan plan({nn, nn, nn}, 1, buf.data(), buf.data(), FFTW_FORWARD, FFTW_ESTIMATE, o.threads);
+    FftPlan plan({nn, nn, nn}, 1, buf.data(), buf.data(), FFTW_FORWARD, kFftPolicy, o.threads);
     plan.execute();
     Mtf3 m;
     m.n = n;

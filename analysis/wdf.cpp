@@ -36,7 +36,7 @@ Wdf wigner(const Field1& f, const Grid1& g) {
     out.w.assign(n * n, 0.0);
     FftBuffer proto(n);
     // One plan, executed on per-row aligned buffers (fftwf_execute_dft is thread-safe).
-    FftPlan plan({int(n)}, 1, proto.data(), proto.data(), FFTW_FORWARD, FFTW_ESTIMATE, 1);
+    FftPlan plan({int(n)}, 1, proto.data(), proto.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree, 1);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
         FftBuffer buf(n);
         buf.zero();

@@ -116,6 +116,7 @@ const nlos::app::Registration reg(
             if (p.threads > 0)
                 gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, p.threads);
             nlos::fft_init_threads(p.threads);
+            const nlos::FftPolicy& fft = nlos::fft_policy();  // a bad NLOS_FFT_PLANNER fails here, before reading
 
             nlos::Capture c = nlos::read_capture(a->input, a->mat);
             if (a->skip_bins > 0) {
@@ -128,6 +129,13 @@ const nlos::app::Registration reg(
             p.input_path = a->input;
             nlos::Volume v = m.run(c, p);
             v.info["input"] = a->input;
+            v.info["fft_planner"] = fft.planner;
+            v.info["fft_wisdom_file"] = fft.wisdom_file;
+            v.info["fft_planning_seconds"] = nlos::fft_planning_seconds();
+            if (nlos::fft_planning_seconds() > 2.0 && !p.quiet)
+                std::fprintf(stderr, "recon: %s of this run measured FFT plans (once per machine and shape; kept in %s)\n",
+                             nlos::format_seconds(nlos::fft_planning_seconds()).c_str(),
+                             fft.wisdom_file.empty() ? "memory only" : fft.wisdom_file.c_str());
             v.info["input_preparation"] = {{"skip_bins", a->skip_bins},
                                            {"mat_bin_width_ps", a->mat.bin_width_ps},
                                            {"mat_downsample_t", a->mat.downsample_t},

@@ -41,15 +41,11 @@ static double time_r2c_pair(int n0, int n1, int n2) {
     std::size_t nc = static_cast<std::size_t>(n0) * n1 * (n2 / 2 + 1);
     FftBuffer buf(nc);
     float* r = reinterpret_cast<float*>(buf.data());
+    fftwf_complex* c = reinterpret_cast<fftwf_complex*>(buf.data());
+    // The project's planning policy (core/fft.h), as the methods plan: on the empty buffer.
+    FftPlan pf(fft_make_plan(0, true, [&](unsigned fl) { return fftwf_plan_dft_r2c_3d(n0, n1, n2, r, c, fl); }));
+    FftPlan pb(fft_make_plan(0, true, [&](unsigned fl) { return fftwf_plan_dft_c2r_3d(n0, n1, n2, c, r, fl); }));
     for (std::size_t i = 0; i < 2 * nc; ++i) r[i] = static_cast<float>(i % 7);
-    fftwf_plan f, b;
-    {
-        std::lock_guard<std::mutex> lock(fft_plan_mutex());
-        fftwf_plan_with_nthreads(fft_threads());
-        f = fftwf_plan_dft_r2c_3d(n0, n1, n2, r, reinterpret_cast<fftwf_complex*>(buf.data()), FFTW_ESTIMATE);
-        b = fftwf_plan_dft_c2r_3d(n0, n1, n2, reinterpret_cast<fftwf_complex*>(buf.data()), r, FFTW_ESTIMATE);
-    }
-    FftPlan pf(f), pb(b);
     pf.execute();
     pb.execute();
     Timer t;

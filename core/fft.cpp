@@ -2,7 +2,13 @@
 
 #include <fftw3.h>
 #include <tbb/info.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <mutex>
 
 #include "core/error.h"
@@ -15,7 +21,108 @@ std::mutex& plan_mutex() {
     return m;
 }
 int g_threads = 0;
+std::atomic<double> g_planning_s{0.0};
+bool g_wisdom_loaded = false;  // under plan_mutex()
+
+FftPolicy read_policy() {
+    FftPolicy p;
+    const char* pl = std::getenv("NLOS_FFT_PLANNER");
+    p.planner = pl && *pl ? pl : "measure";
+    if (p.planner != "measure" && p.planner != "patient" && p.planner != "estimate")
+        throw InputError("NLOS_FFT_PLANNER", "unknown planner '" + p.planner + "' (measure, patient or estimate)");
+    const char* w = std::getenv("NLOS_FFTW_WISDOM");
+    if (w) {
+        p.wisdom_file = std::string(w) == "none" ? "" : w;
+    } else {
+        const char* xdg = std::getenv("XDG_CACHE_HOME");
+        const char* home = std::getenv("HOME");
+        std::string dir = xdg && *xdg ? std::string(xdg) : home && *home ? std::string(home) + "/.cache" : "";
+        char host[256] = "host";
+        gethostname(host, sizeof host - 1);
+        host[sizeof host - 1] = 0;
+        if (!dir.empty()) p.wisdom_file = dir + "/nlos/fftw3f-" + host + ".wisdom";
+    }
+    return p;
+}
+
+unsigned rigor(const FftPolicy& p) {
+    return p.planner == "patient" ? FFTW_PATIENT : p.planner == "estimate" ? FFTW_ESTIMATE : FFTW_MEASURE;
+}
+
+// Both under plan_mutex(). Wisdom files are merged (read back, then written whole under a temporary
+// name and renamed), so processes sharing one file only ever add to it.
+void load_wisdom(const FftPolicy& p) {
+    if (g_wisdom_loaded) return;
+    g_wisdom_loaded = true;
+    if (!p.wisdom_file.empty()) fftwf_import_wisdom_from_filename(p.wisdom_file.c_str());  // absent or bad: ignored
+}
+void save_wisdom(const FftPolicy& p) {
+    if (p.wisdom_file.empty()) return;
+    static bool warned = false;
+    std::error_code ec;
+    std::filesystem::path f(p.wisdom_file);
+    if (f.has_parent_path()) std::filesystem::create_directories(f.parent_path(), ec);
+    fftwf_import_wisdom_from_filename(p.wisdom_file.c_str());
+    std::string tmp = p.wisdom_file + ".tmp." + std::to_string(getpid());
+    bool ok = fftwf_export_wisdom_to_filename(tmp.c_str()) != 0;
+    if (ok) {
+        std::filesystem::rename(tmp, f, ec);
+        ok = !ec;
+    }
+    if (!ok) {
+        std::filesystem::remove(tmp, ec);
+        if (!warned)
+            std::fprintf(stderr, "nlos: cannot save FFTW wisdom to %s (plans will be measured again next run)\n",
+                         p.wisdom_file.c_str());
+        warned = true;
+    }
+}
 }  // namespace
+
+const FftPolicy& fft_policy() {
+    static const FftPolicy p = read_policy();
+    return p;
+}
+
+double fft_planning_seconds() { return g_planning_s.load(); }
+
+fftwf_plan fft_make_plan(int threads, bool arrays_free, const std::function<fftwf_plan(unsigned)>& make,
+                         const std::function<fftwf_plan(unsigned)>& scratch) {
+    const FftPolicy& pol = fft_policy();
+    const unsigned r = rigor(pol);
+    if (threads <= 0) threads = fft_threads();  // before the lock (it may take it)
+    std::lock_guard<std::mutex> lock(plan_mutex());
+    auto t0 = std::chrono::steady_clock::now();
+    fftwf_plan_with_nthreads(threads);
+    load_wisdom(pol);
+    fftwf_plan p = nullptr;
+    bool measured = false;
+    if (r == FFTW_ESTIMATE) {
+        p = make(FFTW_ESTIMATE);
+    } else if (arrays_free) {
+        p = make(r | FFTW_WISDOM_ONLY);
+        if (!p) {
+            p = make(r);
+            measured = true;
+        }
+    } else {
+        p = make(r | FFTW_WISDOM_ONLY);
+        if (!p && scratch) {
+            if (fftwf_plan q = scratch(r)) {
+                fftwf_destroy_plan(q);
+                measured = true;
+                p = make(r | FFTW_WISDOM_ONLY);
+            }
+        }
+        if (!p) p = make(FFTW_ESTIMATE);
+    }
+    if (measured) save_wisdom(pol);
+    double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double cur = g_planning_s.load();
+    while (!g_planning_s.compare_exchange_weak(cur, cur + dt)) {
+    }
+    return p;
+}
 
 std::mutex& fft_plan_mutex() { return plan_mutex(); }
 
@@ -55,11 +162,28 @@ FftPlan::FftPlan(const std::vector<int>& dims, int howmany, cfloat* in, cfloat* 
     int nthreads = threads > 0 ? threads : fft_threads();
     int dist = 1;
     for (int d : dims) dist *= d;
-    std::lock_guard<std::mutex> lock(plan_mutex());
-    fftwf_plan_with_nthreads(nthreads);
-    plan_ = fftwf_plan_many_dft(static_cast<int>(dims.size()), dims.data(), howmany,
-                                reinterpret_cast<fftwf_complex*>(in), nullptr, 1, dist,
-                                reinterpret_cast<fftwf_complex*>(out), nullptr, 1, dist, sign, flags);
+    auto plan_on = [&](cfloat* a, cfloat* b, unsigned f) {
+        return fftwf_plan_many_dft(static_cast<int>(dims.size()), dims.data(), howmany,
+                                   reinterpret_cast<fftwf_complex*>(a), nullptr, 1, dist,
+                                   reinterpret_cast<fftwf_complex*>(b), nullptr, 1, dist, sign, f);
+    };
+    if (flags & kFftPolicy) {
+        const std::size_t n = static_cast<std::size_t>(dist) * static_cast<std::size_t>(howmany);
+        const bool in_place = in == out;
+        const std::size_t bytes = sizeof(cfloat) * n * (in_place ? 1 : 2);
+        std::function<fftwf_plan(unsigned)> scratch;
+        if (bytes <= (std::size_t(512) << 20))
+            scratch = [&](unsigned f) {  // same alignment as the callers' FftBuffers (both fftwf_malloc)
+                FftBuffer a(n), b(in_place ? 0 : n);
+                return plan_on(a.data(), in_place ? a.data() : b.data(), f);
+            };
+        plan_ = fft_make_plan(nthreads, (flags & kFftArraysFree) != 0,
+                              [&](unsigned f) { return plan_on(in, out, f); }, scratch);
+    } else {
+        std::lock_guard<std::mutex> lock(plan_mutex());
+        fftwf_plan_with_nthreads(nthreads);
+        plan_ = plan_on(in, out, flags);
+    }
     if (!plan_) throw Error("FFTW could not make a plan");
 }
 FftPlan::~FftPlan() {

@@ -4,7 +4,9 @@
 #pragma once
 #include <complex>
 #include <cstddef>
+#include <functional>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include <fftw3.h>
@@ -21,6 +23,36 @@ int fft_threads();
 // direct fftwf_plan_* call (real-to-complex, strided or guru plans), then adopt the plan into an
 // FftPlan. Do not call fft_threads() / fft_init_threads() while holding it.
 std::mutex& fft_plan_mutex();
+
+// Planning policy. FFTW_ESTIMATE's heuristic picks badly for the power-of-two shapes the methods use
+// (measured on the 2-core test machine: a 512 x 512 c2c 2D FFT 11.6 ms with ESTIMATE, 1.0 ms with
+// MEASURE; r2c + c2r 1024 x 512 x 512 10.1 s against 0.82 s), so plans are measured by default and
+// the measurements kept on disk as FFTW wisdom: each shape is measured once per machine.
+//   NLOS_FFT_PLANNER = measure (default) | patient | estimate
+//   NLOS_FFTW_WISDOM = wisdom file (default $XDG_CACHE_HOME/nlos/fftw3f-<host>.wisdom, else
+//                      ~/.cache/nlos/...); "none": wisdom lives in memory for this process only.
+// Measured plans are chosen by timing, so two machines (or two cold runs) may pick different
+// algorithms and differ in the last float bits; `estimate` is deterministic everywhere.
+struct FftPolicy {
+    std::string planner;      // "measure", "patient" or "estimate"
+    std::string wisdom_file;  // empty: none
+};
+const FftPolicy& fft_policy();  // read once from the environment; throws InputError on a bad value
+// Seconds this process has spent in the FFTW planner (measuring, or reading wisdom).
+double fft_planning_seconds();
+
+// Flags for FftPlan: plan with the policy's rigor (default), and the arrays hold nothing yet (the
+// planner may write into them; otherwise it measures on scratch arrays of the same shape).
+inline constexpr unsigned kFftPolicy = 1u << 30;
+inline constexpr unsigned kFftArraysFree = 1u << 29;
+
+// Makes a raw FFTW plan with the policy's rigor under the planner lock, `threads` FFTW threads.
+// `make(flags)` plans on the arrays the plan will run on. If `arrays_free` the planner may overwrite
+// them; otherwise the plan is taken from wisdom (which never touches them), after planning
+// `scratch(flags)` (same problem on other arrays; the plan it returns is destroyed) to make that
+// wisdom if needed, else with FFTW_ESTIMATE. New wisdom is saved to the policy's file.
+fftwf_plan fft_make_plan(int threads, bool arrays_free, const std::function<fftwf_plan(unsigned)>& make,
+                         const std::function<fftwf_plan(unsigned)>& scratch = {});
 
 // Aligned complex buffer from fftwf_malloc.
 class FftBuffer {
@@ -50,8 +82,11 @@ public:
     // `howmany` transforms of shape `dims` (C order), contiguous, distance prod(dims) apart.
     // sign: FFTW_FORWARD (-1) or FFTW_BACKWARD (+1). In-place if in == out.
     // threads: FFTW threads for this plan (<= 0: fft_threads()).
+    // flags: kFftPolicy (default; | kFftArraysFree when in/out hold no data yet) or explicit FFTW
+    // flags. With the policy the arrays' contents survive planning: the planner measures on scratch
+    // arrays (up to 512 MiB; larger transforms pass kFftArraysFree or fall back to FFTW_ESTIMATE).
     FftPlan(const std::vector<int>& dims, int howmany, cfloat* in, cfloat* out, int sign,
-            unsigned flags = FFTW_ESTIMATE, int threads = 0);
+            unsigned flags = kFftPolicy, int threads = 0);
     // Takes ownership of a plan made directly with FFTW (under fft_plan_mutex()); run it with
     // execute() on its planned arrays (any plan kind) or execute(in, out) for complex DFTs.
     explicit FftPlan(fftwf_plan adopted) : plan_(adopted) {}

@@ -54,14 +54,14 @@ void stolt(const PaddedShape& s, FftBuffer& buf) {
 }
 
 // Inverse DFT over (kx, ky) of every kz plane of the one-sided array, in place (stride h).
+// Planned (measured) on the empty buffer.
 FftPlan plan_inverse_xy(const PaddedShape& s, FftBuffer& buf) {
-    const int threads = fft_threads();
-    std::lock_guard<std::mutex> lock(fft_plan_mutex());
-    fftwf_plan_with_nthreads(threads);
     const int n[2] = {static_cast<int>(s.px), static_cast<int>(s.py)};
     const int h = static_cast<int>(s.half());
     fftwf_complex* p = reinterpret_cast<fftwf_complex*>(buf.data());
-    fftwf_plan plan = fftwf_plan_many_dft(2, n, h, p, nullptr, h, 1, p, nullptr, h, 1, FFTW_BACKWARD, FFTW_ESTIMATE);
+    fftwf_plan plan = fft_make_plan(0, true, [&](unsigned flags) {
+        return fftwf_plan_many_dft(2, n, h, p, nullptr, h, 1, p, nullptr, h, 1, FFTW_BACKWARD, flags);
+    });
     if (!plan) throw Error("FFTW could not make the strided (kx, ky) plan");
     return FftPlan(plan);
 }
@@ -70,7 +70,13 @@ FftPlan plan_inverse_xy(const PaddedShape& s, FftBuffer& buf) {
 
 NativeVolume fk_reconstruct(const ConfocalCube& cube, bool compensate_falloff, nlohmann::json& info) {
     PaddedShape s = padded_shape(cube.nx, cube.ny, cube.nt, cube.dx, cube.dy, cube.dt);
-    FftBuffer buf = big_buffer(s.half_padded());
+    // Plans first, measured on the buffer while it holds nothing; then it is zeroed and filled.
+    FftBuffer buf = big_buffer(s.half_padded(), false);
+    FftPlan fwd = plan_real_3d(s, buf, true, true);
+    FftPlan inv_xy = plan_inverse_xy(s, buf);
+    FftBuffer probe(s.pn);
+    FftPlan inv_z({static_cast<int>(s.pn)}, 1, probe.data(), probe.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree, 1);
+    zero_buffer(buf);
     float* r = reinterpret_cast<float*>(buf.data());
     tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
         for (std::size_t iy = 0; iy < s.ny; ++iy) {
@@ -84,10 +90,6 @@ NativeVolume fk_reconstruct(const ConfocalCube& cube, bool compensate_falloff, n
             }
         }
     });
-    FftPlan fwd = plan_real_3d(s, buf, true);
-    FftPlan inv_xy = plan_inverse_xy(s, buf);
-    FftBuffer probe(s.pn);
-    FftPlan inv_z({static_cast<int>(s.pn)}, 1, probe.data(), probe.data(), FFTW_BACKWARD, FFTW_ESTIMATE, 1);
     Timer t;
     fwd.execute();
     double fft_s = t.seconds();

@@ -39,7 +39,7 @@ void zero_buffer(FftBuffer& b) {
     });
 }
 
-FftBuffer big_buffer(std::size_t n) {
+FftBuffer big_buffer(std::size_t n, bool zero) {
     FftBuffer b(n);
 #ifdef MADV_HUGEPAGE
     const std::uintptr_t page = std::uintptr_t(1) << 21;
@@ -47,19 +47,17 @@ FftBuffer big_buffer(std::size_t n) {
     std::uintptr_t a = (lo + page - 1) & ~(page - 1), e = hi & ~(page - 1);
     if (e > a) madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);  // advice only: failure is harmless
 #endif
-    zero_buffer(b);
+    if (zero) zero_buffer(b);
     return b;
 }
 
-FftPlan plan_real_3d(const PaddedShape& s, FftBuffer& b, bool forward) {
-    const int threads = fft_threads();  // before taking the planner lock (it may take it itself)
-    std::lock_guard<std::mutex> lock(fft_plan_mutex());
-    fftwf_plan_with_nthreads(threads);
+FftPlan plan_real_3d(const PaddedShape& s, FftBuffer& b, bool forward, bool arrays_free) {
     float* r = reinterpret_cast<float*>(b.data());
     fftwf_complex* c = reinterpret_cast<fftwf_complex*>(b.data());
     const int px = static_cast<int>(s.px), py = static_cast<int>(s.py), pn = static_cast<int>(s.pn);
-    fftwf_plan p = forward ? fftwf_plan_dft_r2c_3d(px, py, pn, r, c, FFTW_ESTIMATE)
-                           : fftwf_plan_dft_c2r_3d(px, py, pn, c, r, FFTW_ESTIMATE);
+    fftwf_plan p = fft_make_plan(0, arrays_free, [&](unsigned flags) {
+        return forward ? fftwf_plan_dft_r2c_3d(px, py, pn, r, c, flags) : fftwf_plan_dft_c2r_3d(px, py, pn, c, r, flags);
+    });
     if (!p) throw Error("FFTW could not make a real 3D plan");
     return FftPlan(p);
 }
@@ -112,10 +110,14 @@ void multiply_filter(FftBuffer& buf, const FftBuffer& psf, std::size_t n, bool w
 void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info) {
     Timer stage;
     const std::vector<int> dims = {static_cast<int>(s.px), static_cast<int>(s.py), static_cast<int>(s.pn)};
-    FftBuffer psf = big_buffer(s.padded());
-    build_psf(s, reinterpret_cast<float*>(psf.data()), 2 * s.pn, 2);
-    FftPlan fwd(dims, 1, psf.data(), psf.data(), FFTW_FORWARD);
+    // The PSF buffer holds nothing yet: both directions are planned (measured) on it, then the data
+    // buffer's plans come from that wisdom without touching its contents.
+    FftBuffer psf = big_buffer(s.padded(), false);
+    FftPlan fwd(dims, 1, psf.data(), psf.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree);
+    FftPlan(dims, 1, psf.data(), psf.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree);
     FftPlan inv(dims, 1, buf.data(), buf.data(), FFTW_BACKWARD);
+    zero_buffer(psf);
+    build_psf(s, reinterpret_cast<float*>(psf.data()), 2 * s.pn, 2);
     info["psf_seconds"] = stage.seconds();
     Timer t;
     fwd.execute(psf.data(), psf.data());
@@ -132,10 +134,13 @@ void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha,
 
 void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info) {
     Timer stage;
-    FftBuffer psf = big_buffer(s.half_padded());
+    // As lct_filter: plans measured on the empty PSF buffer, the data buffer's from that wisdom.
+    FftBuffer psf = big_buffer(s.half_padded(), false);
+    FftPlan psf_fwd = plan_real_3d(s, psf, true, true);
+    plan_real_3d(s, psf, false, true);
+    FftPlan fwd = plan_real_3d(s, buf, true, false), inv = plan_real_3d(s, buf, false, false);
+    zero_buffer(psf);
     build_psf(s, reinterpret_cast<float*>(psf.data()), 2 * s.half(), 1);
-    FftPlan psf_fwd = plan_real_3d(s, psf, true);
-    FftPlan fwd = plan_real_3d(s, buf, true), inv = plan_real_3d(s, buf, false);
     info["psf_seconds"] = stage.seconds();
     Timer t;
     psf_fwd.execute();

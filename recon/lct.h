@@ -38,12 +38,15 @@ double lct_memory_bytes(const PaddedShape& s, bool complex_cube);
 
 // Zeroes a padded buffer in parallel.
 void zero_buffer(FftBuffer& b);
-// A zeroed buffer of n complex values, backed by transparent huge pages where the kernel allows
-// (first-touch page faults dominate the run time of these methods on small machines).
-FftBuffer big_buffer(std::size_t n);
+// A buffer of n complex values (zeroed unless `zero` is false), backed by transparent huge pages
+// where the kernel allows (first-touch page faults dominate the run time of these methods on small
+// machines).
+FftBuffer big_buffer(std::size_t n, bool zero = true);
 // In-place 3D real-to-complex (forward) or complex-to-real (inverse) plan on a buffer of
-// s.half_padded() values.
-FftPlan plan_real_3d(const PaddedShape& s, FftBuffer& b, bool forward);
+// s.half_padded() values, with the FFT planning policy (core/fft.h). `arrays_free`: b holds no data
+// yet and the planner may measure on it; otherwise the plan comes from wisdom (or FFTW_ESTIMATE),
+// so plan on a free buffer of the same shape first.
+FftPlan plan_real_3d(const PaddedShape& s, FftBuffer& b, bool forward, bool arrays_free);
 
 // The convolution step in the u = t^2 domain. On entry `buf` (s.padded() values) holds the
 // resampled data in its (nx, ny, n) corner and zeros elsewhere; on exit the corner holds the

@@ -210,7 +210,7 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
     // Batched temporal FFTs over blocks of wall points: one plan, per-thread buffers.
     const std::size_t B = std::min<std::size_t>(256, ns);
     FftBuffer proto(B * N);
-    FftPlan plan({static_cast<int>(N)}, static_cast<int>(B), proto.data(), proto.data(), FFTW_FORWARD, FFTW_ESTIMATE,
+    FftPlan plan({static_cast<int>(N)}, static_cast<int>(B), proto.data(), proto.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree,
                  1);
     tbb::enumerable_thread_specific<FftBuffer> bufs([&] { return FftBuffer(B * N); });
     w.quadrature = w.band.d_omega / (2 * kPi);

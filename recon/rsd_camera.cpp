@@ -275,7 +275,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     if (n_tr) {
         FftBuffer proto(nyo * n_tr);
         tr_plan = FftPlan({static_cast<int>(n_tr)}, static_cast<int>(nyo), proto.data(), proto.data(), FFTW_BACKWARD,
-                          FFTW_ESTIMATE, 1);
+                          kFftPolicy | kFftArraysFree, 1);
     }
 
     Progress progress(method, nz * nsrc * nblocks, p.quiet);

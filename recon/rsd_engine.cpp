@@ -23,9 +23,9 @@ public:
             for (std::size_t q = 0; q < mx; ++q) fold_x_[q] = std::min(q, mx - q == mx ? 0 : mx - q);
             FftBuffer r(prop_.batch() * hx_ * my), cl(prop_.batch() * hy_ * mx);
             row_plan_ = FftPlan({static_cast<int>(my)}, static_cast<int>(prop_.batch() * hx_), r.data(), r.data(),
-                                FFTW_FORWARD, FFTW_ESTIMATE, 1);
+                                FFTW_FORWARD, kFftPolicy | kFftArraysFree, 1);
             col_plan_ = FftPlan({static_cast<int>(mx)}, static_cast<int>(prop_.batch() * hy_), cl.data(), cl.data(),
-                                FFTW_FORWARD, FFTW_ESTIMATE, 1);
+                                FFTW_FORWARD, kFftPolicy | kFftArraysFree, 1);
         }
     }
     std::size_t mx() const override { return prop_.mx(); }
@@ -201,9 +201,9 @@ public:
         sdft_ = std::make_unique<ScaledDft2>(mx_, my_, mx_ / 2 - g.nx_in / 2, g.nx_in, my_ / 2 - g.ny_in / 2, g.ny_in);
         std::vector<int> dims = {static_cast<int>(mx_), static_cast<int>(my_)};
         FftBuffer b(batch_ * plane()), b1(plane());
-        fwd_ = FftPlan(dims, static_cast<int>(batch_), b.data(), b.data(), FFTW_FORWARD, FFTW_ESTIMATE, 1);
-        inv_ = FftPlan(dims, static_cast<int>(batch_), b.data(), b.data(), FFTW_BACKWARD, FFTW_ESTIMATE, 1);
-        inv1_ = FftPlan(dims, 1, b1.data(), b1.data(), FFTW_BACKWARD, FFTW_ESTIMATE, 1);
+        fwd_ = FftPlan(dims, static_cast<int>(batch_), b.data(), b.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree, 1);
+        inv_ = FftPlan(dims, static_cast<int>(batch_), b.data(), b.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree, 1);
+        inv1_ = FftPlan(dims, 1, b1.data(), b1.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree, 1);
         shx_.resize(mx_);
         shy_.resize(my_);
         for (std::size_t q = 0; q < mx_; ++q) shx_[q] = (q + mx_ / 2) % mx_;

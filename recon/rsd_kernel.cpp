@@ -35,10 +35,10 @@ RsdPropagator::RsdPropagator(const PlaneGeometry& g, KernelKind kind, std::size_
     for (std::size_t j = 0; j < g.ny_out; ++j) cy_[j] = wrap(static_cast<long>(j) + g.oy, my_);
     std::vector<int> dims = {static_cast<int>(mx_), static_cast<int>(my_)};
     FftBuffer b(batch_ * plane()), b1(plane());
-    fwd_ = FftPlan(dims, static_cast<int>(batch_), b.data(), b.data(), FFTW_FORWARD, FFTW_ESTIMATE, 1);
-    inv_ = FftPlan(dims, static_cast<int>(batch_), b.data(), b.data(), FFTW_BACKWARD, FFTW_ESTIMATE, 1);
-    fwd1_ = FftPlan(dims, 1, b1.data(), b1.data(), FFTW_FORWARD, FFTW_ESTIMATE, 1);
-    inv1_ = FftPlan(dims, 1, b1.data(), b1.data(), FFTW_BACKWARD, FFTW_ESTIMATE, 1);
+    fwd_ = FftPlan(dims, static_cast<int>(batch_), b.data(), b.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree, 1);
+    inv_ = FftPlan(dims, static_cast<int>(batch_), b.data(), b.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree, 1);
+    fwd1_ = FftPlan(dims, 1, b1.data(), b1.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree, 1);
+    inv1_ = FftPlan(dims, 1, b1.data(), b1.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree, 1);
 }
 
 void RsdPropagator::input_spectra(const cfloat* in, std::size_t count, std::size_t stride, cfloat* out) const {

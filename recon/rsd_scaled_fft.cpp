@@ -42,12 +42,12 @@ ScaledDft2::ScaledDft2(std::size_t mx, std::size_t my, std::size_t x0, std::size
       ly_(next_fast_size(my + sy - 1)) {
     if (sx == 0 || sy == 0 || x0 + sx > mx || y0 + sy > my) throw Error("ScaledDft2: support outside the grid");
     FftBuffer by(sx_ * ly_), bx(my_ * lx_), cy(ly_), cx(lx_);
-    fy_ = FftPlan({static_cast<int>(ly_)}, static_cast<int>(sx_), by.data(), by.data(), FFTW_FORWARD, FFTW_ESTIMATE, 1);
-    iy_ = FftPlan({static_cast<int>(ly_)}, static_cast<int>(sx_), by.data(), by.data(), FFTW_BACKWARD, FFTW_ESTIMATE, 1);
-    fx_ = FftPlan({static_cast<int>(lx_)}, static_cast<int>(my_), bx.data(), bx.data(), FFTW_FORWARD, FFTW_ESTIMATE, 1);
-    ix_ = FftPlan({static_cast<int>(lx_)}, static_cast<int>(my_), bx.data(), bx.data(), FFTW_BACKWARD, FFTW_ESTIMATE, 1);
-    cy_ = FftPlan({static_cast<int>(ly_)}, 1, cy.data(), cy.data(), FFTW_FORWARD, FFTW_ESTIMATE, 1);
-    cx_ = FftPlan({static_cast<int>(lx_)}, 1, cx.data(), cx.data(), FFTW_FORWARD, FFTW_ESTIMATE, 1);
+    fy_ = FftPlan({static_cast<int>(ly_)}, static_cast<int>(sx_), by.data(), by.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree, 1);
+    iy_ = FftPlan({static_cast<int>(ly_)}, static_cast<int>(sx_), by.data(), by.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree, 1);
+    fx_ = FftPlan({static_cast<int>(lx_)}, static_cast<int>(my_), bx.data(), bx.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree, 1);
+    ix_ = FftPlan({static_cast<int>(lx_)}, static_cast<int>(my_), bx.data(), bx.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree, 1);
+    cy_ = FftPlan({static_cast<int>(ly_)}, 1, cy.data(), cy.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree, 1);
+    cx_ = FftPlan({static_cast<int>(lx_)}, 1, cx.data(), cx.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree, 1);
 }
 
 ScaledDft2::Work ScaledDft2::make_work() const {

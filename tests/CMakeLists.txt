@@ -25,6 +25,8 @@ foreach(src ${NLOS_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE nlos_catch_main nlos_core ${libs})
   target_compile_definitions(${name} PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NLOS_EXE="$<TARGET_FILE:nlos>")
   add_test(NAME ${name} COMMAND ${name})
+  # FFTW wisdom (core/fft.h) kept per build tree, so tests neither read nor write the user's cache.
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "NLOS_FFTW_WISDOM=${CMAKE_BINARY_DIR}/tests/fftw3f.wisdom")
 endforeach()
 if(NLOS_MPI AND MPIEXEC_EXECUTABLE)
   # test_cli_dataset runs `<mpiexec> -np 2 nlos dataset ...` when it knows the launcher; Open MPI
@@ -43,3 +45,4 @@ if(NOT NLOS_PYTHON)
   find_program(NLOS_PYTHON NAMES python3 REQUIRED)
 endif()
 add_test(NAME tal_compat COMMAND ${NLOS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tal_compat.py $<TARGET_FILE:nlos>)
+set_tests_properties(tal_compat PROPERTIES ENVIRONMENT "NLOS_FFTW_WISDOM=${CMAKE_BINARY_DIR}/tests/fftw3f.wisdom")

@@ -1,6 +1,6 @@
 // `nlos recon` through the executable: a good run writes the volume and its views and ends with a
 // summary line; bad input (NaN in H, zero bins, inconsistent grids, an unknown method, a method
-// that cannot handle the scan type, a volume too large for memory) exits with code 2, prints one
+// that cannot handle the scan type, a volume too large for memory, an unknown FFT planner) exits with code 2, prints one
 // "error: ..." line and writes nothing.
 #include <catch2/catch.hpp>
 #include <sys/wait.h>
@@ -148,5 +148,10 @@ TEST_CASE("nlos recon refuses bad arguments and impossible work", "[cli]") {
     expect_input_error(run_nlos(path("long.h5") + " --method rsd-transient --voxel-z 1e-5 -o " + out), "memory", out);
     // Wavelength below twice the wall spacing.
     expect_input_error(run_nlos(path("good.h5") + " --method rsd --wavelength 0.01 -o " + out), "--wavelength", out);
+    // An unknown FFT planner in the environment.
+    ::setenv("NLOS_FFT_PLANNER", "fastest", 1);
+    Run rp = run_nlos(path("good.h5") + " --method lct -o " + out);
+    ::unsetenv("NLOS_FFT_PLANNER");
+    expect_input_error(rp, "NLOS_FFT_PLANNER", out);
     fs::remove_all(dir());
 }
