@@ -1,6 +1,7 @@
 // Reconstruction speed and memory: one method on one synthetic confocal capture per process, so
 // the peak resident memory (VmHWM) belongs to that method alone. Prints one CSV row:
-//   method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor_desc,peak_error_vox,voxels
+//   method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor_desc,peak_error_vox,voxels,
+//   fft_planning_seconds (of `seconds`: measuring plans, or reading them from wisdom; see core/fft.h)
 // fft_floor: the FFTs the method cannot avoid, timed in the same process after the method ran
 // (LCT, f-k: a forward r2c and an inverse c2r 3D FFT of the zero-padded 2Nt x 2Nx x 2Ny cube;
 // RSD: the temporal FFT of every wall point, one forward 2D FFT of the padded wall per kept
@@ -102,6 +103,7 @@ int main(int argc, char** argv) {
     Volume v = m.run(c, p);
     double secs = t.seconds();
     double peak = peak_memory_bytes();
+    double plan_s = fft_planning_seconds();  // the method's share of `secs` spent in FFTW's planner
 
     // Error of the brightest voxel against the nearest true target, in voxels.
     // (rsd-transient: the brightest voxel of the whole movie.)
@@ -132,12 +134,21 @@ int main(int argc, char** argv) {
     } else if (method.rfind("rsd", 0) == 0 && v.info.contains("frequencies") && v.info.contains("padded_grid")) {
         // Confocal rsd / rsd-fresnel sum frequencies in the spectral domain: one inverse 2D FFT per
         // plane. rsd-photo and rsd-perspective need one per (frequency, plane).
-        int nf = v.info["frequencies"].get<int>();
+        // Per depth section (info.sections: its z range and kept frequencies): one forward FFT per
+        // frequency, and per plane one inverse per frequency block (rsd, rsd-fresnel) or per frequency.
         int px = v.info["padded_grid"][0].get<int>(), py = v.info["padded_grid"][1].get<int>();
-        int nz = static_cast<int>(v.nz());
-        int nblocks = v.info.value("frequency_blocks", 1);
-        int ninv = (method == "rsd" || method == "rsd-fresnel") ? nz * nblocks : nf * nz;
-        floor_s = time_fft({T}, N * N, 1) + time_fft({px, py}, nf, 1) + time_fft({px, py}, 1, ninv);
+        int fblk = std::max(1, v.info.value("frequency_block", 1));
+        bool per_block = method == "rsd" || method == "rsd-fresnel";
+        int nf = 0, ninv = 0;
+        for (const auto& sec : v.info["sections"]) {
+            double z0 = sec["z"][0].get<double>(), z1 = sec["z"][1].get<double>();
+            int f = sec["frequencies"].get<int>(), planes = 0;
+            for (double z : v.z) planes += z >= z0 - 1e-9 && z <= z1 + 1e-9;
+            nf += f;
+            ninv += planes * (per_block ? (f + fblk - 1) / fblk : f);
+        }
+        floor_s = time_fft({T}, N * N, 1) + time_fft({px, py}, 1, nf) +
+                  time_fft({px, py}, 1, ninv);
         floor_desc = "temporal FFT + " + std::to_string(nf) + " fwd + " + std::to_string(ninv) + " inv 2D FFTs " +
                      std::to_string(px) + "x" + std::to_string(py);
     } else {
@@ -147,7 +158,7 @@ int main(int argc, char** argv) {
     if (fblock > 0) method += "(frequency_block=" + std::to_string(fblock) + ")";
     if (method == "fbp") method += "(" + filter + ")";
     if (frames > 0) method += "(frames=" + std::to_string(frames) + ")";
-    std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f,%zu\n", method.c_str(), n, n, bins, secs, peak, capture_bytes,
-                floor_s, floor_desc.c_str(), err, v.voxels());
+    std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f,%zu,%.4f\n", method.c_str(), n, n, bins, secs, peak,
+                capture_bytes, floor_s, floor_desc.c_str(), err, v.voxels(), plan_s);
     return 0;
 }

@@ -1,22 +1,36 @@
 #!/usr/bin/env bash
 # Times every reconstruction method on synthetic confocal captures of 64x64x512 and 256x256x512,
-# one process per (method, size) so peak memory is the method's own. Writes
-# benchmarks/results/recon.csv. Usage: benchmarks/run_recon.sh [build-dir] [methods...]
+# one process per row so peak memory is the method's own. Writes benchmarks/results/recon.csv.
+# FFT plans come from the wisdom file (core/fft.h). A row whose run spent over 1 s measuring plans
+# (a shape new to this machine) is written to results/recon_cold.csv and run again for recon.csv.
+# Usage: benchmarks/run_recon.sh [build-dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${1:-build}
-shift || true
-METHODS=${*:-"rsd lct fk rsd-fresnel pf-lct rsd-photo rsd-perspective fbp bp"}
 OUT=benchmarks/results/recon.csv
-echo "method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor,peak_error_vox,voxels" > "$OUT"
-for n in 64 256; do
-  for m in $METHODS; do
-    # direct backprojection is O(voxels x wall points): only at the small size
-    if [ "$m" = bp ] || [ "$m" = fbp ]; then [ "$n" -gt 64 ] && continue; fi
-    if row=$("$BUILD/benchmarks/bench_recon" --method "$m" --n "$n" --bins 512 2>/dev/null); then
-      echo "$row" | tee -a "$OUT"
-    else
-      echo "$m,$n,$n,512,failed,,,,,," | tee -a "$OUT"
+COLD=benchmarks/results/recon_cold.csv
+HEAD="method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor,peak_error_vox,voxels,fft_planning_seconds"
+# "<n> <method> [extra bench_recon options]"; direct backprojection is O(voxels x wall points): 64 only.
+ROWS=(
+  "64 rsd" "64 lct" "64 fk" "64 rsd-fresnel" "64 pf-lct" "64 rsd-photo" "64 rsd-perspective"
+  "64 rsd-transient --frames 64" "64 fbp" "64 bp"
+  "256 rsd" "256 rsd --frequency-block 8" "256 rsd --frequency-block 8 --sections 4" "256 lct" "256 fk"
+  "256 rsd-fresnel" "256 pf-lct" "256 rsd-photo" "256 rsd-perspective" "256 rsd-transient --frames 32"
+)
+echo "$HEAD" > "$OUT"
+echo "$HEAD" > "$COLD"
+for r in "${ROWS[@]}"; do
+  read -r n m extra <<< "$r"
+  # shellcheck disable=SC2086
+  if row=$("$BUILD/benchmarks/bench_recon" --method "$m" --n "$n" --bins 512 $extra 2>/dev/null); then
+    if awk -F, '{exit !($12 > 1.0)}' <<< "$row"; then
+      echo "$row" >> "$COLD"
+      echo "(cold plans: $row)"
+      # shellcheck disable=SC2086
+      row=$("$BUILD/benchmarks/bench_recon" --method "$m" --n "$n" --bins 512 $extra 2>/dev/null)
     fi
-  done
+    echo "$row" | tee -a "$OUT"
+  else
+    echo "$m $extra,$n,$n,512,failed,,,,,,," | tee -a "$OUT"
+  fi
 done

@@ -55,7 +55,7 @@ for label, _ in cl.METHODS:
             f = txt.strip().splitlines()[-1].split(",")
             secs.append(float(f[4]))
             mems.append(float(f[5]) / 2**20)
-            vox = int(f[-1])
+            vox = int(f[10])
         row = {"method": label, "n": n, "status": status, "error": err, "repeats": len(secs),
                "seconds": statistics.median(secs) if secs else (BUDGET if status == "timeout" else float("nan")),
                "peak_mib": statistics.median(mems) if mems else float("nan"), "voxels": vox}

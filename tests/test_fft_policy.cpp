@@ -118,12 +118,16 @@ TEST_CASE("measured wisdom is written to the policy's file", "[fft]") {
         WARN("planner 'estimate' or no wisdom file: nothing is measured or saved");
         return;
     }
-    forget_wisdom();  // so the next plan is measured, and saved, again
+    forget_wisdom();  // so the next plan is measured, and saved (merged into the file), again
+    namespace fs = std::filesystem;
     std::error_code ec;
-    std::filesystem::remove(pol.wisdom_file, ec);
+    const bool existed = fs::exists(pol.wisdom_file);
+    const auto before = existed ? fs::last_write_time(pol.wisdom_file) : fs::file_time_type::min();
     FftBuffer a(30 * 22);
     FftPlan plan({30, 22}, 1, a.data(), a.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree);
     REQUIRE(plan.valid());
+    REQUIRE(fs::exists(pol.wisdom_file));
+    CHECK(fs::last_write_time(pol.wisdom_file) > before);  // rewritten by this plan's measurement
     std::ifstream f(pol.wisdom_file);
     REQUIRE(f.good());
     std::string head;
