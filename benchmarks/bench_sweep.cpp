@@ -3,7 +3,9 @@
 // inner loop without a process start and a volume file per run. Prints one CSV row per method as
 // soon as it finishes (flushed, so a driver can enforce a time budget per method):
 //   label,status,seconds,runs,peak_rss_bytes,depth_rmse_m,depth_mae_m,coverage,psnr_db,ssim,message
-// seconds: median over --repeats runs of the method alone (Params -> Volume); peak_rss_bytes: the
+// seconds: median over --repeats runs of the method alone (Params -> Volume), less the time FFTW's
+// planner took in that run (measuring a shape new to the machine is a one-time cost, core/fft.h;
+// from wisdom it is milliseconds); peak_rss_bytes: the
 // process's peak resident memory during the method's runs (the peak is reset before each method
 // through /proc/self/clear_refs, so it includes the capture, as `nlos recon`'s does).
 // A method that throws gives status "failed" and the message; NaN scores give "diverged".
@@ -153,8 +155,9 @@ int main(int argc, char** argv) {
                     if (r > 0 && repeat_budget > 0 && spent >= repeat_budget) break;
                     v = Volume();
                     Timer t;
+                    const double plan0 = fft_planning_seconds();
                     v = m.run(c, s.p);
-                    times.push_back(t.seconds());
+                    times.push_back(t.seconds() - (fft_planning_seconds() - plan0));
                     spent += times.back();
                 }
                 if (!save.empty()) write_volume(save + "_" + s.label + ".h5", v);

@@ -5,6 +5,9 @@ Writes benchmarks/results/method_table.csv and method_table.md.
 Usage: benchmarks/method_table.py [build-dir] [out-dir]   (Debian's python3)"""
 import csv
 import json
+
+import h5py
+import yaml
 import os
 import re
 import subprocess
@@ -18,6 +21,14 @@ SCENES = ["letter4", "44i", "NLOS", "S", "bars", "three_patches", "room", "shelf
 METHODS = ["rsd", "rsd-fresnel", "rsd-photo", "lct", "fk", "pf-lct"]
 SLOW = ["bp", "fbp"]          # O(voxels x wall points): only on the 32 x 32 scans
 os.makedirs(OUT, exist_ok=True)
+
+
+def planning_seconds(vol):
+    """FFTW planner time of the recon run that wrote `vol` (its info's fft_planning_seconds)."""
+    with h5py.File(vol, "r") as f:
+        raw = f["info"][()]
+    info = yaml.safe_load(raw.decode() if isinstance(raw, bytes) else str(raw)) or {}
+    return float(info.get("fft_planning_seconds", 0.0))
 
 
 def run(args):
@@ -43,6 +54,7 @@ for scene in SCENES:
             continue
         t = re.search(r"\(method ([0-9.]+) (ms|s|min)\)", txt)
         secs = float(t.group(1)) * {"ms": 1e-3, "s": 1.0, "min": 60.0}[t.group(2)]
+        secs -= planning_seconds(vol)  # a shape new to the machine measures its FFT plans once (core/fft.h)
         mem = re.search(r"peak memory ([0-9.]+) (MiB|GiB)", txt)
         mib = float(mem.group(1)) * (1024 if mem.group(2) == "GiB" else 1)
         run(["analyze", "metrics", "--volume", vol, "--ground-truth", cap, "--out", os.path.join(OUT, f"{scene}_{m}_metrics")])

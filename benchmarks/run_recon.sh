@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Times every reconstruction method on synthetic confocal captures of 64x64x512 and 256x256x512,
 # one process per row so peak memory is the method's own. Writes benchmarks/results/recon.csv.
-# FFT plans come from the wisdom file (core/fft.h). A row whose run spent over 1 s measuring plans
+# FFT plans come from the wisdom file (core/fft.h). A row whose run spent over 5 % of its time planning
 # (a shape new to this machine) is written to results/recon_cold.csv and run again for recon.csv.
 # Usage: benchmarks/run_recon.sh [build-dir]
 set -euo pipefail
@@ -23,7 +23,7 @@ for r in "${ROWS[@]}"; do
   read -r n m extra <<< "$r"
   # shellcheck disable=SC2086
   if row=$("$BUILD/benchmarks/bench_recon" --method "$m" --n "$n" --bins 512 $extra 2>/dev/null); then
-    if awk -F, '{exit !($12 > 1.0)}' <<< "$row"; then
+    if awk -F, '{exit !($12 > 0.05 && $12 > 0.05 * $5)}' <<< "$row"; then
       echo "$row" >> "$COLD"
       echo "(cold plans: $row)"
       # shellcheck disable=SC2086

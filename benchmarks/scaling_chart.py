@@ -53,7 +53,7 @@ for label, _ in cl.METHODS:
                 status, err = "failed", (txt.strip().splitlines() or [f"exit {rc}"])[-1]
                 break
             f = txt.strip().splitlines()[-1].split(",")
-            secs.append(float(f[4]))
+            secs.append(float(f[4]) - float(f[11]))  # less FFTW planning (one-time per shape, core/fft.h)
             mems.append(float(f[5]) / 2**20)
             vox = int(f[10])
         row = {"method": label, "n": n, "status": status, "error": err, "repeats": len(secs),

@@ -87,7 +87,7 @@ const FftPolicy& fft_policy() {
 double fft_planning_seconds() { return g_planning_s.load(); }
 
 fftwf_plan fft_make_plan(int threads, bool arrays_free, const std::function<fftwf_plan(unsigned)>& make,
-                         const std::function<fftwf_plan(unsigned)>& scratch) {
+                         const std::function<fftwf_plan(unsigned)>& scratch, double bytes) {
     const FftPolicy& pol = fft_policy();
     const unsigned r = rigor(pol);
     if (threads <= 0) threads = fft_threads();  // before the lock (it may take it)
@@ -97,17 +97,25 @@ fftwf_plan fft_make_plan(int threads, bool arrays_free, const std::function<fftw
     load_wisdom(pol);
     fftwf_plan p = nullptr;
     bool measured = false;
+    auto announce = [&] {
+        if (bytes > 256.0 * 1024 * 1024)
+            std::fprintf(stderr, "nlos: measuring FFT plans for a %.1f GiB transform, once per machine (kept in %s; "
+                                 "NLOS_FFT_PLANNER=estimate skips this)\n",
+                         bytes / (1024.0 * 1024 * 1024), pol.wisdom_file.empty() ? "memory" : pol.wisdom_file.c_str());
+    };
     if (r == FFTW_ESTIMATE) {
         p = make(FFTW_ESTIMATE);
     } else if (arrays_free) {
         p = make(r | FFTW_WISDOM_ONLY);
         if (!p) {
+            announce();
             p = make(r);
             measured = true;
         }
     } else {
         p = make(r | FFTW_WISDOM_ONLY);
         if (!p && scratch) {
+            announce();
             if (fftwf_plan q = scratch(r)) {
                 fftwf_destroy_plan(q);
                 measured = true;
@@ -178,7 +186,7 @@ FftPlan::FftPlan(const std::vector<int>& dims, int howmany, cfloat* in, cfloat* 
                 return plan_on(a.data(), in_place ? a.data() : b.data(), f);
             };
         plan_ = fft_make_plan(nthreads, (flags & kFftArraysFree) != 0,
-                              [&](unsigned f) { return plan_on(in, out, f); }, scratch);
+                              [&](unsigned f) { return plan_on(in, out, f); }, scratch, static_cast<double>(bytes));
     } else {
         std::lock_guard<std::mutex> lock(plan_mutex());
         fftwf_plan_with_nthreads(nthreads);

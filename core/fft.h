@@ -51,8 +51,10 @@ inline constexpr unsigned kFftArraysFree = 1u << 29;
 // them; otherwise the plan is taken from wisdom (which never touches them), after planning
 // `scratch(flags)` (same problem on other arrays; the plan it returns is destroyed) to make that
 // wisdom if needed, else with FFTW_ESTIMATE. New wisdom is saved to the policy's file.
+// `bytes`: the transform's size; measuring one above 256 MiB announces itself on stderr (it can take
+// minutes: r2c + c2r 1024 x 512 x 512 about 2 min on the 2-core machine).
 fftwf_plan fft_make_plan(int threads, bool arrays_free, const std::function<fftwf_plan(unsigned)>& make,
-                         const std::function<fftwf_plan(unsigned)>& scratch = {});
+                         const std::function<fftwf_plan(unsigned)>& scratch = {}, double bytes = 0);
 
 // Aligned complex buffer from fftwf_malloc.
 class FftBuffer {

@@ -59,9 +59,10 @@ FftPlan plan_inverse_xy(const PaddedShape& s, FftBuffer& buf) {
     const int n[2] = {static_cast<int>(s.px), static_cast<int>(s.py)};
     const int h = static_cast<int>(s.half());
     fftwf_complex* p = reinterpret_cast<fftwf_complex*>(buf.data());
-    fftwf_plan plan = fft_make_plan(0, true, [&](unsigned flags) {
-        return fftwf_plan_many_dft(2, n, h, p, nullptr, h, 1, p, nullptr, h, 1, FFTW_BACKWARD, flags);
-    });
+    fftwf_plan plan = fft_make_plan(
+        0, true,
+        [&](unsigned flags) { return fftwf_plan_many_dft(2, n, h, p, nullptr, h, 1, p, nullptr, h, 1, FFTW_BACKWARD, flags); },
+        {}, 8.0 * s.half_padded());
     if (!plan) throw Error("FFTW could not make the strided (kx, ky) plan");
     return FftPlan(plan);
 }
