@@ -10,12 +10,14 @@ BUILD=${1:-build}
 OUT=benchmarks/results/recon.csv
 COLD=benchmarks/results/recon_cold.csv
 HEAD="method,nx,ny,nt,seconds,peak_rss_bytes,capture_bytes,fft_floor_seconds,fft_floor,peak_error_vox,voxels,fft_planning_seconds"
-# "<n> <method> [extra bench_recon options]"; direct backprojection is O(voxels x wall points): 64 only.
+# "<n> <method> [extra bench_recon options]"; direct backprojection is O(voxels x wall points): 64
+# and 128 (13 minutes) only.
 ROWS=(
   "64 rsd" "64 lct" "64 fk" "64 rsd-fresnel" "64 pf-lct" "64 rsd-photo" "64 rsd-perspective"
   "64 rsd-transient --frames 64" "64 fbp" "64 bp"
   "256 rsd" "256 rsd --frequency-block 8" "256 rsd --frequency-block 8 --sections 4" "256 lct" "256 fk"
   "256 rsd-fresnel" "256 pf-lct" "256 rsd-photo" "256 rsd-perspective" "256 rsd-transient --frames 32"
+  "128 bp"
 )
 echo "$HEAD" > "$OUT"
 echo "$HEAD" > "$COLD"

@@ -52,7 +52,8 @@ for label, _ in cl.METHODS:
             if rc != 0:
                 status, err = "failed", (txt.strip().splitlines() or [f"exit {rc}"])[-1]
                 break
-            f = txt.strip().splitlines()[-1].split(",")
+            # the CSV row (stderr, after it, may hold notes such as a plan measurement's)
+            f = [ln for ln in txt.strip().splitlines() if ln.count(",") >= 11][-1].split(",")
             secs.append(float(f[4]) - float(f[11]))  # less FFTW planning (one-time per shape, core/fft.h)
             mems.append(float(f[5]) / 2**20)
             vox = int(f[10])
