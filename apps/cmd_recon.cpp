@@ -46,7 +46,10 @@ const nlos::app::Registration reg(
         auto a = std::make_shared<ReconArgs>();
         nlos::recon::Params& p = a->p;
         const nlos::recon::Params d;  // defaults, quoted in the help
-        app.footer("Methods:" + method_list());
+        app.footer("Methods:" + method_list() +
+                   "\n\nEnvironment:\n  NLOS_FFT_PLANNER: measure (default) | patient | estimate; measured FFT plans "
+                   "are kept as FFTW wisdom, so each shape is measured once per machine\n  NLOS_FFTW_WISDOM: the "
+                   "wisdom file (default ~/.cache/nlos/fftw3f-<host>.wisdom), or none");
         app.add_option("capture", a->input, "Capture file (tal HDF5, Zaragoza HDF5, LCT/f-k .mat)")->required();
         app.add_option("--method", p.method, "Reconstruction method (listed below)")->required();
         app.add_option("-o,--output", a->output, "Output volume (HDF5)")->required();
