@@ -10,6 +10,9 @@ endif()
 # No fast-math: the estimators and FFT checks rely on IEEE semantics.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Off by default (portable x86-64 binaries). On: the reconstruction library is compiled for this
+# machine's CPU, which vectorises the RSD engine's product and transpose loops (benchmarks/README.md).
+option(NLOS_NATIVE "Compile nlos_recon with -O3 -march=native" OFF)
 
 find_package(PkgConfig REQUIRED)
 find_package(embree 3 REQUIRED)
