@@ -1,8 +1,13 @@
 #include "core/fft.h"
 
 #include <fftw3.h>
+#include <sys/mman.h>
 #include <tbb/info.h>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
 
 #include <atomic>
 #include <chrono>
@@ -165,6 +170,30 @@ FftBuffer& FftBuffer::operator=(FftBuffer&& o) noexcept {
 }
 void FftBuffer::zero() { for (std::size_t i = 0; i < n_; ++i) p_[i] = 0; }
 
+void zero_buffer(FftBuffer& b) {
+    const std::size_t n = b.size(), chunk = std::size_t(1) << 20;
+    tbb::parallel_for(std::size_t(0), (n + chunk - 1) / chunk, [&](std::size_t c) {
+        std::size_t e = std::min(n, (c + 1) * chunk);
+        std::fill(b.data() + c * chunk, b.data() + e, cfloat(0));
+    });
+}
+
+void advise_huge_pages(void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+    const std::uintptr_t page = std::uintptr_t(1) << 21;
+    std::uintptr_t lo = reinterpret_cast<std::uintptr_t>(p), hi = lo + bytes;
+    std::uintptr_t a = (lo + page - 1) & ~(page - 1), e = hi & ~(page - 1);
+    if (e > a) madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);  // advice only: failure is harmless
+#endif
+}
+
+FftBuffer big_buffer(std::size_t n, bool zero) {
+    FftBuffer b(n);
+    advise_huge_pages(b.data(), n * sizeof(cfloat));
+    if (zero) zero_buffer(b);
+    return b;
+}
+
 FftPlan::FftPlan(const std::vector<int>& dims, int howmany, cfloat* in, cfloat* out, int sign, unsigned flags,
                  int threads) {
     int nthreads = threads > 0 ? threads : fft_threads();
@@ -214,6 +243,12 @@ FftPlan& FftPlan::operator=(FftPlan&& o) noexcept {
 }
 void FftPlan::execute(cfloat* in, cfloat* out) const {
     fftwf_execute_dft(plan_, reinterpret_cast<fftwf_complex*>(in), reinterpret_cast<fftwf_complex*>(out));
+}
+void FftPlan::execute_r2c(float* in, cfloat* out) const {
+    fftwf_execute_dft_r2c(plan_, in, reinterpret_cast<fftwf_complex*>(out));
+}
+void FftPlan::execute_c2r(cfloat* in, float* out) const {
+    fftwf_execute_dft_c2r(plan_, reinterpret_cast<fftwf_complex*>(in), out);
 }
 void FftPlan::execute() const { fftwf_execute(plan_); }
 

@@ -78,6 +78,16 @@ private:
     std::size_t n_ = 0;
 };
 
+// Asks the kernel to back [p, p + bytes) with transparent huge pages (the 2 MiB pages inside it);
+// advice only, before the first touch.
+void advise_huge_pages(void* p, std::size_t bytes);
+// Zeroes a buffer in parallel (TBB).
+void zero_buffer(FftBuffer& b);
+// A buffer of n complex values (zeroed unless `zero` is false), backed by transparent huge pages
+// where the kernel allows: first-touch page faults of 4 KiB pages dominate the run time of the
+// FFT methods on small virtual machines (a 126 MiB array of wavefronts took 0.3 s to fault in).
+FftBuffer big_buffer(std::size_t n, bool zero = true);
+
 class FftPlan {
 public:
     FftPlan() = default;
@@ -100,6 +110,9 @@ public:
 
     // Executes on new arrays of the planned shape (must share the planned alignment: use FftBuffer).
     void execute(cfloat* in, cfloat* out) const;
+    // New-array execution of an adopted real-to-complex / complex-to-real plan.
+    void execute_r2c(float* in, cfloat* out) const;
+    void execute_c2r(cfloat* in, float* out) const;
     void execute() const;
     bool valid() const { return plan_ != nullptr; }
 

@@ -1,11 +1,21 @@
 #include "core/volume.h"
 
+#include "core/fft.h"
+
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/hdf5_file.h"
 #include "core/yaml_json.h"
 
 namespace nlos {
+
+void Volume::allocate() {
+    const std::size_t n = nt() * voxels();
+    std::vector<float>().swap(data);
+    data.reserve(n);  // untouched pages: advised before the fill touches them
+    advise_huge_pages(data.data(), n * sizeof(float));
+    data.assign(n, 0.0f);
+}
 
 std::vector<double> linspace(double lo, double hi, std::size_t n) {
     std::vector<double> a(n);

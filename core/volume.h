@@ -21,7 +21,8 @@ struct Volume {
     std::size_t voxels() const { return nx() * ny() * nz(); }
     float& at(std::size_t ix, std::size_t iy, std::size_t iz) { return data[(ix * ny() + iy) * nz() + iz]; }
     float at(std::size_t ix, std::size_t iy, std::size_t iz) const { return data[(ix * ny() + iy) * nz() + iz]; }
-    void allocate() { data.assign(nt() * voxels(), 0.0f); }
+    // Zero-filled data; large volumes are backed by transparent huge pages (core/fft.h).
+    void allocate();
 };
 
 // Uniform axis of n points from lo to hi inclusive (n == 1: the midpoint).

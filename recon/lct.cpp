@@ -1,6 +1,5 @@
 #include "recon/lct.h"
 
-#include <sys/mman.h>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -29,26 +28,6 @@ double lct_memory_bytes(const PaddedShape& s, bool complex_cube) {
     double cube = 4.0 * s.nx * s.ny * s.n;
     if (complex_cube) return 2.0 * 8.0 * s.padded() + cube * 3.0;
     return 2.0 * 8.0 * s.half_padded() + cube * 2.0;
-}
-
-void zero_buffer(FftBuffer& b) {
-    const std::size_t n = b.size(), chunk = std::size_t(1) << 20;
-    tbb::parallel_for(std::size_t(0), (n + chunk - 1) / chunk, [&](std::size_t c) {
-        std::size_t e = std::min(n, (c + 1) * chunk);
-        std::fill(b.data() + c * chunk, b.data() + e, cfloat(0));
-    });
-}
-
-FftBuffer big_buffer(std::size_t n, bool zero) {
-    FftBuffer b(n);
-#ifdef MADV_HUGEPAGE
-    const std::uintptr_t page = std::uintptr_t(1) << 21;
-    std::uintptr_t lo = reinterpret_cast<std::uintptr_t>(b.data()), hi = lo + n * sizeof(cfloat);
-    std::uintptr_t a = (lo + page - 1) & ~(page - 1), e = hi & ~(page - 1);
-    if (e > a) madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);  // advice only: failure is harmless
-#endif
-    if (zero) zero_buffer(b);
-    return b;
 }
 
 FftPlan plan_real_3d(const PaddedShape& s, FftBuffer& b, bool forward, bool arrays_free) {

@@ -36,12 +36,6 @@ NativeVolume native_volume(const ConfocalCube& cube, const PaddedShape& s, doubl
 // Bytes LCT holds at its peak for a cube of this shape (complex_cube: pf-lct's complex copy).
 double lct_memory_bytes(const PaddedShape& s, bool complex_cube);
 
-// Zeroes a padded buffer in parallel.
-void zero_buffer(FftBuffer& b);
-// A buffer of n complex values (zeroed unless `zero` is false), backed by transparent huge pages
-// where the kernel allows (first-touch page faults dominate the run time of these methods on small
-// machines).
-FftBuffer big_buffer(std::size_t n, bool zero = true);
 // In-place 3D real-to-complex (forward) or complex-to-real (inverse) plan on a buffer of
 // s.half_padded() values, with the FFT planning policy (core/fft.h). `arrays_free`: b holds no data
 // yet and the planner may measure on it; otherwise the plan comes from wisdom (or FFTW_ESTIMATE),

@@ -123,8 +123,13 @@ BinRange bins_in_window(const Capture& c, const PhasorPulse& pulse, const TimeWi
 }
 
 SpectralBand select_rows(const Capture& c, const PhasorPulse& pulse, double threshold) {
+    // The file's frequencies in ascending order (the engines step through the band in order).
+    std::vector<std::size_t> order(c.frequencies.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return c.frequencies[a] < c.frequencies[b]; });
     SpectralBand b;
-    for (std::size_t i = 0; i < c.frequencies.size(); ++i) {
+    for (std::size_t i : order) {
         double om = 2 * kPi * c.frequencies[i];
         double w = pulse.spectrum(om);
         if (om > 0 && w >= threshold) {
@@ -148,10 +153,14 @@ SpectralBand select_rows(const Capture& c, const PhasorPulse& pulse, double thre
 
 }  // namespace
 
-std::size_t count_band(const Capture& c, const PhasorPulse& pulse, double threshold, const TimeWindow& window) {
-    if (is_fourier(c.h_format)) return select_rows(c, pulse, threshold).size();
+SpectralBand capture_band(const Capture& c, const PhasorPulse& pulse, double threshold, const TimeWindow& window) {
+    if (is_fourier(c.h_format)) return select_rows(c, pulse, threshold);
     BinRange r = bins_in_window(c, pulse, window);
-    return select_band(pulse, r.n_fft, c.delta_t, threshold).size();
+    return select_band(pulse, r.n_fft, c.delta_t, threshold);
+}
+
+std::size_t count_band(const Capture& c, const PhasorPulse& pulse, double threshold, const TimeWindow& window) {
+    return capture_band(c, pulse, threshold, window).size();
 }
 
 // Keeps frequencies [f_begin, f_end) of a band (clamped to its size).
@@ -188,7 +197,7 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
         w.quadrature = nf > 1 ? (w.band.omega.back() - w.band.omega.front()) / (nf - 1) / (2 * kPi) : 1.0;
         trim_band(w.band, f_begin, f_end);
         nf = w.band.size();
-        w.data.resize(nf * ns);
+        w.data = big_buffer(nf * ns, false);
         for (std::size_t f = 0; f < nf; ++f) {
             const cfloat* row = &c.Hf[w.band.rows[f] * S + offset];
             double om = w.band.omega[f];
@@ -205,33 +214,69 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
     w.band = select_band(pulse, r.n_fft, c.delta_t, threshold);
     trim_band(w.band, f_begin, f_end);
     const std::size_t nf = w.band.size(), N = r.n_fft;
-    w.data.resize(nf * ns);
+    w.data = big_buffer(nf * ns, false);
     const double t0 = c.t_start + (r.k0 + 0.5) * c.delta_t;  // centre of the first bin used
-    // Batched temporal FFTs over blocks of wall points: one plan, per-thread buffers.
-    const std::size_t B = std::min<std::size_t>(256, ns);
-    FftBuffer proto(B * N);
-    FftPlan plan({static_cast<int>(N)}, static_cast<int>(B), proto.data(), proto.data(), FFTW_FORWARD, kFftPolicy | kFftArraysFree,
-                 1);
-    tbb::enumerable_thread_specific<FftBuffer> bufs([&] { return FftBuffer(B * N); });
+    // Blocks of B wall points, each point's bins k0..k1 transformed by a contiguous real-to-complex
+    // FFT of N samples (zero-padded). H has time on axis 0, so a block is a [bin][point] tile of H:
+    // it is transposed into [point][bin] rows in tiles of T x T, transformed, and the band's rows
+    // transposed back into w.data[f][point]. (Strided batches of transforms straight on the
+    // [bin][point] layout measured 2-10x slower than contiguous ones on this machine.)
+    const std::size_t B = std::min<std::size_t>(64, ns), H1 = N / 2 + 1, nk = r.k1 - r.k0, T = 16;
+    struct Buf {
+        FftBuffer in_c, out;  // in_c holds B rows of N floats; out B rows of H1 complex values
+        float* in() { return reinterpret_cast<float*>(in_c.data()); }
+    };
+    auto make_buf = [&] {
+        Buf b;
+        b.in_c = FftBuffer((N * B + 1) / 2);
+        std::fill(b.in(), b.in() + N * B, 0.0f);
+        b.out = FftBuffer(H1 * B);
+        return b;
+    };
+    FftPlan plan;
+    {
+        Buf proto = make_buf();
+        const int n = static_cast<int>(N), hm = static_cast<int>(B), h1 = static_cast<int>(H1);
+        plan = FftPlan(fft_make_plan(1, true, [&](unsigned flags) {
+            return fftwf_plan_many_dft_r2c(1, &n, hm, proto.in(), nullptr, 1, n,
+                                           reinterpret_cast<fftwf_complex*>(proto.out.data()), nullptr, 1, h1, flags);
+        }));
+    }
+    tbb::enumerable_thread_specific<Buf> bufs(make_buf);
     w.quadrature = w.band.d_omega / (2 * kPi);
     std::vector<std::complex<double>> base(nf);
     for (std::size_t f = 0; f < nf; ++f)
         base[f] = std::polar(double(w.band.weight[f]) * w.quadrature, -w.band.omega[f] * t0);
     std::size_t nblocks = (ns + B - 1) / B;
     tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t blk) {
-        FftBuffer& buf = bufs.local();
-        buf.zero();
-        std::size_t s0 = blk * B, s1 = std::min(ns, s0 + B);
-        for (std::size_t k = r.k0; k < r.k1; ++k) {
-            const float* row = &c.H[k * S + offset];
-            for (std::size_t s = s0; s < s1; ++s) buf[(s - s0) * N + (k - r.k0)] = row[s];
-        }
-        plan.execute(buf.data(), buf.data());
-        for (std::size_t s = s0; s < s1; ++s)
-            for (std::size_t f = 0; f < nf; ++f) {
-                std::complex<double> v = std::complex<double>(buf[(s - s0) * N + w.band.rows[f]]) * base[f];
-                if (legs[s] != 0) v *= std::polar(1.0, w.band.omega[f] * legs[s]);
-                w.data[f * ns + s] = static_cast<cfloat>(v);
+        Buf& buf = bufs.local();
+        float* in = buf.in();
+        const std::size_t s0 = blk * B, s1 = std::min(ns, s0 + B), nb = s1 - s0;
+        if (nb < B) std::fill(in, in + N * B, 0.0f);  // the last block's unused rows
+        for (std::size_t k0 = 0; k0 < nk; k0 += T)
+            for (std::size_t i0 = 0; i0 < nb; i0 += T) {
+                const std::size_t k1 = std::min(nk, k0 + T), i1 = std::min(nb, i0 + T);
+                for (std::size_t k = k0; k < k1; ++k) {
+                    const float* row = &c.H[(r.k0 + k) * S + offset + s0];
+                    for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i];
+                }
+            }
+        // Bins nk..N-1 of every row stay zero (the padding), as made.
+        plan.execute_r2c(in, buf.out.data());
+        const cfloat* out = buf.out.data();
+        for (std::size_t f0 = 0; f0 < nf; f0 += T)
+            for (std::size_t i0 = 0; i0 < nb; i0 += T) {
+                const std::size_t f1 = std::min(nf, f0 + T), i1 = std::min(nb, i0 + T);
+                for (std::size_t f = f0; f < f1; ++f) {
+                    const std::size_t m = w.band.rows[f];
+                    const std::complex<double> bf = base[f];
+                    cfloat* dst = &w.data[f * ns + s0];
+                    for (std::size_t i = i0; i < i1; ++i) {
+                        std::complex<double> v = std::complex<double>(out[i * H1 + m]) * bf;
+                        if (legs[s0 + i] != 0) v *= std::polar(1.0, w.band.omega[f] * legs[s0 + i]);
+                        dst[i] = static_cast<cfloat>(v);
+                    }
+                }
             }
     });
     return w;

@@ -71,7 +71,7 @@ SpectralBand select_band(const PhasorPulse& pulse, std::size_t n_fft, double dt,
 struct Wavefronts {
     SpectralBand band;
     std::size_t npoints = 0;
-    std::vector<cfloat> data;
+    FftBuffer data;  // band.size() * npoints values (huge pages: big_buffer)
     std::size_t bins_used = 0;  // time bins inside the window (T data)
     // Quadrature weight dOmega / (2 pi) of the frequency integral of Eq. 2.15, already applied to
     // data, so results do not depend on the frequency spacing (i.e. on the time window's length).
@@ -83,7 +83,9 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
                            const TimeWindow& window = {}, std::size_t f_begin = 0,
                            std::size_t f_end = std::numeric_limits<std::size_t>::max());
 
-// Number of frequencies make_wavefronts would keep (for memory estimates before heavy work).
+// The band make_wavefronts would keep (ascending; for plans and memory estimates before heavy work),
+// and its size.
+SpectralBand capture_band(const Capture& c, const PhasorPulse& pulse, double threshold, const TimeWindow& window = {});
 std::size_t count_band(const Capture& c, const PhasorPulse& pulse, double threshold, const TimeWindow& window = {});
 
 // Number of virtual sources (laser points whose sub-captures are reconstructed): 1 for confocal and

@@ -1,3 +1,12 @@
+// The RSD driver: one setup for every camera (scan checks, the wall lattice, the volume, the pulse,
+// depth sections, the padded plane, a memory plan), then one of two strategies over sections,
+// laser points and frequency blocks:
+//  - the confocal time-gated camera sums its frequencies in the spectral domain (rsd_synthesis.h)
+//    and inverts one plane at a time;
+//  - every other camera receives the field per (frequency, plane) from the field propagator
+//    (rsd_fields.h) and accumulates it its own way (rsd_cameras.h).
+// Both use the band-limited transfer function of rsd_spectral.h; perspective output grids come
+// from the scaled inverse transform.
 #include "recon/rsd_camera.h"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -11,8 +20,10 @@
 #include "core/progress.h"
 #include "core/units.h"
 #include "recon/phasor.h"
-#include "recon/rsd_engine.h"
-#include "recon/rsd_simd.h"
+#include "recon/rsd_cameras.h"
+#include "recon/rsd_fields.h"
+#include "recon/rsd_spectral.h"
+#include "recon/rsd_synthesis.h"
 
 namespace nlos::recon {
 
@@ -86,18 +97,7 @@ long lattice_offset(double out0, double in0, double d, const char* axis, const s
     return r;
 }
 
-// Per-thread camera scratch.
-struct CamWork {
-    std::vector<cfloat> field, A, T;
-    std::vector<float> I;
-    std::vector<std::complex<double>> gate, gstep;
-    std::vector<double> tv;
-    FftBuffer tb;
-};
-
-Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
-    Timer timer;
-    const std::string& method = p.method;
+void check_scan(const Capture& c, const std::string& method, const RsdOptions& o) {
     const std::string scan = scan_name(c);
     const HFormat hf = c.h_format;
     bool grid_format = hf == HFormat::T_Sx_Sy || hf == HFormat::F_Sx_Sy || hf == HFormat::T_Lx_Ly_Sx_Sy ||
@@ -112,298 +112,351 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         throw InputError("--method", "method '" + method + "' cannot handle " + scan + " " + to_string(hf) +
                                          " captures: the transient camera needs a confocal or single-laser "
                                          "time-domain capture (one virtual source, a time axis)");
-    const bool confocal = c.is_confocal();
-    const double kfactor = confocal ? 2.0 : 1.0;
-    const PhasorPulse pulse = make_pulse(c, p);
+}
 
-    // Volume: lateral axes on the wall lattice by default; depth step max(wall spacing, lambda_c / 4):
-    // the depth resolution is the pulse's length (confocal FWHM 1.18 sigma = 0.2 cycles lambda_c),
-    // so lambda_c / 4 still gives >= 3 samples per FWHM at the default 4 cycles.
-    WallFrame frame = wall_frame_of(c.sensor_grid);
-    Lattice L = wall_lattice(c, frame, method);
+// Everything resolved before any heavy work.
+struct Setup {
+    std::string method, scan;
+    bool confocal = false, summed = false;  // summed: the confocal gated camera (spectral sum)
+    double kfactor = 1;
+    PhasorPulse pulse;
+    WallFrame frame;
+    Lattice L;
+    Grid3 grid;
+    bool auto_dz = false;
+    std::size_t nxo = 0, nyo = 0, nz = 0, nsec = 1, nsrc = 1, frames = 1, n_tr = 0, threads = 1;
+    double vox = 0;
+    std::vector<double> scale;
+    std::vector<std::size_t> frame_bins;
+    std::vector<TimeWindow> windows;  // per (section, source): index s * nsrc + l
+    std::unique_ptr<SpectralPlane> plane;
+    std::unique_ptr<PlaneOutput> out;
+    std::size_t za(std::size_t s) const { return s * nz / nsec; }
+    std::size_t zb(std::size_t s) const { return (s + 1) * nz / nsec; }
+    std::size_t nout() const { return nxo * nyo; }
+};
+
+// Lateral axes on the wall lattice by default; depth step max(wall spacing, lambda_c / 4): the
+// depth resolution is the pulse's length (confocal FWHM 1.18 sigma = 0.2 cycles lambda_c), so
+// lambda_c / 4 still gives >= 3 samples per FWHM at the default 4 cycles.
+void resolve_grid(const Capture& c, const Params& p, const RsdOptions& o, Setup& s) {
+    s.frame = wall_frame_of(c.sensor_grid);
+    s.L = wall_lattice(c, s.frame, s.method);
+    const Lattice& L = s.L;
     VolumeSpec spec = p.volume;
-    bool auto_dz = std::isnan(spec.voxel_z) && spec.nz == 0;
-    if (auto_dz) spec.voxel_z = std::max(0.5 * (L.dx + L.dy), 0.25 * pulse.wavelength);
-    Grid3 grid = resolve_volume(c, spec);
+    s.auto_dz = std::isnan(spec.voxel_z) && spec.nz == 0;
+    if (s.auto_dz) spec.voxel_z = std::max(0.5 * (L.dx + L.dy), 0.25 * s.pulse.wavelength);
+    s.grid = resolve_volume(c, spec);
     if (std::isnan(p.volume.voxel) && p.volume.nx == 0 && p.volume.ny == 0 && std::isnan(p.volume.x_min) &&
         std::isnan(p.volume.x_max) && std::isnan(p.volume.y_min) && std::isnan(p.volume.y_max)) {
-        grid.x = linspace(L.x0, L.x0 + (L.nx - 1) * L.dx, L.nx);  // exactly the lattice (dx may differ from dy)
-        grid.y = linspace(L.y0, L.y0 + (L.ny - 1) * L.dy, L.ny);
+        s.grid.x = linspace(L.x0, L.x0 + (L.nx - 1) * L.dx, L.nx);  // exactly the lattice (dx may differ from dy)
+        s.grid.y = linspace(L.y0, L.y0 + (L.ny - 1) * L.dy, L.ny);
     }
-    const std::size_t nxo = grid.x.size(), nyo = grid.y.size(), nz = grid.z.size(), nout = nxo * nyo;
-    const double vox = nxo > 1 ? grid.x[1] - grid.x[0] : L.dx;
-
+    s.nxo = s.grid.x.size();
+    s.nyo = s.grid.y.size();
+    s.nz = s.grid.z.size();
+    s.vox = s.nxo > 1 ? s.grid.x[1] - s.grid.x[0] : L.dx;
     // Per-plane lateral scale (perspective): spacing grows linearly in depth to voxel / alpha.
-    std::vector<double> scale(nz, 1.0);
+    s.scale.assign(s.nz, 1.0);
     if (o.perspective) {
         if (!(p.perspective_alpha > 0) || !std::isfinite(p.perspective_alpha))
             throw InputError("--perspective-alpha", "must be a positive number");
-        for (std::size_t iz = 0; iz < nz; ++iz) {
-            double u = nz > 1 ? (grid.z[iz] - grid.z[0]) / (grid.z.back() - grid.z[0]) : 0.0;
-            scale[iz] = 1.0 + (1.0 / p.perspective_alpha - 1.0) * u;
+        for (std::size_t iz = 0; iz < s.nz; ++iz) {
+            double u = s.nz > 1 ? (s.grid.z[iz] - s.grid.z[0]) / (s.grid.z.back() - s.grid.z[0]) : 0.0;
+            s.scale[iz] = 1.0 + (1.0 / p.perspective_alpha - 1.0) * u;
         }
     }
-    std::unique_ptr<PlaneEngine> engine;
-    const std::size_t batch = 8;
-    if (o.perspective) {
-        PerspectiveGeometry g;
-        g.nx_in = L.nx; g.ny_in = L.ny; g.nx_out = nxo; g.ny_out = nyo;
-        g.dx_in = L.dx; g.dy_in = L.dy; g.voxel = vox;
-        g.cx = grid.x[nxo / 2] - (L.x0 + (L.nx / 2) * L.dx);
-        g.cy = grid.y[nyo / 2] - (L.y0 + (L.ny / 2) * L.dy);
-        g.min_scale = *std::min_element(scale.begin(), scale.end());
-        g.max_scale = *std::max_element(scale.begin(), scale.end());
-        engine = make_perspective_engine(g, o.kernel, batch);
-    } else {
-        double vy = nyo > 1 ? grid.y[1] - grid.y[0] : L.dy;
-        if ((nxo > 1 && std::abs(vox - L.dx) > 1e-3 * L.dx) || (nyo > 1 && std::abs(vy - L.dy) > 1e-3 * L.dy))
-            throw InputError("--voxel", "method '" + method + "' computes on the wall lattice: the lateral voxel must "
+}
+
+// The padded plane and the output transform: equal sampling on the wall lattice, or the
+// perspective grid (spacing voxel * scale(z) about the centre sample) through the scaled inverse.
+void make_planes(const RsdOptions& o, Setup& s) {
+    const Lattice& L = s.L;
+    const Grid3& grid = s.grid;
+    if (!o.perspective) {
+        double vy = s.nyo > 1 ? grid.y[1] - grid.y[0] : L.dy;
+        if ((s.nxo > 1 && std::abs(s.vox - L.dx) > 1e-3 * L.dx) || (s.nyo > 1 && std::abs(vy - L.dy) > 1e-3 * L.dy))
+            throw InputError("--voxel", "method '" + s.method + "' computes on the wall lattice: the lateral voxel must "
                                         "equal the wall spacing (" + std::to_string(L.dx) + " x " +
                                         std::to_string(L.dy) + " m); use rsd-perspective for other spacings");
         PlaneGeometry g;
-        g.nx_in = L.nx; g.ny_in = L.ny; g.nx_out = nxo; g.ny_out = nyo;
-        g.ox = lattice_offset(grid.x[0], L.x0, L.dx, "x", method);
-        g.oy = lattice_offset(grid.y[0], L.y0, L.dy, "y", method);
+        g.nx_in = L.nx; g.ny_in = L.ny; g.nx_out = s.nxo; g.ny_out = s.nyo;
+        g.ox = lattice_offset(grid.x[0], L.x0, L.dx, "x", s.method);
+        g.oy = lattice_offset(grid.y[0], L.y0, L.dy, "y", s.method);
         g.dx = L.dx; g.dy = L.dy;
-        engine = make_rsd_engine(g, o.kernel, batch);
+        s.plane = std::make_unique<SpectralPlane>(SpectralPlane::equal(g, o.kernel));
+        s.out = make_equal_output(*s.plane, g);
+        return;
     }
-
-    // Depth sections: contiguous slabs, each with the time window its voxels can receive light from.
-    if (p.sections < 1 || static_cast<std::size_t>(p.sections) > nz)
-        throw InputError("--sections", "must lie in [1, number of depth planes = " + std::to_string(nz) + "]");
-    const std::size_t nsec = static_cast<std::size_t>(p.sections), nsrc = source_count(c);
-    auto window = [&](std::size_t s, std::size_t l) {
-        TimeWindow w;
-        if (o.camera == RsdCamera::Transient) return w;
-        std::size_t a = s * nz / nsec, b = (s + 1) * nz / nsec - 1;
-        double smax = *std::max_element(scale.begin() + a, scale.begin() + b + 1);
-        double hx = 0.5 * (grid.x.back() - grid.x.front()) * smax, hy = 0.5 * (grid.y.back() - grid.y.front()) * smax;
-        double mx = 0.5 * (grid.x.back() + grid.x.front()), my = 0.5 * (grid.y.back() + grid.y.front());
-        auto lateral = [&](double px, double py) {  // farthest volume corner from a wall point
-            return std::hypot(std::abs(px - mx) + hx, std::abs(py - my) + hy);
-        };
-        double dc = 0;
-        for (double px : {L.x0, L.x0 + (L.nx - 1) * L.dx})
-            for (double py : {L.y0, L.y0 + (L.ny - 1) * L.dy}) dc = std::max(dc, lateral(px, py));
-        double za = grid.z[a], zb = grid.z[b], margin = 8 * pulse.sigma;
-        double far_c = std::hypot(zb, dc);
-        if (confocal) {
-            w.lo = 2 * za - margin;
-            w.hi = 2 * far_c + margin;
-        } else {
-            Vec3 xl = frame.to_local(source_position(c, l));
-            double far_l = std::hypot(zb - xl.z, lateral(xl.x, xl.y));
-            w.lo = 2 * za - margin;
-            w.hi = far_l + far_c + margin;
-        }
-        return w;
+    // Plane coordinates: wall sample a at a dx. Output (i, j) of plane iz at c + (i - n/2) d_iz.
+    const double cx = grid.x[s.nxo / 2] - L.x0, cy = grid.y[s.nyo / 2] - L.y0;
+    const double dmax = s.vox * *std::max_element(s.scale.begin(), s.scale.end());
+    OffsetWindow w;  // offsets between any output of any plane and any wall sample, half a sample wider
+    w.lo_x = cx - (s.nxo / 2) * dmax - (L.nx - 1) * L.dx - 0.5 * L.dx;
+    w.hi_x = cx + (s.nxo - 1 - s.nxo / 2) * dmax + 0.5 * L.dx;
+    w.lo_y = cy - (s.nyo / 2) * dmax - (L.ny - 1) * L.dy - 0.5 * L.dy;
+    w.hi_y = cy + (s.nyo - 1 - s.nyo / 2) * dmax + 0.5 * L.dy;
+    // The padded period exceeds the window's width, so no offset of the window wraps onto another.
+    auto period = [](double lo, double hi, double d) {
+        return next_fast_size(static_cast<std::size_t>(std::ceil((hi - lo) / d)) + 2);
     };
+    s.plane = std::make_unique<SpectralPlane>(L.nx, L.ny, L.dx, L.dy, period(w.lo_x, w.hi_x, L.dx),
+                                              period(w.lo_y, w.hi_y, L.dy), w, o.kernel);
+    std::vector<double> spacing(s.nz);
+    for (std::size_t iz = 0; iz < s.nz; ++iz) spacing[iz] = s.vox * s.scale[iz];
+    s.out = make_scaled_output(*s.plane, s.nxo, s.nyo, cx, cy, spacing);
+}
 
-    // Memory before heavy work.
-    const std::size_t nf_max = count_band(c, pulse, p.spectrum_threshold);
-    // Frequency blocks: the gated and photography cameras are sums over frequencies, so they can
-    // propagate a block of frequencies at a time (holding that block's padded spectra only); the
-    // gated camera then sums its complex field over blocks before the magnitude.
-    if (p.frequency_block < 0) throw InputError("--frequency-block", "must be >= 0 (0: all frequencies at once)");
-    const std::size_t fblock = (o.camera == RsdCamera::Transient || p.frequency_block == 0 || nf_max == 0)
-                                   ? std::max<std::size_t>(nf_max, 1)
-                                   : std::min<std::size_t>(nf_max, static_cast<std::size_t>(p.frequency_block));
-    const std::size_t nblocks = (std::max<std::size_t>(nf_max, 1) + fblock - 1) / fblock;
-    const bool accumulate = o.camera == RsdCamera::Gated && (nsrc > 1 || nblocks > 1);
-    // The confocal gated camera sums the spectra over frequencies before one inverse FFT per plane.
-    const bool sum_first = o.camera == RsdCamera::Gated && confocal;
-    // With several depth sections the complex accumulator spans one section at a time and the float
-    // volume is filled section by section; with one, the volume is filled at the end instead.
-    std::size_t sec_planes = 0;
-    for (std::size_t s = 0; s < nsec; ++s) sec_planes = std::max(sec_planes, (s + 1) * nz / nsec - s * nz / nsec);
-    const std::size_t acc_planes = accumulate ? (nsec > 1 ? sec_planes : nz) : 0;
-    const std::size_t threads = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
-    std::size_t frames = 1, n_tr = 0;
-    std::vector<std::size_t> frame_bins;
-    if (o.camera == RsdCamera::Transient) {
-        frames = p.frames > 0 ? std::min<std::size_t>(static_cast<std::size_t>(p.frames), c.nt()) : c.nt();
-        for (std::size_t i = 0; i < frames; ++i) frame_bins.push_back(i * c.nt() / frames);
-        n_tr = next_fast_size(c.nt() + static_cast<std::size_t>(std::ceil(6.0 * pulse.sigma / c.delta_t)));
-    }
-    double bytes = 8.0 * fblock * c.sensor_grid.size() + engine->loaded_bytes(fblock) + 4.0 * frames * nout * nz +
-                   8.0 * nout * acc_planes +
-                   threads * (engine->work_bytes(sum_first) + 56.0 * nout + 8.0 * nf_max * nout * (n_tr ? 1 : 0) +
-                              8.0 * nyo * n_tr + 8.0 * 256 * (n_tr ? n_tr : 2 * c.nt()));
-    if (p.max_memory_bytes > 0 && bytes > p.max_memory_bytes)
-        throw InputError("--max-memory", "method '" + method + "' needs " + format_bytes(bytes) + " for a " +
-                                             std::to_string(nxo) + " x " + std::to_string(nyo) + " x " +
-                                             std::to_string(nz) + " volume, above the limit of " +
-                                             format_bytes(p.max_memory_bytes));
-    if (o.camera == RsdCamera::Transient)
-        check_fits_in_memory(bytes, "--frames", "method '" + method + "' writing " + std::to_string(frames) +
-                                                    " frames of a " + std::to_string(nxo) + " x " + std::to_string(nyo) +
-                                                    " x " + std::to_string(nz) + " volume (ask for fewer --frames)");
-    else
-        check_fits_in_memory(bytes, "--volume", "method '" + method + "' on a " + std::to_string(nxo) + " x " +
-                                                    std::to_string(nyo) + " x " + std::to_string(nz) + " volume");
-
-    Volume v = make_volume(grid, p);
-    // |accumulator| of planes [za, zb) into the float volume; the accumulator's first plane is cz0.
-    auto fill_from_accumulator = [&](const std::vector<cfloat>& cvol, std::size_t za, std::size_t zb, std::size_t cz0) {
-        for (std::size_t iz = za; iz < zb; ++iz)
-            for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] = std::abs(cvol[(iz - cz0) * nout + q]);
-    };
-    double tau0 = c.t_start + 0.5 * c.delta_t;
-    if (o.camera == RsdCamera::Transient)
-        for (std::size_t i = 0; i < frames; ++i) v.t.push_back(tau0 + frame_bins[i] * c.delta_t);
-    // With a complex accumulator the float volume is filled only at the end, after the propagation's
-    // buffers are gone, so the two never peak together with them.
-    if (!accumulate || nsec > 1) v.allocate();
-    std::vector<cfloat> cvol(nout * acc_planes);
-
-    tbb::enumerable_thread_specific<std::unique_ptr<EngineWork>> works([&] { return engine->make_work(sum_first); });
-    tbb::enumerable_thread_specific<CamWork> cams([&] {
-        CamWork w;
-        w.field.resize(nout);
-        w.A.resize(nout);
-        w.I.resize(nout);
-        w.gate.resize(nout);
-        w.gstep.resize(nout);
-        w.tv.resize(nout);
-        if (n_tr) {
-            w.T.resize(nf_max * nout);
-            w.tb = FftBuffer(nyo * n_tr);
-        }
-        return w;
-    });
-    FftPlan tr_plan;
-    if (n_tr) {
-        FftBuffer proto(nyo * n_tr);
-        tr_plan = FftPlan({static_cast<int>(n_tr)}, static_cast<int>(nyo), proto.data(), proto.data(), FFTW_BACKWARD,
-                          kFftPolicy | kFftArraysFree, 1);
-    }
-
-    Progress progress(method, nz * nsrc * nblocks, p.quiet);
-    nlohmann::json sec_info = nlohmann::json::array();
-    std::size_t nf_used_max = 0;
-    for (std::size_t s = 0; s < nsec; ++s) {
-        const std::size_t za = s * nz / nsec, zb = (s + 1) * nz / nsec;
-        const std::size_t cz0 = nsec > 1 ? za : 0;  // first plane the accumulator holds
-        for (std::size_t l = 0; l < nsrc; ++l) {
-            TimeWindow win = window(s, l);
-            const std::size_t nf_all = count_band(c, pulse, p.spectrum_threshold, win);
-            nf_used_max = std::max(nf_used_max, nf_all);
-            Wavefronts W;  // one frequency block; lives until the next load (the engine keeps a reference)
-            for (std::size_t fb0 = 0; fb0 < std::max<std::size_t>(nf_all, 1); fb0 += fblock) {
-            W = make_wavefronts(c, l, pulse, p.spectrum_threshold, win, fb0, fb0 + fblock);
-            flip_wavefronts(W, L);
-            engine->load(W);
-            const SpectralBand& band = W.band;
-            const std::size_t nf = band.size();
-            if (n_tr && (band.n_fft != n_tr || nf > nf_max)) throw Error("rsd-transient: unexpected FFT length");
-            if (l == 0 && fb0 == 0)
-                sec_info.push_back({{"z", {grid.z[za], grid.z[zb - 1]}},
-                                    {"window", {std::isfinite(win.lo) ? win.lo : c.t_start,
-                                                std::isfinite(win.hi) ? win.hi : c.t_start + c.nt() * c.delta_t}},
-                                    {"frequencies", nf_all},
-                                    {"bins", W.bins_used}});
-            const Vec3 xl = frame.to_local(source_position(c, l));
-            tbb::parallel_for(za, zb, [&](std::size_t iz) {
-                EngineWork& ew = *works.local();
-                CamWork& cw = cams.local();
-                const double z = grid.z[iz], scl = scale[iz];
-                engine->begin_plane(z, scl, kfactor, ew);
-                if (o.camera == RsdCamera::Gated && !confocal) {
-                    for (std::size_t i = 0; i < nxo; ++i)
-                        for (std::size_t j = 0; j < nyo; ++j) {
-                            double x = o.perspective ? grid.x[nxo / 2] + (grid.x[i] - grid.x[nxo / 2]) * scl : grid.x[i];
-                            double y = o.perspective ? grid.y[nyo / 2] + (grid.y[j] - grid.y[nyo / 2]) * scl : grid.y[j];
-                            double t = length(Vec3(x, y, z) - xl);
-                            std::size_t q = i * nyo + j;
-                            cw.tv[q] = t;
-                            if (band.uniform) {
-                                cw.gate[q] = std::polar(1.0, band.omega[0] * t);
-                                cw.gstep[q] = std::polar(1.0, band.d_omega * t);
-                            }
-                        }
-                }
-                if (sum_first) ew.acc.zero();
-                std::fill(cw.A.begin(), cw.A.end(), cfloat(0));
-                std::fill(cw.I.begin(), cw.I.end(), 0.0f);
-                const std::size_t P = engine->plane(), B = engine->batch();
-                for (std::size_t f0 = 0; f0 < nf; f0 += B) {
-                    std::size_t nb = std::min(B, nf - f0);
-                    if (sum_first) {
-                        engine->products(f0, nb, ew, ew.acc.data());
-                        continue;
-                    }
-                    engine->products(f0, nb, ew);
-                    engine->inverse_batch(ew);
-                    for (std::size_t b = 0; b < nb; ++b) {
-                        std::size_t f = f0 + b;
-                        engine->crop(ew.batch.data() + b * P, cw.field.data());
-                        if (o.camera == RsdCamera::Gated) {
-                            for (std::size_t q = 0; q < nout; ++q) {
-                                std::complex<double> g;
-                                if (band.uniform) {
-                                    g = cw.gate[q];
-                                    cw.gate[q] *= cw.gstep[q];
-                                } else {
-                                    g = std::polar(1.0, band.omega[f] * cw.tv[q]);
-                                }
-                                cw.A[q] += cw.field[q] * static_cast<cfloat>(g);
-                            }
-                        } else if (o.camera == RsdCamera::Photo) {
-                            for (std::size_t q = 0; q < nout; ++q) cw.I[q] += std::norm(cw.field[q]);
-                        } else {
-                            std::copy(cw.field.begin(), cw.field.end(), cw.T.begin() + f * nout);
-                        }
-                    }
-                }
-                if (sum_first) {
-                    engine->inverse_one(ew);
-                    engine->crop(ew.acc.data(), cw.A.data());
-                }
-                const std::size_t nvox = nout * nz;
-                if (o.camera == RsdCamera::Gated) {
-                    for (std::size_t q = 0; q < nout; ++q) {
-                        if (accumulate) cvol[(iz - cz0) * nout + q] += cw.A[q];
-                        else v.data[q * nz + iz] = std::abs(cw.A[q]);
-                    }
-                } else if (o.camera == RsdCamera::Photo) {
-                    // sum_f |u_f|^2 dOmega / 2pi (Parseval) with u_f already carrying one dOmega / 2pi
-                    const float inv_q = static_cast<float>(1.0 / W.quadrature);
-                    for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] += cw.I[q] * inv_q;
-                } else {
-                    // Per voxel: P(t_j) = sum_f u_f e^{i Omega_f (t_j - t_ref)}, t_j = tau0 + j dt, by one
-                    // inverse FFT of the band placed at its bins (Omega_f = 2 pi m_f / (N dt)).
-                    double tref = confocal ? 2 * z : 0.0;
-                    for (std::size_t i = 0; i < nxo; ++i) {
-                        cw.tb.zero();
-                        for (std::size_t f = 0; f < nf; ++f) {
-                            cfloat ph = static_cast<cfloat>(std::polar(1.0, band.omega[f] * (tau0 - tref)));
-                            const cfloat* u = &cw.T[f * nout + i * nyo];
-                            for (std::size_t j = 0; j < nyo; ++j) cw.tb[j * n_tr + band.rows[f]] = u[j] * ph;
-                        }
-                        tr_plan.execute(cw.tb.data(), cw.tb.data());
-                        for (std::size_t fr = 0; fr < frames; ++fr)
-                            for (std::size_t j = 0; j < nyo; ++j)
-                                v.data[fr * nvox + (i * nyo + j) * nz + iz] = std::abs(cw.tb[j * n_tr + frame_bins[fr]]);
-                    }
-                }
-                progress.advance();
-            });
+// Depth sections: contiguous slabs, each with the time window its voxels can receive light from.
+void resolve_windows(const Capture& c, const RsdOptions& o, Setup& s) {
+    const Lattice& L = s.L;
+    const Grid3& grid = s.grid;
+    s.windows.assign(s.nsec * s.nsrc, TimeWindow{});
+    if (o.camera == RsdCamera::Transient) return;
+    for (std::size_t sec = 0; sec < s.nsec; ++sec)
+        for (std::size_t l = 0; l < s.nsrc; ++l) {
+            std::size_t a = s.za(sec), b = s.zb(sec) - 1;
+            double smax = *std::max_element(s.scale.begin() + a, s.scale.begin() + b + 1);
+            double hx = 0.5 * (grid.x.back() - grid.x.front()) * smax, hy = 0.5 * (grid.y.back() - grid.y.front()) * smax;
+            double mx = 0.5 * (grid.x.back() + grid.x.front()), my = 0.5 * (grid.y.back() + grid.y.front());
+            auto lateral = [&](double px, double py) {  // farthest volume corner from a wall point
+                return std::hypot(std::abs(px - mx) + hx, std::abs(py - my) + hy);
+            };
+            double dc = 0;
+            for (double px : {L.x0, L.x0 + (L.nx - 1) * L.dx})
+                for (double py : {L.y0, L.y0 + (L.ny - 1) * L.dy}) dc = std::max(dc, lateral(px, py));
+            double zlo = grid.z[a], zhi = grid.z[b], margin = 8 * s.pulse.sigma;
+            double far_c = std::hypot(zhi, dc);
+            TimeWindow& w = s.windows[sec * s.nsrc + l];
+            w.lo = 2 * zlo - margin;
+            if (s.confocal) {
+                w.hi = 2 * far_c + margin;
+            } else {
+                Vec3 xl = s.frame.to_local(source_position(c, l));
+                w.hi = std::hypot(zhi - xl.z, lateral(xl.x, xl.y)) + far_c + margin;
             }
         }
-        if (accumulate && nsec > 1) {
-            fill_from_accumulator(cvol, za, zb, za);
-            std::fill(cvol.begin(), cvol.end(), cfloat(0));
+}
+
+Setup make_setup(const Capture& c, const Params& p, const RsdOptions& o) {
+    Setup s;
+    s.method = p.method;
+    s.scan = scan_name(c);
+    check_scan(c, s.method, o);
+    s.confocal = c.is_confocal();
+    s.summed = o.camera == RsdCamera::Gated && s.confocal;
+    s.kfactor = s.confocal ? 2.0 : 1.0;
+    s.pulse = make_pulse(c, p);
+    resolve_grid(c, p, o, s);
+    if (p.sections < 1 || static_cast<std::size_t>(p.sections) > s.nz)
+        throw InputError("--sections", "must lie in [1, number of depth planes = " + std::to_string(s.nz) + "]");
+    if (p.frequency_block < 0) throw InputError("--frequency-block", "must be >= 0 (0: all frequencies at once)");
+    s.nsec = static_cast<std::size_t>(p.sections);
+    s.nsrc = source_count(c);
+    s.threads = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+    if (o.camera == RsdCamera::Transient) {
+        s.frames = p.frames > 0 ? std::min<std::size_t>(static_cast<std::size_t>(p.frames), c.nt()) : c.nt();
+        for (std::size_t i = 0; i < s.frames; ++i) s.frame_bins.push_back(i * c.nt() / s.frames);
+        s.n_tr = next_fast_size(c.nt() + static_cast<std::size_t>(std::ceil(6.0 * s.pulse.sigma / c.delta_t)));
+    }
+    resolve_windows(c, o, s);
+    return s;
+}
+
+// The memory plan: frequencies per block and planes per run, from the volume and the budget
+// (--max-memory, else the machine's available memory). Blocks shrink the kept spectra at the cost
+// of one more inverse transform per plane and block; shorter runs shrink the per-run buffers.
+struct MemoryPlan {
+    std::size_t fblock = 0, nblocks = 1, run = 1, nf_max = 0;
+    double bytes = 0;
+    bool accumulate = false;
+};
+
+Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
+    Timer timer;
+    Setup s = make_setup(c, p, o);
+    make_planes(o, s);
+    const std::size_t nout = s.nout(), nz = s.nz, nsrc = s.nsrc, nsec = s.nsec;
+
+    // Bands per section (and source): the largest sets the estimates.
+    std::vector<SpectralBand> bands(nsec * nsrc);
+    std::size_t nf_max = 0, sec_max = 0;
+    for (std::size_t i = 0; i < bands.size(); ++i) {
+        bands[i] = capture_band(c, s.pulse, p.spectrum_threshold, s.windows[i]);
+        if (bands[i].size() > nf_max) {
+            nf_max = bands[i].size();
+            sec_max = i;
+        }
+    }
+    std::size_t sec_planes = 0;
+    for (std::size_t sec = 0; sec < nsec; ++sec) sec_planes = std::max(sec_planes, s.zb(sec) - s.za(sec));
+
+    // Memory plan. The spectra kept for a block are measured by building the engine's layout for
+    // the largest section's first block (cheap: no data).
+    const double budget = p.max_memory_bytes > 0 ? std::min(p.max_memory_bytes, available_memory_bytes())
+                                                 : available_memory_bytes();
+    const double plane_bytes = 8.0 * s.plane->plane();
+    auto estimate = [&](std::size_t fblock, std::size_t run, bool accumulate) {
+        const SpectralBand& b = bands[sec_max];
+        std::vector<double> omega(b.omega.begin(), b.omega.begin() + std::min(fblock, b.size()));
+        double kept, per_thread;
+        if (s.summed) {
+            GatedSynthesis syn(*s.plane, omega, s.kfactor);
+            kept = syn.store_bytes();
+            per_thread = s.out->work_bytes() + 8.0 * nout + 4.0 * 2 * GatedSynthesis::kLanes * run;
+        } else {
+            FieldPropagator fp(*s.plane, *s.out, omega, s.kfactor, s.grid.z[0], 1.0, nz);
+            kept = fp.state_bytes();
+            per_thread = fp.work_bytes();
+        }
+        double camera = 0;
+        if (!s.summed) {
+            if (o.camera == RsdCamera::Transient) camera = 8.0 * run * omega.size() * nout + 8.0 * s.threads * s.nyo * s.n_tr;
+            else camera = (o.camera == RsdCamera::Photo ? 4.0 : 8.0) * (s.threads + 1) * run * nout;
+        }
+        const double wave = 8.0 * omega.size() * c.sensor_grid.size();
+        const double volume = 4.0 * s.frames * nout * nz, acc = accumulate ? 8.0 * nout * nz : 0.0;
+        const double runbuf = s.summed ? plane_bytes * run : 0.0;
+        // Peak: loading (wavefronts + kept spectra) or running (kept spectra + run buffers + output).
+        const double load = wave + kept, running = kept + runbuf + camera + s.threads * per_thread;
+        return std::max(load, running) + volume + acc;
+    };
+    MemoryPlan mp;
+    mp.nf_max = nf_max;
+    const std::size_t nf1 = std::max<std::size_t>(nf_max, 1);
+    std::vector<std::size_t> blocks;
+    if (o.camera == RsdCamera::Transient) blocks = {nf1};
+    else if (p.frequency_block > 0) blocks = {std::min(nf1, static_cast<std::size_t>(p.frequency_block))};
+    else
+        for (std::size_t b = nf1;; b = (b + 1) / 2) {
+            blocks.push_back(b);
+            if (b <= 8) break;
+        }
+    // Planes per run: the summed camera inverts a run of planes at once (64, fewer when a plane is
+    // large); the field cameras hold per-thread sums of a run (8 planes; the transient camera the
+    // fields of every frequency of its run, so as many planes as fit a quarter of the budget).
+    auto runs_for = [&](std::size_t fb) {
+        std::size_t r;
+        if (s.summed) r = std::clamp<std::size_t>(static_cast<std::size_t>((256.0 * (1 << 20)) / plane_bytes), 8, 64);
+        else if (o.camera == RsdCamera::Transient)
+            r = std::clamp<std::size_t>(static_cast<std::size_t>(0.25 * budget / (8.0 * fb * nout)), 1, 8);
+        else r = 8;
+        return std::min(r, sec_planes);
+    };
+    bool fits = false;
+    for (std::size_t fb : blocks) {
+        const std::size_t nb = (nf1 + fb - 1) / fb;
+        const bool acc = o.camera == RsdCamera::Gated && (nsrc > 1 || nb > 1);
+        mp.fblock = fb;
+        mp.nblocks = nb;
+        mp.run = runs_for(fb);
+        mp.accumulate = acc;
+        mp.bytes = estimate(fb, mp.run, acc);
+        if (mp.bytes <= budget * 0.9) {
+            fits = true;
+            break;
+        }
+    }
+    const std::string shape = std::to_string(s.nxo) + " x " + std::to_string(s.nyo) + " x " + std::to_string(nz);
+    if (!fits) {
+        if (p.max_memory_bytes > 0 && mp.bytes > p.max_memory_bytes)
+            throw InputError("--max-memory", "method '" + s.method + "' needs " + format_bytes(mp.bytes) + " for a " +
+                                                 shape + " volume, above the limit of " +
+                                                 format_bytes(p.max_memory_bytes));
+        if (o.camera == RsdCamera::Transient)
+            check_fits_in_memory(mp.bytes, "--frames", "method '" + s.method + "' writing " + std::to_string(s.frames) +
+                                                           " frames of a " + shape + " volume (ask for fewer --frames)");
+        else
+            check_fits_in_memory(mp.bytes, "--volume", "method '" + s.method + "' on a " + shape + " volume");
+    }
+
+    Volume v = make_volume(s.grid, p);
+    double tau0 = c.t_start + 0.5 * c.delta_t;
+    if (o.camera == RsdCamera::Transient)
+        for (std::size_t i = 0; i < s.frames; ++i) v.t.push_back(tau0 + s.frame_bins[i] * c.delta_t);
+    // With a complex accumulator the float volume is filled only at the end, after the propagation's
+    // buffers are gone, so the two never peak together.
+    std::vector<cfloat> cvol;
+    if (!mp.accumulate) v.allocate();
+    else if (s.summed) cvol.assign(nout * nz, cfloat(0));
+
+    CameraGrid cg;
+    cg.nx = s.nxo; cg.ny = s.nyo; cg.nz = nz;
+    cg.x = s.grid.x; cg.y = s.grid.y; cg.z = s.grid.z;
+    cg.scale = s.scale;
+    std::unique_ptr<FieldCamera> camera;
+    if (!s.summed) {
+        if (o.camera == RsdCamera::Gated) camera = make_gated_camera(cg, v, mp.accumulate);
+        else if (o.camera == RsdCamera::Photo) camera = make_photo_camera(cg, v);
+        else camera = make_transient_camera(cg, v, s.frame_bins, s.n_tr, tau0, s.confocal);
+    }
+
+    const double dz = nz > 1 ? s.grid.z[1] - s.grid.z[0] : 1.0;
+    Progress progress(s.method, nz * nsrc * mp.nblocks, p.quiet);
+    nlohmann::json sec_info = nlohmann::json::array();
+    tbb::enumerable_thread_specific<std::vector<cfloat>> fields([&] { return std::vector<cfloat>(nout); });
+    tbb::enumerable_thread_specific<std::unique_ptr<PlaneOutput::Work>> outs([&] { return s.out->make_work(); });
+    for (std::size_t sec = 0; sec < nsec; ++sec) {
+        const std::size_t za = s.za(sec), zb = s.zb(sec);
+        for (std::size_t l = 0; l < nsrc; ++l) {
+            const TimeWindow& win = s.windows[sec * nsrc + l];
+            const std::size_t nf_all = bands[sec * nsrc + l].size();
+            for (std::size_t fb0 = 0; fb0 < std::max<std::size_t>(nf_all, 1); fb0 += mp.fblock) {
+                Wavefronts W = make_wavefronts(c, l, s.pulse, p.spectrum_threshold, win, fb0, fb0 + mp.fblock);
+                flip_wavefronts(W, s.L);
+                if (l == 0 && fb0 == 0)
+                    sec_info.push_back({{"z", {s.grid.z[za], s.grid.z[zb - 1]}},
+                                        {"window", {std::isfinite(win.lo) ? win.lo : c.t_start,
+                                                    std::isfinite(win.hi) ? win.hi : c.t_start + c.nt() * c.delta_t}},
+                                        {"frequencies", nf_all},
+                                        {"bins", W.bins_used}});
+                const double zs = s.grid.z[za];
+                if (s.summed) {
+                    GatedSynthesis syn(*s.plane, W.band.omega, s.kfactor);
+                    syn.load(W);
+                    W = Wavefronts();
+                    FftBuffer C = big_buffer(std::min(mp.run, zb - za) * s.plane->plane(), false);
+                    for (std::size_t ja = za; ja < zb; ja += mp.run) {
+                        const std::size_t jb = std::min(zb, ja + mp.run);
+                        syn.synthesize(zs, dz, ja - za, jb - za, C.data());
+                        tbb::parallel_for(ja, jb, [&](std::size_t iz) {
+                            std::vector<cfloat>& u = fields.local();
+                            s.out->apply(iz, C.data() + (iz - ja) * s.plane->plane(), s.plane->mx(), u.data(),
+                                         *outs.local());
+                            if (mp.accumulate)
+                                for (std::size_t q = 0; q < nout; ++q) cvol[iz * nout + q] += u[q];
+                            else
+                                for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] = std::abs(u[q]);
+                            progress.advance();
+                        });
+                    }
+                } else {
+                    FieldPropagator prop(*s.plane, *s.out, W.band.omega, s.kfactor, zs, dz, zb - za);
+                    prop.load(W);
+                    camera->set_run(W.band, W.quadrature, s.frame.to_local(source_position(c, l)));
+                    W = Wavefronts();
+                    const std::size_t slots = FieldPropagator::slots();
+                    for (std::size_t ja = za; ja < zb; ja += mp.run) {
+                        const std::size_t jb = std::min(zb, ja + mp.run);
+                        camera->begin(ja, jb, slots);
+                        prop.run(ja - za, jb - za, [&](std::size_t f, std::size_t j, const cfloat* u, std::size_t slot) {
+                            camera->add(f, za + j, u, slot);
+                        });
+                        camera->finish(ja, jb);
+                        progress.advance(jb - ja);
+                    }
+                }
+            }
         }
     }
     progress.finish();
-    const std::string solver = engine->name();
-    const std::size_t padded_x = engine->mx(), padded_y = engine->my();
-    if (accumulate && nsec == 1) {
-        works.clear();
-        cams.clear();
-        engine.reset();
+    if (camera) camera->complete();
+    if (s.summed && mp.accumulate) {
+        outs.clear();
         v.allocate();
-        fill_from_accumulator(cvol, 0, nz, 0);
+        tbb::parallel_for(std::size_t(0), nz, [&](std::size_t iz) {
+            for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] = std::abs(cvol[iz * nout + q]);
+        });
     }
 
     // Record everything used.
@@ -411,40 +464,46 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                       : o.camera == RsdCamera::Photo ? "photography" : "transient";
     v.info["camera"] = cam;
     v.info["kernel"] = o.kernel == KernelKind::Rsd ? "rsd" : "fresnel";
-    v.info["solver"] = solver;
-    v.info["scan"] = scan;
+    v.info["solver"] = std::string(o.perspective ? "fractional sampling (Eq. 3.7-3.10), scaled inverse DFT in chirp form"
+                                                 : "equal sampling (Eq. 3.5-3.6)") +
+                       ", band-limited angular-spectrum transfer function";
+    v.info["engine"] = s.summed ? "spectral sum over frequencies per pixel, one inverse transform per plane"
+                                : "field per frequency and plane, one pruned inverse transform each";
+    v.info["scan"] = s.scan;
     v.info["value"] = o.camera == RsdCamera::Photo ? "sum over frequencies of |P_F|^2" : "|P| (magnitude, not squared)";
-    if (confocal) v.info["confocal_model"] = "RSD with doubled distances (Eq. 2.20), gate t = 0";
+    if (s.confocal) v.info["confocal_model"] = "RSD with doubled distances (Eq. 2.20), gate t = 0";
     else if (c.is_exhaustive()) v.info["exhaustive_model"] = "coherent sum over laser points of each sub-capture's gated field";
     else v.info["gate"] = "t = |x_v - x_ls| (Eq. 2.16)";
-    v.info["wavelength"] = pulse.wavelength;
+    v.info["wavelength"] = s.pulse.wavelength;
     v.info["wavelength_auto"] = std::isnan(p.wavelength);
-    v.info["wavelength_undersampled"] = pulse.undersampled;
-    if (pulse.limited_by_bin_width) v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
-    v.info["cycles"] = pulse.cycles;
-    v.info["sigma"] = pulse.sigma;
+    v.info["wavelength_undersampled"] = s.pulse.undersampled;
+    if (s.pulse.limited_by_bin_width) v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
+    v.info["cycles"] = s.pulse.cycles;
+    v.info["sigma"] = s.pulse.sigma;
     v.info["spectrum_threshold"] = p.spectrum_threshold;
-    v.info["frequencies"] = nf_used_max;
-    v.info["frequency_block"] = fblock;
-    v.info["frequency_blocks"] = nblocks;
-    v.info["padded_grid"] = {padded_x, padded_y};
+    v.info["frequencies"] = nf_max;
+    v.info["frequency_block"] = mp.fblock;
+    v.info["frequency_blocks"] = mp.nblocks;
+    v.info["planes_per_run"] = mp.run;
+    v.info["padded_grid"] = {s.plane->mx(), s.plane->my()};
     v.info["sections"] = sec_info;
-    v.info["depth_step_auto"] = auto_dz;
-    v.info["voxel"] = {vox, nyo > 1 ? grid.y[1] - grid.y[0] : L.dy, nz > 1 ? grid.z[1] - grid.z[0] : 0.0};
+    v.info["depth_step_auto"] = s.auto_dz;
+    v.info["voxel"] = {s.vox, s.nyo > 1 ? s.grid.y[1] - s.grid.y[0] : s.L.dy, nz > 1 ? s.grid.z[1] - s.grid.z[0] : 0.0};
     v.info["time_convention"] = "H_F = sum H exp(-i Omega t); kernel exp(+i k r)/r";
+    v.info["band_limit"] = "terms kept where the stationary offset z kappa / kz lies on the kernel's window (rsd_spectral.h)";
     if (o.perspective) {
         v.info["perspective_alpha"] = p.perspective_alpha;
         v.info["perspective"] = {{"axes", "x, y are the nearest plane's; plane iz has x_iz[i] = x[nx/2] + "
                                           "(x[i] - x[nx/2]) * scale[iz], likewise y"},
-                                 {"scale", scale}};
+                                 {"scale", s.scale}};
     }
     if (o.camera == RsdCamera::Transient) {
-        v.info["frames"] = frames;
-        v.info["t_axis"] = confocal ? "round-trip path of a planar virtual pulse (frame t shows depth t/2 in focus)"
-                                    : "path from the virtual source at the laser point";
+        v.info["frames"] = s.frames;
+        v.info["t_axis"] = s.confocal ? "round-trip path of a planar virtual pulse (frame t shows depth t/2 in focus)"
+                                      : "path from the virtual source at the laser point";
     }
-    v.info["threads"] = threads;
-    v.info["peak_memory_estimate_bytes"] = bytes;
+    v.info["threads"] = s.threads;
+    v.info["peak_memory_estimate_bytes"] = mp.bytes;
     v.info["run_time_s"] = timer.seconds();
     return v;
 }

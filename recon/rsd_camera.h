@@ -1,4 +1,4 @@
-// The phasor-field virtual cameras (the seed, Ch. 2) on top of the plane engines (rsd_engine.h).
+// The phasor-field virtual cameras (the thesis, Ch. 2) on the spectral RSD engine (rsd_spectral.h).
 //
 //  Gated     (`rsd`, `rsd-fresnel`, `rsd-perspective`): the confocal time-gated camera, virtual
 //            light focused at each voxel, |P(x_v)| with

@@ -4,7 +4,6 @@
 
 #include "core/error.h"
 #include "core/units.h"
-#include "recon/rsd_simd.h"
 
 namespace nlos::recon {
 
@@ -79,71 +78,9 @@ void RsdPropagator::propagate(const cfloat* u1, double k, double z, cfloat* u2) 
     forward_one(a);
     sample_kernel(k, z, h.data());
     forward_one(h);
-    cmul_inplace(a.data(), h.data(), plane());
+    for (std::size_t i = 0; i < plane(); ++i) a[i] *= h[i];
     inverse_one(a);
     crop(a.data(), u2, static_cast<float>(g_.dx * g_.dy / plane()));
-}
-
-KernelTable::KernelTable(const RsdPropagator& p) : p_(&p) {
-    long ax = std::max(std::abs(p.lo_x()), std::abs(p.hi_x())), ay = std::max(std::abs(p.lo_y()), std::abs(p.hi_y()));
-    tx_ = static_cast<std::size_t>(ax) + 1;
-    ty_ = static_cast<std::size_t>(ay) + 1;
-    mapx_.assign(p.mx(), -1);
-    mapy_.assign(p.my(), -1);
-    for (long d = p.lo_x(); d <= p.hi_x(); ++d) mapx_[wrap(d, p.mx())] = std::abs(d);
-    for (long d = p.lo_y(); d <= p.hi_y(); ++d) mapy_[wrap(d, p.my())] = std::abs(d);
-    len_.resize(tx_ * ty_);
-    amp_.resize(tx_ * ty_);
-    val_.resize(tx_ * ty_);
-    step_.resize(tx_ * ty_);
-}
-
-void KernelTable::init(double z, double k_max) {
-    const auto& g = p_->geometry();
-    for (std::size_t i = 0; i < tx_; ++i)
-        for (std::size_t j = 0; j < ty_; ++j) {
-            double x = i * g.dx, y = j * g.dy;
-            if (p_->kind() == KernelKind::Fresnel) {
-                bool aliased = k_max > 0 && (k_max * x / z > kPi / g.dx || k_max * y / z > kPi / g.dy);
-                len_[i * ty_ + j] = z + (x * x + y * y) / (2 * z);
-                amp_[i * ty_ + j] = aliased ? 0.0 : 1.0 / z;
-            } else {
-                double r = std::sqrt(x * x + y * y + z * z);
-                len_[i * ty_ + j] = r;
-                amp_[i * ty_ + j] = 1.0 / r;
-            }
-        }
-}
-
-void KernelTable::set(double k) {
-    for (std::size_t i = 0; i < val_.size(); ++i) val_[i] = std::polar(amp_[i], k * len_[i]);
-}
-
-void KernelTable::set_step(double dk) {
-    for (std::size_t i = 0; i < val_.size(); ++i) step_[i] = std::polar(1.0, dk * len_[i]);
-}
-
-void KernelTable::advance() {
-    cmul_inplace(val_.data(), step_.data(), val_.size());
-}
-
-void KernelTable::scatter(cfloat* out) const { scatter_rows(out, p_->mx()); }
-
-void KernelTable::scatter_rows(cfloat* out, std::size_t rows) const {
-    std::size_t my = p_->my();
-    for (std::size_t jx = 0; jx < rows; ++jx) {
-        cfloat* row = out + jx * my;
-        long ix = mapx_[jx];
-        if (ix < 0) {
-            for (std::size_t jy = 0; jy < my; ++jy) row[jy] = 0;
-            continue;
-        }
-        const std::complex<double>* t = &val_[static_cast<std::size_t>(ix) * ty_];
-        for (std::size_t jy = 0; jy < my; ++jy) {
-            long iy = mapy_[jy];
-            row[jy] = iy < 0 ? cfloat(0) : static_cast<cfloat>(t[iy]);
-        }
-    }
 }
 
 std::vector<std::complex<double>> rsd_direct(const PlaneGeometry& g, KernelKind kind, const cfloat* u1, double k,
@@ -159,6 +96,26 @@ std::vector<std::complex<double>> rsd_direct(const PlaneGeometry& g, KernelKind 
                     s += std::complex<double>(u1[a * g.ny_in + b]) * kernel_value(kind, x, y, z, k);
                 }
             out[i * g.ny_out + j] = s * (g.dx * g.dy);
+        }
+    return out;
+}
+
+std::vector<std::complex<double>> perspective_direct(const PerspectiveGeometry& g, KernelKind kind,
+                                                     const std::vector<cfloat>& u1, double k, double z, double scale) {
+    double d = g.voxel * scale;
+    std::vector<std::complex<double>> out(g.nx_out * g.ny_out);
+    for (std::size_t i = 0; i < g.nx_out; ++i)
+        for (std::size_t j = 0; j < g.ny_out; ++j) {
+            double xo = g.cx + (static_cast<double>(i) - static_cast<double>(g.nx_out / 2)) * d;
+            double yo = g.cy + (static_cast<double>(j) - static_cast<double>(g.ny_out / 2)) * d;
+            std::complex<double> s = 0;
+            for (std::size_t a = 0; a < g.nx_in; ++a)
+                for (std::size_t b = 0; b < g.ny_in; ++b) {
+                    double xi = (static_cast<double>(a) - static_cast<double>(g.nx_in / 2)) * g.dx_in;
+                    double yi = (static_cast<double>(b) - static_cast<double>(g.ny_in / 2)) * g.dy_in;
+                    s += std::complex<double>(u1[a * g.ny_in + b]) * kernel_value(kind, xo - xi, yo - yi, z, k);
+                }
+            out[i * g.ny_out + j] = s * (g.dx_in * g.dy_in);
         }
     return out;
 }

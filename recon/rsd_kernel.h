@@ -1,9 +1,11 @@
-// The RSD propagation of one monochromatic wavefront between parallel planes by FFT convolution
-// (Eq. 2.14, discrete form Eq. 3.5 computed as Eq. 3.6), with the zero padding and kernel steps of
-// Sec. 3.3: the input is zero-padded to a grid of M >= N_in + N_out - 1 samples per axis so the
-// circular convolution equals the linear one on the output window, the kernel is sampled on that
-// padded grid at the offsets the window needs, both are transformed, multiplied, inverse
-// transformed and the window is cropped.
+// The RSD kernel, and the thesis's discrete propagation of one monochromatic wavefront between
+// parallel planes (Eq. 2.14, discrete form Eq. 3.5 computed as Eq. 3.6) with the zero padding and
+// kernel steps of Sec. 3.3: the input is zero-padded to a grid of M >= N_in + N_out - 1 samples per
+// axis so the circular convolution equals the linear one on the output window, the kernel is
+// sampled on that padded grid at the offsets the window needs, both are transformed, multiplied,
+// inverse transformed and the window is cropped. The reconstruction engine does not sample the
+// kernel (rsd_spectral.h); these are its references: the sampled-kernel propagation and the direct
+// sums of Eq. 3.4, used by the tests.
 //
 // Kernel sign: with H_F(Omega) = sum H(t) exp(-i Omega t) (phasor.h) the kernel that propagates the
 // wavefront back into the scene is G = exp(+i k r) / r. The seed writes Eq. 2.14 with exp(-i k r),
@@ -76,36 +78,20 @@ private:
     FftPlan fwd_, inv_, fwd1_, inv1_;
 };
 
-// The kernel of one depth on the padded grid, tabulated over the distinct |offsets| (a quarter of
-// the grid) and stepped across uniformly spaced frequencies by a complex recurrence
-// (exp(i (k + dk) r) = exp(i k r) exp(i dk r)), so no trigonometric call is made per frequency.
-class KernelTable {
-public:
-    explicit KernelTable(const RsdPropagator& p);  // allocates; init() fills a depth
-    KernelTable(const RsdPropagator& p, double z) : KernelTable(p) { init(z); }
-    // `k_max` > 0 band-limits the Fresnel kernel for wavenumbers up to k_max: offsets where its
-    // chirp's local frequency k |x| / z passes the lattice's Nyquist pi / dx (likewise y) are
-    // dropped, since their samples alias (near the wall they would add up to a spurious 1/z
-    // maximum). The RSD kernel's local frequency is below k, so it never aliases at
-    // lambda >= 2 dx and is left whole.
-    void init(double z, double k_max = 0);
-    void set(double k);       // direct evaluation at wavenumber k
-    void set_step(double dk);
-    void advance();           // k -> k + dk
-    void scatter(cfloat* padded) const;
-    // Only the first `rows` rows of the padded grid (rows x my values).
-    void scatter_rows(cfloat* out, std::size_t rows) const;
-
-private:
-    const RsdPropagator* p_;
-    std::size_t tx_, ty_;
-    std::vector<long> mapx_, mapy_;
-    std::vector<double> len_, amp_;
-    std::vector<std::complex<double>> val_, step_;
-};
-
 // Direct double-precision sum of Eq. 3.4 with delta_in = delta_out (the reference for tests).
 std::vector<std::complex<double>> rsd_direct(const PlaneGeometry& g, KernelKind kind, const cfloat* u1, double k,
                                              double z);
+
+// Perspective geometry: input lattice nx_in x ny_in at (dx_in, dy_in), centred at the wall point
+// of index (nx_in/2, ny_in/2); output nx_out x ny_out at spacing voxel*scale, centred at the output
+// sample (nx_out/2, ny_out/2), whose offset from the input centre is (cx, cy) metres.
+struct PerspectiveGeometry {
+    std::size_t nx_in = 0, ny_in = 0, nx_out = 0, ny_out = 0;
+    double dx_in = 0, dy_in = 0, voxel = 0;
+    double cx = 0, cy = 0;
+};
+// Direct sum of Eq. 3.4 with delta_in != delta_out (the reference for tests).
+std::vector<std::complex<double>> perspective_direct(const PerspectiveGeometry& g, KernelKind kind,
+                                                     const std::vector<cfloat>& u1, double k, double z, double scale);
 
 }  // namespace nlos::recon

@@ -199,11 +199,15 @@ TEST_CASE("rsd depth sections reproduce the single-section volume", "[rsd]") {
     }
     std::printf("rsd sections 3 vs 1: rel l2 %.3g, max diff / peak %.3g\n", std::sqrt(num / den), dmax / vmax);
     // Each section keeps the time window its voxels can receive light from, plus 8 pulse sigmas
-    // (the Gaussian beyond is below exp(-32)), and samples the spectrum on its own, coarser grid.
-    // Measured: 0.3% l2 (0.2% of the peak at worst; it was 0.7% with a 4-sigma margin and does
-    // not change with the spectrum threshold). We allow 1%: a wrong window, phase origin or
-    // quadrature weight (the sections' frequency spacings differ by 2x) gives tens of percent.
-    CHECK(std::sqrt(num / den) < 1e-2);
+    // (the Gaussian beyond is below exp(-32)), and samples the spectrum on its own, coarser grid,
+    // so the time-periodic extension the frequency samples imply is shorter. The band-limited
+    // transfer function's sharp edge in kappa gives the kernel faint tails beyond its window
+    // (rsd_spectral.h), which that shorter period folds back differently: measured 1.4% l2 (0.3%
+    // of the peak at worst, in the deepest, darkest planes; the sampled-kernel engine this one
+    // replaced measured 0.3%). We allow 3%: a wrong window, phase origin or quadrature weight (the
+    // sections' frequency spacings differ by 2x) gives tens of percent.
+    CHECK(std::sqrt(num / den) < 3e-2);
+    CHECK(dmax / vmax < 1e-2);
     check_found(three, "rsd 3 sections");
 }
 
