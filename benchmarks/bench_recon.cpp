@@ -9,9 +9,11 @@
 // --wall-size scales the wall and the targets' lateral positions together (default 2 m), so a
 // scaling run can keep the wall spacing fixed while N grows.
 // Usage: bench_recon --method lct --n 64 --bins 512 [--threads 2] [--sections S] [--frequency-block F]
+//        [--scan confocal|single] [--repeat R (median of R runs in the process)]
 //        [--wall-size 2] [--filter laplacian|log] [--frames F]
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -33,6 +35,22 @@ static double time_fft(const std::vector<int>& dims, int howmany, int repeats) {
     fwd.execute(buf.data(), buf.data());
     Timer t;
     for (int r = 0; r < repeats; ++r) fwd.execute(buf.data(), buf.data());
+    return t.seconds();
+}
+
+// Seconds for a batch of `howmany` contiguous real-to-complex FFTs of n points, after a warm-up.
+static double time_r2c_batch(int n, int howmany) {
+    const int h = n / 2 + 1;
+    FftBuffer in((static_cast<std::size_t>(n) * howmany + 1) / 2), out(static_cast<std::size_t>(h) * howmany);
+    float* r = reinterpret_cast<float*>(in.data());
+    FftPlan p(fft_make_plan(0, true, [&](unsigned fl) {
+        return fftwf_plan_many_dft_r2c(1, &n, howmany, r, nullptr, 1, n, reinterpret_cast<fftwf_complex*>(out.data()),
+                                       nullptr, 1, h, fl);
+    }));
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n) * howmany; ++i) r[i] = static_cast<float>(i % 11);
+    p.execute();
+    Timer t;
+    p.execute();
     return t.seconds();
 }
 
@@ -71,8 +89,13 @@ int main(int argc, char** argv) {
     app.add_option("--wall-size", wall, "Wall side (m); the targets' lateral positions scale with it")
         ->check(CLI::PositiveNumber);
     app.add_option("--filter", filter, "fbp: laplacian | log");
-    int frames = 0;
+    int frames = 0, repeat = 1;
+    std::string scan = "confocal";
+    app.add_option("--scan", scan, "Synthetic scan: confocal | single (one laser point at the wall centre)")
+        ->check(CLI::IsMember({"confocal", "single"}));
     app.add_option("--frames", frames, "rsd-transient: output frames (0: every bin)");
+    app.add_option("--repeat", repeat, "Runs of the method in this process; the time printed is their median")
+        ->check(CLI::PositiveNumber);
     CLI11_PARSE(app, argc, argv);
     fft_init_threads(threads);
 
@@ -86,7 +109,9 @@ int main(int argc, char** argv) {
     std::vector<recon::PointTarget> pts = {{{0.1 * s, -0.2 * s, 0.45 * depth_max}, 1.0},
                                            {{-0.3 * s, 0.25 * s, 0.6 * depth_max}, 1.0},
                                            {{0.0, 0.0, 0.75 * depth_max}, 1.0}};
-    Capture c = recon::synth_confocal(pts, n, n, wall, so);
+    // Single laser: one laser point at the wall's centre (paths laser -> point -> sensor).
+    Capture c = scan == "single" ? recon::synth_single_laser(pts, Vec3(0, 0, 0), n, n, wall, so)
+                                 : recon::synth_confocal(pts, n, n, wall, so);
     double capture_bytes = sizeof(float) * static_cast<double>(c.H.size());
 
     recon::Params p;
@@ -99,9 +124,15 @@ int main(int argc, char** argv) {
     p.quiet = true;
     p.input_path = "synthetic";
     const auto& m = recon::find_method(method);
-    Timer t;
-    Volume v = m.run(c, p);
-    double secs = t.seconds();
+    Volume v;
+    std::vector<double> times;
+    for (int r = 0; r < repeat; ++r) {
+        Timer t;
+        v = m.run(c, p);
+        times.push_back(t.seconds());
+    }
+    std::sort(times.begin(), times.end());
+    double secs = times[times.size() / 2];
     double peak = peak_memory_bytes();
     double plan_s = fft_planning_seconds();  // the method's share of `secs` spent in FFTW's planner
 
@@ -132,13 +163,15 @@ int main(int argc, char** argv) {
         floor_s = time_r2c_pair(2 * T, 2 * N, 2 * N);
         floor_desc = "r2c + c2r 3D FFT " + std::to_string(2 * T) + "x" + std::to_string(2 * N) + "x" + std::to_string(2 * N);
     } else if (method.rfind("rsd", 0) == 0 && v.info.contains("frequencies") && v.info.contains("padded_grid")) {
-        // Confocal rsd / rsd-fresnel sum frequencies in the spectral domain: one inverse 2D FFT per
-        // plane. rsd-photo and rsd-perspective need one per (frequency, plane).
-        // Per depth section (info.sections: its z range and kept frequencies): one forward FFT per
-        // frequency, and per plane one inverse per frequency block (rsd, rsd-fresnel) or per frequency.
+        // The confocal gated cameras (rsd, rsd-fresnel, rsd-perspective) sum frequencies in the
+        // spectral domain: one inverse 2D FFT per plane and frequency block. rsd-photo and
+        // rsd-transient need one per (frequency, plane), and rsd-transient one temporal FFT per
+        // voxel to make its frames. Per depth section (info.sections: its z range and kept
+        // frequencies): one forward 2D FFT per frequency. The temporal FFT of the capture is a
+        // batch of real-to-complex transforms of the bins.
         int px = v.info["padded_grid"][0].get<int>(), py = v.info["padded_grid"][1].get<int>();
         int fblk = std::max(1, v.info.value("frequency_block", 1));
-        bool per_block = method == "rsd" || method == "rsd-fresnel";
+        bool per_block = v.info.value("engine", std::string()).rfind("spectral sum", 0) == 0;
         int nf = 0, ninv = 0;
         for (const auto& sec : v.info["sections"]) {
             double z0 = sec["z"][0].get<double>(), z1 = sec["z"][1].get<double>();
@@ -147,10 +180,14 @@ int main(int argc, char** argv) {
             nf += f;
             ninv += planes * (per_block ? (f + fblk - 1) / fblk : f);
         }
-        floor_s = time_fft({T}, N * N, 1) + time_fft({px, py}, 1, nf) +
-                  time_fft({px, py}, 1, ninv);
+        floor_s = time_r2c_batch(T, N * N) + time_fft({px, py}, 1, nf) + time_fft({px, py}, 1, ninv);
         floor_desc = "temporal FFT + " + std::to_string(nf) + " fwd + " + std::to_string(ninv) + " inv 2D FFTs " +
                      std::to_string(px) + "x" + std::to_string(py);
+        if (v.info.contains("transient_fft_length")) {
+            int ntr = v.info["transient_fft_length"].get<int>();
+            floor_s += time_fft({ntr}, static_cast<int>(v.voxels() / v.nz()), static_cast<int>(v.nz()));
+            floor_desc += " + " + std::to_string(v.voxels()) + " temporal inv FFTs of " + std::to_string(ntr);
+        }
     } else {
         floor_desc = "none (no FFT)";
     }
@@ -158,6 +195,7 @@ int main(int argc, char** argv) {
     if (fblock > 0) method += "(frequency_block=" + std::to_string(fblock) + ")";
     if (method == "fbp") method += "(" + filter + ")";
     if (frames > 0) method += "(frames=" + std::to_string(frames) + ")";
+    if (scan != "confocal") method += "(" + scan + ")";
     std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f,%zu,%.4f\n", method.c_str(), n, n, bins, secs, peak,
                 capture_bytes, floor_s, floor_desc.c_str(), err, v.voxels(), plan_s);
     return 0;

@@ -248,6 +248,7 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
     for (std::size_t f = 0; f < nf; ++f)
         base[f] = std::polar(double(w.band.weight[f]) * w.quadrature, -w.band.omega[f] * t0);
     std::size_t nblocks = (ns + B - 1) / B;
+    const bool any_legs = std::any_of(legs.begin(), legs.end(), [](double d) { return d != 0; });
     tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t blk) {
         Buf& buf = bufs.local();
         float* in = buf.in();
@@ -269,10 +270,14 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
                 const std::size_t f1 = std::min(nf, f0 + T), i1 = std::min(nb, i0 + T);
                 for (std::size_t f = f0; f < f1; ++f) {
                     const std::size_t m = w.band.rows[f];
-                    const std::complex<double> bf = base[f];
+                    const cfloat bf = static_cast<cfloat>(base[f]);
                     cfloat* dst = &w.data[f * ns + s0];
+                    if (!any_legs) {
+                        for (std::size_t i = i0; i < i1; ++i) dst[i] = out[i * H1 + m] * bf;
+                        continue;
+                    }
                     for (std::size_t i = i0; i < i1; ++i) {
-                        std::complex<double> v = std::complex<double>(out[i * H1 + m]) * bf;
+                        std::complex<double> v = std::complex<double>(out[i * H1 + m]) * base[f];
                         if (legs[s0 + i] != 0) v *= std::polar(1.0, w.band.omega[f] * legs[s0 + i]);
                         dst[i] = static_cast<cfloat>(v);
                     }

@@ -426,7 +426,8 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                             if (mp.accumulate)
                                 for (std::size_t q = 0; q < nout; ++q) cvol[iz * nout + q] += u[q];
                             else
-                                for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] = std::abs(u[q]);
+                                for (std::size_t q = 0; q < nout; ++q)
+                                    v.data[q * nz + iz] = std::sqrt(std::norm(u[q]));  // |u|, without hypot's care for overflow
                             progress.advance();
                         });
                     }
@@ -499,6 +500,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     }
     if (o.camera == RsdCamera::Transient) {
         v.info["frames"] = s.frames;
+        v.info["transient_fft_length"] = s.n_tr;
         v.info["t_axis"] = s.confocal ? "round-trip path of a planar virtual pulse (frame t shows depth t/2 in focus)"
                                       : "path from the virtual source at the laser point";
     }

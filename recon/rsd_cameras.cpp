@@ -41,8 +41,8 @@ public:
     }
     void begin(std::size_t za, std::size_t zb, std::size_t slots) override {
         const std::size_t n = g_.nout(), planes = zb - za;
-        sums_.assign(slots, {});
-        for (auto& s : sums_) s.assign(planes * n, cfloat(0));
+        sums_.resize(slots);
+        for (auto& s : sums_) s.assign(planes * n, cfloat(0));  // reuses the storage of the last run
         t_.resize(planes * n);
         tbb::parallel_for(za, zb, [&](std::size_t iz) {
             for (std::size_t i = 0; i < g_.nx; ++i)
@@ -101,7 +101,7 @@ public:
     PhotoCamera(const CameraGrid& g, Volume& v) : g_(g), v_(v) {}
     void set_run(const SpectralBand&, double quadrature, const Vec3&) override { inv_q_ = 1.0 / quadrature; }
     void begin(std::size_t za, std::size_t zb, std::size_t slots) override {
-        sums_.assign(slots, {});
+        sums_.resize(slots);
         for (auto& s : sums_) s.assign((zb - za) * g_.nout(), 0.0f);
         za_ = za;
     }

@@ -13,6 +13,19 @@
 
 namespace nlos::recon {
 
+// Per-thread scratch of run(), kept from one run to the next.
+struct FieldPropagator::Work {
+    FftBuffer X;
+    std::vector<std::size_t> dirty;  // rows of X holding values
+    std::vector<cfloat> field;
+    std::unique_ptr<PlaneOutput::Work> out;
+    std::vector<double> kz, k;
+    std::vector<int> lo, len;
+    std::vector<float> sr, si;
+};
+
+FieldPropagator::~FieldPropagator() = default;
+
 namespace {
 
 // Y = on ? Y * (cr + i ci) : Y; X = on(j) ? Y : 0, then Y *= s; over one row's stored values.
@@ -134,31 +147,23 @@ void FieldPropagator::run(std::size_t ja, std::size_t jb, const Sink& sink) {
     const bool fresnel = p.kind() == KernelKind::Fresnel, first = ja == 0;
     std::size_t most = 0;
     for (const Freq& F : freqs_) most = std::max(most, F.count);
-    struct Work {
-        FftBuffer X;
-        std::vector<std::size_t> dirty;  // rows of X holding values
-        std::vector<cfloat> field;
-        std::unique_ptr<PlaneOutput::Work> out;
-        std::vector<double> kz, k;
-        std::vector<int> lo, len;
-        std::vector<float> sr, si;
-    };
-    tbb::enumerable_thread_specific<Work> works([&] {
-        Work w;
-        w.X = FftBuffer(p.plane());
-        w.X.zero();
-        w.field.resize(nout);
-        w.out = out_->make_work();
-        w.kz.resize(most);
-        w.k.resize(my);
-        w.lo.resize(most);
-        w.len.resize(most);
-        w.sr.resize(most);
-        w.si.resize(most);
-        return w;
-    });
+    if (!works_)
+        works_ = std::make_unique<tbb::enumerable_thread_specific<std::unique_ptr<Work>>>([this, most, my, nout] {
+            auto w = std::make_unique<Work>();
+            w->X = FftBuffer(p_->plane());
+            w->X.zero();
+            w->field.resize(nout);
+            w->out = out_->make_work();
+            w->kz.resize(most);
+            w->k.resize(my);
+            w->lo.resize(most);
+            w->len.resize(most);
+            w->sr.resize(most);
+            w->si.resize(most);
+            return w;
+        });
     tbb::parallel_for(std::size_t(0), freqs_.size(), std::size_t(1), [&](std::size_t f) {
-        Work& w = works.local();
+        Work& w = *works_->local();
         const std::size_t slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
         const Freq& F = freqs_[f];
         const double k = kfactor_ * omega_[f];

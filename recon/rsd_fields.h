@@ -10,7 +10,10 @@
 #include <complex>
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <vector>
+
+#include <tbb/enumerable_thread_specific.h>
 
 #include "core/fft.h"
 #include "recon/phasor.h"
@@ -23,6 +26,7 @@ public:
     // `omega`: the band (radians per metre); wavenumbers kfactor * omega; depths z0 + j dz, j < nz.
     FieldPropagator(const SpectralPlane& p, const PlaneOutput& out, std::vector<double> omega, double kfactor,
                     double z0, double dz, std::size_t nz);
+    ~FieldPropagator();
     // Bytes of the kept spectra, and of one thread's scratch (memory estimates before any work).
     double state_bytes() const { return 8.0 * stored_; }
     double work_bytes() const;
@@ -52,6 +56,8 @@ private:
     std::size_t nz_, next_ = 0, stored_ = 0;
     std::vector<Freq> freqs_;
     FftBuffer state_;
+    struct Work;
+    std::unique_ptr<tbb::enumerable_thread_specific<std::unique_ptr<Work>>> works_;  // kept across runs
 };
 
 }  // namespace nlos::recon

@@ -93,8 +93,9 @@ public:
         cy_.resize(ny_);
         for (std::size_t i = 0; i < nx_; ++i) cx_[i] = wrap(static_cast<long>(i) + g.ox, mx);
         for (std::size_t j = 0; j < ny_; ++j) cy_[j] = wrap(static_cast<long>(j) + g.oy, my);
-        // One row (executed on each kept row: rows need not share the planned alignment).
-        row_ = plan_lines(static_cast<int>(my), 1, 1, static_cast<int>(my), FFTW_BACKWARD, p.plane(), 0, true);
+        // One row, executed on each kept row: rows share the buffer's 64-byte alignment when a row is
+        // a multiple of 8 values long, else the plan must not assume any.
+        row_ = plan_lines(static_cast<int>(my), 1, 1, static_cast<int>(my), FFTW_BACKWARD, p.plane(), 0, my % 8 != 0);
         col_ = plan_lines(static_cast<int>(mx), static_cast<int>(ny_), 1, static_cast<int>(mx), FFTW_BACKWARD,
                           mx * ny_, 0);
     }
