@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
     app.add_option("--filter", filter, "fbp: laplacian | log");
     int frames = 0, repeat = 1;
     std::string scan = "confocal";
+    bool direct = false;
+    app.add_flag("--direct", direct, "bp, fbp: direct ellipsoidal integration (default: through the light cone)");
     app.add_option("--scan", scan, "Synthetic scan: confocal | single (one laser point at the wall centre)")
         ->check(CLI::IsMember({"confocal", "single"}));
     app.add_option("--frames", frames, "rsd-transient: output frames (0: every bin)");
@@ -121,6 +123,7 @@ int main(int argc, char** argv) {
     p.frequency_block = fblock;
     p.filter = filter;
     p.frames = frames;
+    p.direct = direct;
     p.quiet = true;
     p.input_path = "synthetic";
     const auto& m = recon::find_method(method);
@@ -196,6 +199,7 @@ int main(int argc, char** argv) {
     if (method == "fbp") method += "(" + filter + ")";
     if (frames > 0) method += "(frames=" + std::to_string(frames) + ")";
     if (scan != "confocal") method += "(" + scan + ")";
+    if (direct) method += "(direct)";
     std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f,%zu,%.4f\n", method.c_str(), n, n, bins, secs, peak,
                 capture_bytes, floor_s, floor_desc.c_str(), err, v.voxels(), plan_s);
     return 0;

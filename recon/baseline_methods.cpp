@@ -157,6 +157,8 @@ Volume run_pf_lct(const Capture& c, const Params& p) {
     return v;
 }
 
+// bp / fbp: confocal data (and --midpoint) through the light cone (lct_backproject), exact up to
+// its resampling; any other scan, or --direct, by direct ellipsoidal integration.
 Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
     Timer timer;
     ThreadScope ts(p.threads);
@@ -165,9 +167,22 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
         throw InputError("--filter", "unknown filter '" + p.filter + "' (known: laplacian, log)");
     Grid3 g = resolve_volume(c, p.volume);
     Volume v = make_volume(g, p);
-    check_method_memory(bp_memory_bytes(c, g) * (filtered ? 1.5 : 1.0), p,
-                        p.method + " of " + std::to_string(pair_count(c)) + " scan pairs");
-    backproject(c, g, p.compensate_falloff, p.quiet, v, v.info);
+    const bool light_cone = !p.direct && (c.is_confocal() || p.midpoint);
+    if (light_cone) {
+        ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
+            return lct_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1), false);
+        }, v);
+        NativeVolume nv = lct_backproject(cube, p.compensate_falloff, v.info);
+        cube = ConfocalCube();
+        resample_to_grid(nv, g, v);
+        record_native(v, nv);
+    } else {
+        check_method_memory(bp_memory_bytes(c, g) * (filtered ? 1.5 : 1.0), p,
+                            p.method + " of " + std::to_string(pair_count(c)) + " scan pairs");
+        backproject(c, g, p.compensate_falloff, p.quiet, v, v.info);
+    }
+    v.info["backprojection"] = light_cone ? "light cone (confocal cube, t -> t^2, one 3D convolution)"
+                                          : "direct ellipsoidal integration";
     if (filtered) {
         double sigma = std::isnan(p.log_sigma) ? (g.x.size() > 1 ? g.x[1] - g.x[0] : g.z[1] - g.z[0]) : p.log_sigma;
         fbp_filter(v, p.filter, sigma, v.info);
@@ -189,7 +204,8 @@ std::function<Volume(const Capture&, const Params&)> named(const char* name, F f
 }  // namespace
 
 void register_baseline_methods(std::vector<MethodInfo>& out) {
-    out.push_back({"bp", "direct-integration (ellipsoidal) backprojection, any scan geometry, O(voxels x pairs)",
+    out.push_back({"bp", "backprojection: confocal (and --midpoint) through the light cone, else (and --direct) direct "
+                         "ellipsoidal integration, any scan geometry, O(voxels x pairs)",
                    named("bp", [](const Capture& c, const Params& p) { return run_bp_common(c, p, false); })});
     out.push_back({"fbp", "filtered backprojection: bp then a 3D Laplacian (--filter laplacian) or LoG (--filter log)",
                    named("fbp", [](const Capture& c, const Params& p) { return run_bp_common(c, p, true); })});

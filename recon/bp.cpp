@@ -2,16 +2,59 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "recon/fast_math.h"
 
 namespace nlos::recon {
 
 double bp_memory_bytes(const Capture& c, const Grid3& g) {
     return 4.0 * c.H.size() + 4.0 * g.x.size() * g.y.size() * g.z.size();
 }
+
+namespace {
+
+constexpr std::size_t kBlock = 64;  // depths per block: a voxel column's accumulators stay in registers / L1
+
+// One scan pair over a block of depths z[b] of one voxel column (vectorised over b). The pair's
+// distances are sqrt(a + 2 z c + z^2) with a = |column base - x|^2 and c = (base - x) . n, for its
+// laser (al, cl) and sensor (as, cs) points (confocal: the same point). The path t reads H linearly
+// between bin centres at u = t / dt - off, zero outside [-1, nt].
+// The series is stored as consecutive bin pairs (bin k and k + 1 in one 64-bit word), so each read
+// is one load.
+template <bool confocal, bool compensate>
+NLOS_CLONES void bp_pair(const std::uint64_t* __restrict h, float nt, float off, float inv_dt, float al, float cl,
+                         float as, float cs, const float* __restrict z, std::size_t n, float* __restrict acc) {
+    for (std::size_t b = 0; b < n; ++b) {
+        const float zb = z[b], z2 = zb * zb;
+        const float rs = std::sqrt(as + 2.0f * zb * cs + z2);
+        const float rl = confocal ? rs : std::sqrt(al + 2.0f * zb * cl + z2);
+        const float u = (rl + rs) * inv_dt - off;
+        const float fl = std::floor(u);
+        const bool ok = (fl >= -1.0f) & (fl <= nt);
+        // The index is clamped rather than masked, so the two loads are plain gathers.
+        const int i = static_cast<int>(std::min(std::max(fl, -1.0f), nt)) + 1;
+        const float f = u - fl;
+        const std::uint64_t w = h[i];
+        float h0, h1;
+        const std::uint32_t w0 = static_cast<std::uint32_t>(w), w1 = static_cast<std::uint32_t>(w >> 32);
+        std::memcpy(&h0, &w0, 4);
+        std::memcpy(&h1, &w1, 4);
+        float v = (1.0f - f) * h0 + f * h1;
+        if (compensate) v *= rl * rl * rs * rs;
+        acc[b] += ok ? v : 0.0f;
+    }
+}
+
+using PairFn = void (*)(const std::uint64_t*, float, float, float, float, float, float, float, const float*, std::size_t,
+                        float*);
+
+}  // namespace
 
 void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool quiet, Volume& v,
                  nlohmann::json& info) {
@@ -21,63 +64,60 @@ void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool
     const std::size_t P = pair_count(c), nt = c.nt(), L = c.laser_grid.size(), S = c.sensor_grid.size();
     const bool exhaustive = c.is_exhaustive(), single = !exhaustive && L == 1;
     const bool confocal = !exhaustive && !single && c.is_confocal();
-    // [pair][bin] copy for contiguous reads along time.
-    std::vector<float> data(P * nt);
+    // [pair][bin pair] copy for contiguous reads along time: word i holds bins i - 1 and i (zero
+    // outside [0, nt)), i in [0, nt + 2).
+    const std::size_t row = nt + 2;
+    std::vector<std::uint64_t> data(P * row, 0);
     tbb::parallel_for(std::size_t(0), P, [&](std::size_t p) {
-        for (std::size_t k = 0; k < nt; ++k) data[p * nt + k] = c.H[k * P + p];
+        auto bits = [&](long k) -> std::uint64_t {
+            if (k < 0 || k >= static_cast<long>(nt)) return 0;
+            std::uint32_t u;
+            std::memcpy(&u, &c.H[static_cast<std::size_t>(k) * P + p], 4);
+            return u;
+        };
+        for (std::size_t i = 0; i < row; ++i)
+            data[p * row + i] = bits(static_cast<long>(i) - 1) | (bits(static_cast<long>(i)) << 32);
     });
-    std::vector<double> offset_bins(P);  // bin coordinate of path 0 plus the half-bin centre shift
-    for (std::size_t p = 0; p < P; ++p) offset_bins[p] = path_offset(c, p) / c.delta_t + 0.5;
+    std::vector<float> offset_bins(P);  // bin coordinate of path 0 plus the half-bin centre shift
+    for (std::size_t p = 0; p < P; ++p) offset_bins[p] = static_cast<float>(path_offset(c, p) / c.delta_t + 0.5);
+    std::vector<PairIndex> pairs(P);
+    for (std::size_t p = 0; p < P; ++p) pairs[p] = pair_of(c, p);
     v.x = g.x;
     v.y = g.y;
     v.z = g.z;
     v.allocate();
     const std::size_t nx = g.x.size(), ny = g.y.size(), nz = g.z.size();
-    const double inv_dt = 1.0 / c.delta_t;
+    const float inv_dt = static_cast<float>(1.0 / c.delta_t), ntf = static_cast<float>(nt);
+    std::vector<float> zf(nz);
+    for (std::size_t k = 0; k < nz; ++k) zf[k] = static_cast<float>(g.z[k]);
+    PairFn fn = confocal ? (compensate_falloff ? bp_pair<true, true> : bp_pair<true, false>)
+                         : (compensate_falloff ? bp_pair<false, true> : bp_pair<false, false>);
     Progress prog("bp", nx * ny, quiet);
-    // Per voxel column, blocks of up to kBlock depths: the distances to every laser and sensor
-    // point first, then the pairs in the outer loop so each pair's time series is read forwards
-    // (the paths grow with depth) instead of one cache miss per pair and voxel.
-    constexpr std::size_t kBlock = 64;
+    // Per voxel column: the squared distances and projections of its base point (the wall-frame
+    // point at depth 0) to every laser and sensor point, then for each block of depths every pair.
     tbb::parallel_for(std::size_t(0), nx * ny, [&](std::size_t col) {
-        std::size_t ix = col / ny, iy = col % ny;
-        std::vector<double> dl(L * kBlock), ds(S * kBlock), acc(kBlock);
+        const std::size_t ix = col / ny, iy = col % ny;
+        const Vec3 base = g.frame.to_world({g.x[ix], g.y[iy], 0.0});
+        std::vector<float> la(L), lc(L), sa(S), sc(S), acc(kBlock);
+        for (std::size_t l = 0; l < L; ++l) {
+            Vec3 d = base - c.laser_grid.xyz[l];
+            la[l] = static_cast<float>(dot(d, d));
+            lc[l] = static_cast<float>(dot(d, g.frame.n));
+        }
+        for (std::size_t s = 0; s < S; ++s) {
+            Vec3 d = base - c.sensor_grid.xyz[s];
+            sa[s] = static_cast<float>(dot(d, d));
+            sc[s] = static_cast<float>(dot(d, g.frame.n));
+        }
         for (std::size_t z0 = 0; z0 < nz; z0 += kBlock) {
             const std::size_t B = std::min(kBlock, nz - z0);
-            for (std::size_t b = 0; b < B; ++b) {
-                Vec3 pos = g.frame.to_world({g.x[ix], g.y[iy], g.z[z0 + b]});
-                for (std::size_t s = 0; s < S; ++s) ds[s * kBlock + b] = length(pos - c.sensor_grid.xyz[s]);
-                if (!confocal)
-                    for (std::size_t l = 0; l < L; ++l) dl[l * kBlock + b] = length(pos - c.laser_grid.xyz[l]);
+            std::fill(acc.begin(), acc.end(), 0.0f);
+            for (std::size_t p = 0; p < P; ++p) {
+                const PairIndex q = pairs[p];
+                fn(&data[p * row], ntf, offset_bins[p], inv_dt, la[q.laser], lc[q.laser], sa[q.sensor], sc[q.sensor],
+                   &zf[z0], B, acc.data());
             }
-            std::fill(acc.begin(), acc.end(), 0.0);
-            auto add = [&](std::size_t p, const double* rl, const double* rs) {
-                const float* h = &data[p * nt];
-                const double off = offset_bins[p];
-                for (std::size_t b = 0; b < B; ++b) {
-                    double u = (rl[b] + rs[b]) * inv_dt - off;
-                    double fl = std::floor(u);
-                    long k = static_cast<long>(fl);
-                    if (k < -1 || k >= static_cast<long>(nt)) continue;
-                    double f = u - fl;
-                    double val = 0;
-                    if (k >= 0) val += (1 - f) * h[k];
-                    if (k + 1 < static_cast<long>(nt)) val += f * h[k + 1];
-                    if (compensate_falloff) val *= rl[b] * rl[b] * rs[b] * rs[b];
-                    acc[b] += val;
-                }
-            };
-            if (exhaustive) {
-                for (std::size_t l = 0; l < L; ++l)
-                    for (std::size_t s = 0; s < S; ++s) add(l * S + s, &dl[l * kBlock], &ds[s * kBlock]);
-            } else if (single) {
-                for (std::size_t s = 0; s < S; ++s) add(s, &dl[0], &ds[s * kBlock]);
-            } else if (confocal) {
-                for (std::size_t p = 0; p < P; ++p) add(p, &ds[p * kBlock], &ds[p * kBlock]);
-            } else {
-                for (std::size_t p = 0; p < P; ++p) add(p, &dl[p * kBlock], &ds[p * kBlock]);
-            }
-            for (std::size_t b = 0; b < B; ++b) v.at(ix, iy, z0 + b) = static_cast<float>(acc[b]);
+            for (std::size_t b = 0; b < B; ++b) v.at(ix, iy, z0 + b) = acc[b];
         }
         prog.advance();
     });
@@ -85,6 +125,7 @@ void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool
     info["compensate_falloff"] = compensate_falloff;
     info["falloff_weight"] = compensate_falloff ? "|v-x_l|^2 |v-x_s|^2" : "1";
     info["time_interpolation"] = "linear between bin centres";
+    info["arithmetic"] = "float32, vectorised over depth";
     info["pairs"] = P;
 }
 

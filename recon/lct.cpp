@@ -50,7 +50,7 @@ namespace {
 // u bins of width n dt^2, split linearly between the two nearest bins. Shifts of n bins or more
 // land beyond the recorded window (and would wrap in the adjoint), so they are left out.
 // Written as real values at floats base[row * (ix * py + iy) + stride * k], normalised to unit l2.
-void build_psf(const PaddedShape& s, float* base, std::size_t row, std::size_t stride) {
+void build_psf(const PaddedShape& s, float* base, std::size_t row, std::size_t stride, bool unit_l2 = true) {
     const double bin = static_cast<double>(s.n) * s.dt * s.dt;
     const long nx = static_cast<long>(s.nx), ny = static_cast<long>(s.ny);
     double sum_sq = 0;
@@ -70,7 +70,7 @@ void build_psf(const PaddedShape& s, float* base, std::size_t row, std::size_t s
             // one column holds both taps: its squared norm is (1-f)^2 + f^2 (or (1-f)^2 at the end)
             sum_sq += (1 - f) * (1 - f) + (k0 + 1 < s.n ? f * f : 0.0);
         }
-    const float inv = static_cast<float>(1.0 / std::sqrt(sum_sq));
+    const float inv = unit_l2 ? static_cast<float>(1.0 / std::sqrt(sum_sq)) : 1.0f;
     for (auto& t : taps) base[t.first] = t.second * inv;
 }
 
@@ -114,7 +114,8 @@ void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha,
     info["fft_seconds"] = fft_s;
 }
 
-void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info) {
+void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info,
+                     bool unit_psf) {
     Timer stage;
     // As lct_filter: plans measured on the empty PSF buffer, the data buffer's from that wisdom.
     FftBuffer psf = big_buffer(s.half_padded(), false);
@@ -122,7 +123,7 @@ void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double a
     plan_real_3d(s, psf, false, true);
     FftPlan fwd = plan_real_3d(s, buf, true, false), inv = plan_real_3d(s, buf, false, false);
     zero_buffer(psf);
-    build_psf(s, reinterpret_cast<float*>(psf.data()), 2 * s.half(), 1);
+    build_psf(s, reinterpret_cast<float*>(psf.data()), 2 * s.half(), 1, unit_psf);
     info["psf_seconds"] = stage.seconds();
     Timer t;
     psf_fwd.execute();
@@ -168,6 +169,45 @@ NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nloh
     info["compensate_falloff"] = o.compensate_falloff;
     info["radiometric_scale"] = o.compensate_falloff ? "t^4 (diffuse 1/r^4)" : "none";
     info["psf"] = "light cone u - v = 4 d^2, linear split over u bins, unit l2 norm";
+    return nv;
+}
+
+NativeVolume lct_backproject(const ConfocalCube& cube, bool compensate_falloff, nlohmann::json& info) {
+    PaddedShape s = padded_shape(cube.nx, cube.ny, cube.nt, cube.dx, cube.dy, cube.dt);
+    SquareResampler rs(s.n);
+    FftBuffer buf = big_buffer(s.half_padded());
+    float* r = reinterpret_cast<float*>(buf.data());
+    // In bin units (T = t / dt), the t -> u = T^2 resampling keeps each bin's integral, so a sample
+    // at T carries density 1 / (2 T) per u bin; the light cone picks, for voxel depth z (T_v = 2z /
+    // dt) and wall offset d, the u bin of T_p = 2 sqrt(z^2 + d^2) / dt; the inverse resampling
+    // v -> z multiplies by 2 T_v. The result is sum_p (T_v / T_p) H_p(T_p): a cos(theta)-weighted
+    // backprojection. Weighting the data by T before (and by 1 / T_v after) makes it the plain sum of
+    // bp, and the falloff weight r^4 = (t / 2)^4 is a function of t alone.
+    tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
+        std::vector<float> tmp(s.n);
+        for (std::size_t iy = 0; iy < s.ny; ++iy) {
+            const float* col = cube.column(ix, iy);
+            for (std::size_t k = 0; k < s.n; ++k) {
+                const double T = k + 0.5, t = T * s.dt;
+                const double w = compensate_falloff ? T * (t * t) * (t * t) / 16 : T;
+                tmp[k] = static_cast<float>(col[k] * w);
+            }
+            rs.forward(tmp.data(), r + s.rindex(ix, iy, 0));
+        }
+    });
+    lct_filter_real(s, buf, false, 0.0, info, false);
+    NativeVolume nv = native_volume(cube, s, 0.25 * s.dt);
+    tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
+        for (std::size_t iy = 0; iy < s.ny; ++iy) {
+            float* out = nv.data.data() + (ix * s.ny + iy) * s.n;
+            rs.inverse(r + s.rindex(ix, iy, 0), out);
+            for (std::size_t k = 0; k < s.n; ++k) out[k] = static_cast<float>(out[k] / (k + 0.5));
+        }
+    });
+    info["solver"] = "light-cone domain (LCT's t -> t^2 resampling and 3D FFT convolution with the light cone)";
+    info["compensate_falloff"] = compensate_falloff;
+    info["falloff_weight"] = compensate_falloff ? "|v-x_l|^2 |v-x_s|^2" : "1";
+    info["psf"] = "light cone u - v = 4 d^2, linear split over u bins, unit sum per wall offset";
     return nv;
 }
 

@@ -48,7 +48,9 @@ FftPlan plan_real_3d(const PaddedShape& s, FftBuffer& b, bool forward, bool arra
 // normalised to unit l2 norm over the padded domain, as the authors' definePsf does.
 void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info);
 // The same for real data in the r2c layout (buf: s.half_padded() values, real rows rindex()).
-void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info);
+// unit_psf = false: the PSF's taps sum to one per wall offset instead (a plain backprojection).
+void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info,
+                     bool unit_psf = true);
 
 struct LctOptions {
     bool compensate_falloff = true;
@@ -57,5 +59,10 @@ struct LctOptions {
 
 // LCT of a confocal cube. Native grid: the cube's wall points, depths z_m = (m + 1/2) dt / 2.
 NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nlohmann::json& info);
+
+// Backprojection of a confocal cube through the light cone (O'Toole et al.'s code, without the
+// filter): bp's sum over wall points of H at the round trip 2 |v - x_p| (times |v - x_p|^4 when
+// compensating), exact up to the t -> t^2 resampling, in the time of one LCT. Same native grid.
+NativeVolume lct_backproject(const ConfocalCube& cube, bool compensate_falloff, nlohmann::json& info);
 
 }  // namespace nlos::recon

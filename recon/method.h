@@ -53,6 +53,7 @@ struct Params {
     std::string filter = "laplacian"; // fbp: laplacian | log
     double log_sigma = kAuto;         // fbp LoG sigma (metres; auto: 1 voxel)
     bool midpoint = false;            // non-confocal data -> midpoint confocal approximation
+    bool direct = false;              // bp / fbp: direct ellipsoidal integration even for confocal data
     bool compensate_falloff = true;   // LCT / f-k radiometric (r^2 / r^4) correction
     int threads = 0;                  // 0: all cores
     bool quiet = false;

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "recon/fbp.h"
@@ -58,6 +59,7 @@ double brute(const Capture& c, const Vec3& v, bool compensate) {
 void compare(const Capture& c, bool compensate) {
     Params p;
     p.quiet = true;
+    p.direct = true;  // confocal bp goes through the light cone unless asked (tested below)
     p.compensate_falloff = compensate;
     p.volume.x_min = -0.2;
     p.volume.x_max = 0.2;
@@ -80,14 +82,60 @@ void compare(const Capture& c, bool compensate) {
                 max_ref = std::max(max_ref, std::abs(ref));
                 max_err = std::max(max_err, std::abs(ref - v.at(i, j, k)));
             }
-    // Both sums run in double; the volume is stored in float (relative rounding 6e-8), so 1e-6
-    // of the largest value bounds the difference.
-    INFO("max |bp - brute| " << max_err << " of max " << max_ref);
+    // bp runs in float32 (eps = 6e-8): each pair's path u = t / dt is off by at most ~4 eps u (the
+    // squared distance's three rounded terms, the square root, the sum and the scale), which moves
+    // the linear interpolation by 4 eps u |H[k+1] - H[k]| (<= 4 eps u_max for data in [0, 1]), and
+    // the weight r_l^2 r_s^2 by 12 eps of itself; summed over the P pairs, plus the volume's own
+    // rounding. (In double the difference was 1e-6 of the peak.)
+    const double eps = 6e-8, P = static_cast<double>(c.spatial_size());
+    double u_max = 0, w_max = 1;
+    for (double z : v.z)
+        for (const Vec3& x : c.sensor_grid.xyz) {
+            double r = length(Vec3(0.3, 0.3, z) - x) + 0.6;  // beyond any voxel-to-point distance here
+            u_max = std::max(u_max, (2 * r + 4.0) / c.delta_t);
+            if (compensate) w_max = std::max(w_max, r * r * r * r);
+        }
+    const double tol = P * eps * (4 * u_max + 12 * w_max) + eps * max_ref;
+    INFO("max |bp - brute| " << max_err << " of max " << max_ref << " (tolerance " << tol << ")");
     REQUIRE(max_ref > 0);
-    CHECK(max_err <= 1e-6 * max_ref);
+    CHECK(max_err <= tol);
 }
 
 }  // namespace
+
+TEST_CASE("light-cone bp equals the brute-force double loop up to its resampling", "[recon][bp]") {
+    // A point target's response with a pulse of 8 bins FWHM (sigma = 3.4 bins): the light cone
+    // resamples t -> t^2 by bin integrals (a box of one bin: relative error (1/24) / sigma^2 = 0.4%
+    // at a Gaussian's peak) and splits each light cone linearly between two u bins (linear
+    // interpolation: (1/8) / sigma^2 = 1.1%), and the volume is resampled back to z the same way;
+    // we allow 3% of the peak.
+    SynthOptions o;
+    o.bins = 256;
+    o.delta_t = 0.008;
+    o.pulse_fwhm = 8 * o.delta_t;
+    o.t_start = 0.04;  // a window that does not start at the wall (the cube realigns it)
+    Capture c = synth_confocal({{{0.03, -0.02, 0.5}, 1.0}}, 16, 16, 0.6, o);
+    for (bool compensate : {false, true}) {
+        Params p;
+        p.quiet = true;
+        p.compensate_falloff = compensate;
+        p.volume.z_min = 0.35;
+        p.volume.z_max = 0.65;
+        Volume fast = find_method("bp").run(c, p);
+        p.direct = true;
+        Volume direct = find_method("bp").run(c, p);
+        REQUIRE(fast.data.size() == direct.data.size());
+        CHECK(fast.info["backprojection"].get<std::string>().rfind("light cone", 0) == 0);
+        double peak = 0, err = 0;
+        for (std::size_t i = 0; i < direct.data.size(); ++i) {
+            peak = std::max(peak, double(direct.data[i]));
+            err = std::max(err, std::abs(double(fast.data[i]) - direct.data[i]));
+        }
+        INFO("compensate " << compensate << ": max |light cone - direct| " << err << " of peak " << peak);
+        std::printf("light-cone bp (compensate %d): max error %.4f of the peak\n", compensate, err / peak);
+        CHECK(err < 0.03 * peak);
+    }
+}
 
 TEST_CASE("bp equals the brute-force double loop", "[recon][bp]") {
     SynthOptions o;
