@@ -1,4 +1,4 @@
-// The analytic local Fourier cone (the seed, Sec. 5.4, Fig. 5.5): near a point p the measurement
+// The analytic local Fourier cone (the thesis, Sec. 5.4, Fig. 5.5): near a point p the measurement
 // ellipsoid of a (laser l, sensor s) pair is a plane with normal b = u_l + u_s (unit vectors from p
 // to l and s), so the temporal (path) frequency nu samples the spatial frequency f = nu * b
 // (cycles per metre; confocal: f = 2 nu u). The union over the layout and the signal band is the

@@ -1,4 +1,4 @@
-// The numerical local MTF (the seed's Fig. 5.3, 5.9, 5.10): the local kernel of the measurement's
+// The numerical local MTF (the thesis's Fig. 5.3, 5.9, 5.10): the local kernel of the measurement's
 // normal operator at p, K(x) = sum over pairs of Y(x) Y(p) s(t(x) - t(p)) inside a tapered cube
 // around p, and its 3D FFT. t(x) is the pair's path length |x-l| + |x-s| (spherical: confocal,
 // elliptical: non-confocal) or its tangent-plane linearisation t(p) - (u_l+u_s).(x-p) (planar

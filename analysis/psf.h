@@ -1,4 +1,4 @@
-// Resolution and diffraction (the seed, Sec. 4.2): the RSD point-spread function of a finite
+// Resolution and diffraction (the thesis, Sec. 4.2): the RSD point-spread function of a finite
 // aperture T(x, y) (Eq. 4.16, Fig. 4.3), its spatial-frequency support, the Fresnel focusing error
 // (Eq. 4.20, Fig. 4.5), the time-domain confocal backprojection PSF, and the closed forms.
 // Apertures are w_x x w_y half-widths centred on the wall, sampled every `spacing` metres.
@@ -16,7 +16,7 @@ struct Aperture {
 };
 
 // Wave number doubling for confocal data: the round trip is a one-way trip at half speed
-// (the seed, footnote to Eq. 4.18), so the phasor field's phase runs as 2k r.
+// (the thesis, footnote to Eq. 4.18), so the phasor field's phase runs as 2k r.
 enum class Illumination { OneWay, Confocal };
 
 // Complex field U(x) = sum_w T(w) h(w - t) h*(w - x), h(r) = exp(j k r) / r, k = 2 pi / lambda

@@ -90,7 +90,7 @@ nlohmann::json run_cone_report(const ConeReportOptions& o) {
     auto files = outputs(o.out, {".json", "_half_angles.png"});
     ConeAnalysis c = analytic_cone(p, l, std::size_t(o.azimuths));
     nlohmann::json j;
-    j["figure"] = "local Fourier cone (seed Sec. 5.4, Fig. 5.3, 5.5)";
+    j["figure"] = "local Fourier cone (the thesis, Sec. 5.4, Fig. 5.3, 5.5)";
     j["layout"] = layout_json(o.layout, l);
     j["point_m"] = jvec(p);
     j["analytic"] = {{"axis", jvec(c.axis)},
@@ -168,7 +168,7 @@ nlohmann::json run_visibility_report(const VisibilityReportOptions& o) {
     auto files = outputs(o.out, {".json", "_curve.png"});
     AngleCurve pred = predicted_patch_curve(o.feature, l, o.spectral, psi);
     nlohmann::json j;
-    j["figure"] = "feature visibility under rotation (seed Sec. 5.5, Fig. 5.4, 5.7, 5.8)";
+    j["figure"] = "feature visibility under rotation (the thesis, Sec. 5.5, Fig. 5.4, 5.7, 5.8)";
     j["layout"] = layout_json(o.layout, l);
     j["feature"] = {{"kind", to_string(o.feature.kind)}, {"point_m", jvec(o.feature.p)}, {"normal", jvec(o.feature.n)},
                     {"size_m", o.feature.size}, {"corner_angle_deg", o.feature.angle_deg}, {"gap_m", o.feature.gap},

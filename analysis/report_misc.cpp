@@ -54,7 +54,7 @@ nlohmann::json run_walls_report(const WallsReportOptions& o) {
     std::string json_path = checked(o.out + ".json");
     std::vector<std::string> files = {json_path};
     nlohmann::json j;
-    j["figure"] = "invisible walls: 2D confocal data of a wall at angle theta (seed Eq. 5.4-5.5, Fig. 5.6)";
+    j["figure"] = "invisible walls: 2D confocal data of a wall at angle theta (the thesis's Eq. 5.4-5.5, Fig. 5.6)";
     j["sensors_x0_m"] = x0;
     j["bins"] = o.bins;
     j["delta_t_m"] = o.delta_t;
@@ -118,7 +118,7 @@ nlohmann::json run_psf_report(const PsfReportOptions& o) {
     std::string json_path = checked(o.out + ".json");
     std::vector<std::string> files = {json_path};
     nlohmann::json j;
-    j["figure"] = "RSD PSF with a finite aperture (seed Eq. 4.16, Fig. 4.3) and the Fresnel focusing error (Eq. 4.20, Fig. 4.5)";
+    j["figure"] = "RSD PSF with a finite aperture (the thesis's Eq. 4.16, Fig. 4.3) and the Fresnel focusing error (Eq. 4.20, Fig. 4.5)";
     j["lambda_m"] = o.lambda;
     j["aperture_half_m"] = o.aperture;
     j["spacing_m"] = o.spacing;

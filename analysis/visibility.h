@@ -1,4 +1,4 @@
-// Feature visibility (the seed, Sec. 5.5, Fig. 5.4, 5.7, 5.8): local scene features at a point p,
+// Feature visibility (the thesis, Sec. 5.5, Fig. 5.4, 5.7, 5.8): local scene features at a point p,
 // the fraction of their spectral energy the sampled Fourier cone holds, the first-order normal
 // criterion, and the same measured on reconstructions of a rotating patch.
 #pragma once

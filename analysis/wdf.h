@@ -1,4 +1,4 @@
-// Wigner distributions of 1D phasor-field wavefronts (the seed, Sec. 4.1-4.2): the WDF (Eq. 4.2),
+// Wigner distributions of 1D phasor-field wavefronts (the thesis, Sec. 4.1-4.2): the WDF (Eq. 4.2),
 // propagation by RSD (an x-convolution with the kernel's WDF, Eq. 4.8) and by Fresnel (a shear,
 // Eq. 4.9), and the RSD-Fresnel difference for confocal and non-confocal illumination (Fig. 4.2,
 // 4.4). Fields are sampled on a uniform x grid; frequencies mu are in cycles per metre.
@@ -38,7 +38,7 @@ Wdf wigner(const Field1& f, const Grid1& g);
 Field1 propagate_rsd(const Field1& f, const Grid1& g, double z, double lambda, bool conj = false);
 Field1 propagate_fresnel(const Field1& f, const Grid1& g, double z, double lambda, bool conj = false);
 
-// Eq. (4.9): W_o(x, mu) = W_i(x - z lambda mu, mu) (the seed's z mu / k with mu in radians per
+// Eq. (4.9): W_o(x, mu) = W_i(x - z lambda mu, mu) (the thesis's z mu / k with mu in radians per
 // metre), linear interpolation along x, zero outside. conj shears the other way.
 Wdf fresnel_shear(const Wdf& wi, double z, double lambda, bool conj = false);
 // Eq. (4.8): W_o(x, mu) = sum_x' W_h(x - x', mu) W_i(x', mu) dx', W_h the WDF of the RSD kernel

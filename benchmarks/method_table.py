@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The method table (the seed's Tables 2.1-2.3 in kind): every stock scene rendered with its stock
+"""The method table (the thesis's Tables 2.1-2.3 in kind): every stock scene rendered with its stock
 config, reconstructed by every method, scored against the renderer's ground truth.
 Writes benchmarks/results/method_table.csv and method_table.md.
 Usage: benchmarks/method_table.py [build-dir] [out-dir]   (Debian's python3)"""

@@ -2,7 +2,7 @@
 // Velten et al. 2012 and the phasor-field paper's FBP baselines:
 //  - "laplacian": the negative 3D Laplacian -(d2/dx2 + d2/dy2 + d2/dz2) by second differences
 //    with the physical voxel spacings (edge voxels replicated), the frequency response
-//    |k|^2 of the planar filtered backprojection (seed Eq. 5.20);
+//    |k|^2 of the planar filtered backprojection (the thesis's Eq. 5.20);
 //  - "log": the same after a separable Gaussian blur of standard deviation `sigma` metres
 //    (Laplacian of Gaussian), which keeps the filter from amplifying voxel-scale noise.
 // The output keeps the positive part (negative lobes are the filter's ringing).

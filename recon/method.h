@@ -40,7 +40,7 @@ struct Params {
     double spectrum_threshold = 1e-3;
     // rsd-perspective: output spacing at the far plane relative to the near plane (alpha = 1: none).
     double perspective_alpha = 0.5;
-    // rsd: number of depth sections (the seed's "spatial sections"), 1 = one section.
+    // rsd: number of depth sections (the thesis's "spatial sections"), 1 = one section.
     int sections = 1;
     // rsd, rsd-fresnel, rsd-perspective, rsd-photo: propagate at most this many frequencies at a
     // time (0: all at once). Lowers peak memory to one block's padded spectra, at the cost of one

@@ -1,5 +1,5 @@
 // The midpoint approximation of non-confocal data by confocal data (Lindell et al. 2019; the
-// seed's Figs. 2.7-2.8): the signal of each (laser x_l, sensor x_s) pair is placed at the midpoint
+// thesis's Figs. 2.7-2.8): the signal of each (laser x_l, sensor x_s) pair is placed at the midpoint
 // x_m = (x_l + x_s) / 2, splatted bilinearly onto a regular grid and averaged per grid point.
 // Its time is mapped by the normal-moveout correction t_c = sqrt(t^2 - |x_l - x_s|^2) (exact for a
 // point beneath the midpoint; f-k's treatment of non-confocal data), or kept as it is

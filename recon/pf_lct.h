@@ -1,4 +1,4 @@
-// Phasor fields in the LCT domain (the seed's Fig. 2.9, row 3): each confocal time series is
+// Phasor fields in the LCT domain (the thesis's Fig. 2.9, row 3): each confocal time series is
 // convolved with the phasor-field illumination, a Gaussian-modulated sinusoid of central
 // wavelength lambda (metres of path) and `cycles` cycles,
 //     K(t) = exp(i 2 pi t / lambda) exp(-t^2 / (2 sigma^2)),  sigma = cycles lambda / 6

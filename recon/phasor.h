@@ -36,7 +36,7 @@ struct PhasorPulse {
 
 // Resolves the pulse for a capture: lambda_c auto = 4x the wall spacing, raised when the bin width
 // cannot carry the pulse's band below its Nyquist frequency; an explicit value below
-// 2x the spacing, or cycles <= 0, is an InputError (the seed, Sec. 2.2: the smallest usable
+// 2x the spacing, or cycles <= 0, is an InputError (the thesis, Sec. 2.2: the smallest usable
 // wavelength is twice the largest neighbour distance).
 PhasorPulse make_pulse(const Capture& c, const Params& p);
 
@@ -67,7 +67,7 @@ SpectralBand select_band(const PhasorPulse& pulse, std::size_t n_fft, double dt,
 // Wavefronts of one virtual source: data[f * npoints + s] = P_F(Omega_f) H_F(x_l -> x_s, Omega_f)
 // for every sensor point s of laser point `laser` (confocal / single-laser data: laser = 0 and the
 // sensor grid's own pairing). When the capture's t includes the device legs, they are removed by
-// the phase exp(+i Omega d) per point (the seed's remark after Eq. 2.21).
+// the phase exp(+i Omega d) per point (the thesis's remark after Eq. 2.21).
 struct Wavefronts {
     SpectralBand band;
     std::size_t npoints = 0;

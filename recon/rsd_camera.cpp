@@ -317,9 +317,11 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         const double wave = 8.0 * omega.size() * c.sensor_grid.size();
         const double volume = 4.0 * s.frames * nout * nz, acc = accumulate ? 8.0 * nout * nz : 0.0;
         const double runbuf = s.summed ? plane_bytes * run : 0.0;
-        // Peak: loading (wavefronts + kept spectra) or running (kept spectra + run buffers + output).
-        const double load = wave + kept, running = kept + runbuf + camera + s.threads * per_thread;
-        return std::max(load, running) + volume + acc;
+        // Peak: loading (wavefronts + kept spectra + the spectra's batches), running (kept spectra +
+        // run buffers + output), or, with a complex accumulator, its magnitudes into the output.
+        const double batches = 8.0 * s.threads * 8 * s.plane->plane();
+        const double load = wave + kept + batches, running = kept + runbuf + camera + s.threads * per_thread;
+        return std::max({load + acc, running + acc + (accumulate ? 0.0 : volume), acc + volume});
     };
     MemoryPlan mp;
     mp.nf_max = nf_max;
@@ -332,12 +334,13 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
             blocks.push_back(b);
             if (b <= 8) break;
         }
-    // Planes per run: the summed camera inverts a run of planes at once (64, fewer when a plane is
-    // large); the field cameras hold per-thread sums of a run (8 planes; the transient camera the
+    // Planes per run: the summed camera inverts a run of planes at once (up to 64, as many as fit
+    // 128 MiB: each run repeats the terms' band-limit decisions and phasors, about 40% of a run at
+    // 16 planes, 10% at 64); the field cameras hold per-thread sums of a run (8 planes; the transient camera the
     // fields of every frequency of its run, so as many planes as fit a quarter of the budget).
     auto runs_for = [&](std::size_t fb) {
         std::size_t r;
-        if (s.summed) r = std::clamp<std::size_t>(static_cast<std::size_t>((256.0 * (1 << 20)) / plane_bytes), 8, 64);
+        if (s.summed) r = std::clamp<std::size_t>(static_cast<std::size_t>((128.0 * (1 << 20)) / plane_bytes), 8, 64);
         else if (o.camera == RsdCamera::Transient)
             r = std::clamp<std::size_t>(static_cast<std::size_t>(0.25 * budget / (8.0 * fb * nout)), 1, 8);
         else r = 8;
@@ -374,11 +377,13 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     double tau0 = c.t_start + 0.5 * c.delta_t;
     if (o.camera == RsdCamera::Transient)
         for (std::size_t i = 0; i < s.frames; ++i) v.t.push_back(tau0 + s.frame_bins[i] * c.delta_t);
-    // With a complex accumulator the float volume is filled only at the end, after the propagation's
-    // buffers are gone, so the two never peak together.
+    // The float volume is allocated once the first spectra are kept and their wavefronts freed, or,
+    // with a complex accumulator, only at the end, after the propagation's buffers are gone.
     std::vector<cfloat> cvol;
-    if (!mp.accumulate) v.allocate();
-    else if (s.summed) cvol.assign(nout * nz, cfloat(0));
+    if (mp.accumulate && s.summed) cvol.assign(nout * nz, cfloat(0));
+    auto allocate_volume = [&] {
+        if (!mp.accumulate && v.data.empty()) v.allocate();
+    };
 
     CameraGrid cg;
     cg.nx = s.nxo; cg.ny = s.nyo; cg.nz = nz;
@@ -415,6 +420,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                     GatedSynthesis syn(*s.plane, W.band.omega, s.kfactor);
                     syn.load(W);
                     W = Wavefronts();
+                    allocate_volume();
                     FftBuffer C = big_buffer(std::min(mp.run, zb - za) * s.plane->plane(), false);
                     for (std::size_t ja = za; ja < zb; ja += mp.run) {
                         const std::size_t jb = std::min(zb, ja + mp.run);
@@ -436,6 +442,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                     prop.load(W);
                     camera->set_run(W.band, W.quadrature, s.frame.to_local(source_position(c, l)));
                     W = Wavefronts();
+                    allocate_volume();
                     const std::size_t slots = FieldPropagator::slots();
                     for (std::size_t ja = za; ja < zb; ja += mp.run) {
                         const std::size_t jb = std::min(zb, ja + mp.run);

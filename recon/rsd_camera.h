@@ -16,7 +16,7 @@
 //            the gated image).
 //  Photo     (`rsd-photo`): sum over frequencies (and laser points) of |P_F(x_v, Omega)|^2, no time
 //            gating and no illumination position (confocal data still propagates at 2 Omega).
-// The image is |P| (the seed omits the square, which only changes contrast).
+// The image is |P| (the thesis omits the square, which only changes contrast).
 #pragma once
 #include "core/capture.h"
 #include "core/volume.h"

@@ -8,7 +8,7 @@
 // sums of Eq. 3.4, used by the tests.
 //
 // Kernel sign: with H_F(Omega) = sum H(t) exp(-i Omega t) (phasor.h) the kernel that propagates the
-// wavefront back into the scene is G = exp(+i k r) / r. The seed writes Eq. 2.14 with exp(-i k r),
+// wavefront back into the scene is G = exp(+i k r) / r. The thesis writes Eq. 2.14 with exp(-i k r),
 // which pairs with the opposite temporal sign; either consistent pairing focuses.
 #pragma once
 #include <complex>

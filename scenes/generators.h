@@ -49,7 +49,7 @@ struct BarsParams {
 };
 SceneModel bars_scene(const BarsParams& p);
 
-// The three patches of the seed's Fig. 1.2 / 5.1. Patches a and c are parallel squares of side
+// The three patches of the thesis's Fig. 1.2 / 5.1. Patches a and c are parallel squares of side
 // `size`, both turned by `tilt_deg` of yaw (front normal n = (-sin t, 0, -cos t)); a sits at
 // (+offset, 0, depth) so that its normal lines reach the scanned aperture (a square of side
 // `aperture` centred on the wall), c at (-offset, 0, depth) so that its normal lines leave the

@@ -40,7 +40,7 @@ const std::vector<SceneKind> kKinds = {
                      {"bars", "3", "bars per group"},
                      {"length", "0.3", "bar length (m)"},
                      {"group_gap", "0.06", "gap between groups (m)"}})},
-    {"three_patches", "the three patches of the seed's Fig. 1.2: a and c parallel, c's normals miss the aperture",
+    {"three_patches", "the three patches of the thesis's Fig. 1.2: a and c parallel, c's normals miss the aperture",
      {{"size", "0.3", "side of each square patch (m)"},
       {"tilt_deg", "30", "yaw of patches a and c (deg)"},
       {"offset", "0.35", "a at x = +offset, c at x = -offset (m)"},

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The rotating-patch experiment of the seed's Fig. 5.7, end to end: render a 0.2 m patch at
+# The rotating-patch experiment of the thesis's Fig. 5.7, end to end: render a 0.2 m patch at
 # 0.8 m rotated by psi = 0..60 deg (confocal 48 x 48 on a 1 m wall, 16 ps bins, 66 ps jitter),
 # reconstruct each with a method (default lct), and compare the recovered energy E(psi)/E(0) and
 # psi_1/2 with the Fourier cone's prediction for the same layout.

@@ -79,7 +79,7 @@ TEST_CASE("confocal and point illumination of an object (Fig. 4.4)", "[wdf]") {
         IlluminationWdfs c = illumination_wdfs(obj, g, z, lambda, true, 0.25, 0);
         IlluminationWdfs p = illumination_wdfs(obj, g, z, lambda, false, 0.25, 0);
         std::printf("z %.1f  RSD-Fresnel difference: confocal %.4f  point %.4f\n", z, c.difference, p.difference);
-        // The seed (Sec. 4.2, Fig. 4.4): Fresnel is the better approximation for confocal data.
+        // The thesis (Sec. 4.2, Fig. 4.4): Fresnel is the better approximation for confocal data.
         CHECK(c.difference < p.difference);
     }
     CHECK_THROWS_AS(illumination_wdfs(obj, g, 0, lambda, true, 0.25, 0), nlos::InputError);

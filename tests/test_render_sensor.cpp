@@ -1,5 +1,5 @@
 // The sensor model (jitter, Poisson counts with dark and ambient counts) and the Fourier-domain
-// histogram output (seed Eq. 2.21), and the glossy BSDF's sampling against its evaluation.
+// histogram output (the thesis's Eq. 2.21), and the glossy BSDF's sampling against its evaluation.
 #include <catch2/catch.hpp>
 
 #include <cmath>
