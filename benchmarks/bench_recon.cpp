@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <mutex>
 
+#include "core/error.h"
 #include "core/fft.h"
 #include "core/progress.h"
 #include "recon/method.h"
@@ -73,7 +74,22 @@ static double time_r2c_pair(int n0, int n1, int n2) {
     return t.seconds();
 }
 
+static int run(int argc, char** argv);
+
+// Bad input (an unknown method, a volume that does not fit in memory) is exit 2 with its message.
 int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "bench_recon: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_recon: %s\n", e.what());
+        return 1;
+    }
+}
+
+static int run(int argc, char** argv) {
     CLI::App app{"Reconstruction benchmark on a synthetic confocal capture"};
     std::string method = "lct";
     std::size_t n = 64, bins = 512;

@@ -53,8 +53,10 @@ STYLE = {  # colour, marker: fixed per method so every chart reads the same
     "bp": ("C4", "s"), "fbp-laplacian": ("C5", "D"), "fbp-log": ("C6", "P"), "lct": ("C7", "*"),
     "fk": ("C8", "h"), "pf-lct": ("C9", "X"),
 }
-# O(voxels x wall points): the direct backprojections.
-SLOW = {"bp", "fbp-laplacian", "fbp-log"}
+# O(voxels x wall points): methods that run by direct integration on the charts' captures. None
+# since bp and fbp take confocal data through the light cone (their --direct form is timed by
+# bench_recon, results/recon.csv).
+SLOW = set()
 
 
 class Options:

@@ -16,11 +16,11 @@ opt = cl.Options()
 if opt.quick:
     WALLS, BINS, REPEATS, SPP, BUDGET = [32, 64], [128, 512], 3, 1024, 60
     REPEAT_BUDGET = 1  # s: no further repeat once a method's runs add up to this
-    SKIP = {("bp", 64), ("fbp-laplacian", 64), ("fbp-log", 64), ("rsd-perspective", 64)}
+    SKIP = set()
 else:
     WALLS, BINS, REPEATS, SPP, BUDGET = [32, 64, 128], [128, 256, 512], 3, 2048, 60
     REPEAT_BUDGET = 10  # s: no further repeat once a method's runs add up to this
-    SKIP = {(m, 128) for m in cl.SLOW}  # bp at 128^2 x 512: ~11 min a run (O(N^5)), not run
+    SKIP = {(m, 128) for m in cl.SLOW}  # direct-integration methods at 128^2 x 512 (none now)
 WINDOW_PS = 512 * 32  # the stock config's window
 
 base = cl.stock_config("letter4")

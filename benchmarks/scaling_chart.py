@@ -3,7 +3,7 @@
 synthetic confocal capture of three points, wall N x N, N bins, one process per run so the peak
 memory is the method's own; the wall grows with N at a fixed 4.8 mm spacing = half a 32 ps bin, so
 the auto volume is N x N x ~N voxels for every method), on log axes with the expected slopes
-(N^3 log N for the FFT methods, N^5 for direct backprojection) drawn through each method's largest
+(N^3 log N for the FFT methods and the light-cone bp, N^5 for direct integration) drawn through each method's largest
 point; and the renderer's time against scene triangles (the stock scenes, one scan) and against
 scan points (letter 4, 8^2..128^2 wall points, fixed paths per point). Medians over repeats.
 Writes benchmarks/results/scaling.{csv,md,png} and scaling_render.{csv,md}.
@@ -22,10 +22,10 @@ opt = cl.Options()
 Q = opt.quick
 if Q:
     NS, REPEATS, BUDGET = [16, 32, 64], 1, 60
-    MAXN = {"bp": 32, "fbp-laplacian": 32, "fbp-log": 32, "rsd-perspective": 32}
+    MAXN = {}
 else:
     NS, REPEATS, BUDGET = [16, 32, 64, 128, 192], 3, 240
-    MAXN = {"bp": 64, "fbp-laplacian": 64, "fbp-log": 64, "rsd-perspective": 128}
+    MAXN = {}
 SPACING = 0.0048  # m: half the 32 ps bin's path length, the confocal depth step
 BENCH = os.path.join(opt.build, "benchmarks", "bench_recon")
 KEYS = ["method", "n", "status", "seconds", "peak_mib", "voxels", "repeats", "error"]
@@ -132,7 +132,7 @@ for ax, key, ylab in [(axes[0], "seconds", "method time (s)"), (axes[1], "peak_m
     ax.set_ylabel(ylab)
     ax.grid(True, which="both", alpha=0.3)
     cl.mark_failures(ax, [b[0] for b in bad], [b[1] for b in bad])
-axes[0].plot([], [], "k:", lw=0.8, label="expected: N^3 log N (FFT), N^5 (bp, fbp)")
+axes[0].plot([], [], "k:", lw=0.8, label="expected: N^3 log N (FFT; bp, fbp through the light cone)")
 axes[0].legend(fontsize=6, ncol=2)
 axes[0].set_title("reconstruction time")
 axes[1].set_title("peak memory (whole process, includes the capture)")
@@ -153,7 +153,8 @@ axes[3].set_title(f"render: letter 4, {RSPP} paths/point")
 axes[3].legend(fontsize=7)
 axes[3].grid(True, which="both", alpha=0.3)
 fig.suptitle("Scaling with problem size")
-cl.footer(fig, opt, "Skipped sizes: " + ", ".join(f"{m} above N={n}" for m, n in MAXN.items()))
+cl.footer(fig, opt, ("Skipped sizes: " + ", ".join(f"{m} above N={n}" for m, n in MAXN.items())) if MAXN else
+          "Every method at every size")
 fig.tight_layout(rect=(0, 0.03, 1, 0.94))
 cl.save(fig, "scaling")
 print(f"scaling: {opt.elapsed():.0f} s")

@@ -93,33 +93,42 @@ void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool
     PairFn fn = confocal ? (compensate_falloff ? bp_pair<true, true> : bp_pair<true, false>)
                          : (compensate_falloff ? bp_pair<false, true> : bp_pair<false, false>);
     Progress prog("bp", nx * ny, quiet);
-    // Per voxel column: the squared distances and projections of its base point (the wall-frame
-    // point at depth 0) to every laser and sensor point, then for each block of depths every pair.
-    tbb::parallel_for(std::size_t(0), nx * ny, [&](std::size_t col) {
-        const std::size_t ix = col / ny, iy = col % ny;
-        const Vec3 base = g.frame.to_world({g.x[ix], g.y[iy], 0.0});
-        std::vector<float> la(L), lc(L), sa(S), sc(S), acc(kBlock);
-        for (std::size_t l = 0; l < L; ++l) {
-            Vec3 d = base - c.laser_grid.xyz[l];
-            la[l] = static_cast<float>(dot(d, d));
-            lc[l] = static_cast<float>(dot(d, g.frame.n));
-        }
-        for (std::size_t s = 0; s < S; ++s) {
-            Vec3 d = base - c.sensor_grid.xyz[s];
-            sa[s] = static_cast<float>(dot(d, d));
-            sc[s] = static_cast<float>(dot(d, g.frame.n));
+    // Tiles of kTile neighbouring voxel columns (along y) share each pair's bins (their paths differ
+    // by less than a tile's width), so a pair's series is read from memory once per tile and
+    // depth block, not once per column. Per column: the squared distances and projections of its
+    // base point (the wall-frame point at depth 0) to every laser and sensor point.
+    constexpr std::size_t kTile = 8;
+    const std::size_t tiles_y = (ny + kTile - 1) / kTile;
+    tbb::parallel_for(std::size_t(0), nx * tiles_y, [&](std::size_t task) {
+        const std::size_t ix = task / tiles_y, iy0 = (task % tiles_y) * kTile, nc = std::min(kTile, ny - iy0);
+        std::vector<float> la(kTile * L), lc(kTile * L), sa(kTile * S), sc(kTile * S), acc(kTile * kBlock);
+        for (std::size_t t = 0; t < nc; ++t) {
+            const Vec3 base = g.frame.to_world({g.x[ix], g.y[iy0 + t], 0.0});
+            for (std::size_t l = 0; l < L; ++l) {
+                Vec3 d = base - c.laser_grid.xyz[l];
+                la[l * kTile + t] = static_cast<float>(dot(d, d));
+                lc[l * kTile + t] = static_cast<float>(dot(d, g.frame.n));
+            }
+            for (std::size_t s = 0; s < S; ++s) {
+                Vec3 d = base - c.sensor_grid.xyz[s];
+                sa[s * kTile + t] = static_cast<float>(dot(d, d));
+                sc[s * kTile + t] = static_cast<float>(dot(d, g.frame.n));
+            }
         }
         for (std::size_t z0 = 0; z0 < nz; z0 += kBlock) {
             const std::size_t B = std::min(kBlock, nz - z0);
             std::fill(acc.begin(), acc.end(), 0.0f);
             for (std::size_t p = 0; p < P; ++p) {
                 const PairIndex q = pairs[p];
-                fn(&data[p * row], ntf, offset_bins[p], inv_dt, la[q.laser], lc[q.laser], sa[q.sensor], sc[q.sensor],
-                   &zf[z0], B, acc.data());
+                const std::uint64_t* h = &data[p * row];
+                for (std::size_t t = 0; t < nc; ++t)
+                    fn(h, ntf, offset_bins[p], inv_dt, la[q.laser * kTile + t], lc[q.laser * kTile + t],
+                       sa[q.sensor * kTile + t], sc[q.sensor * kTile + t], &zf[z0], B, &acc[t * kBlock]);
             }
-            for (std::size_t b = 0; b < B; ++b) v.at(ix, iy, z0 + b) = acc[b];
+            for (std::size_t t = 0; t < nc; ++t)
+                for (std::size_t b = 0; b < B; ++b) v.at(ix, iy0 + t, z0 + b) = acc[t * kBlock + b];
         }
-        prog.advance();
+        prog.advance(nc);
     });
     prog.finish();
     info["compensate_falloff"] = compensate_falloff;
