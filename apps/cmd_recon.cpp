@@ -82,11 +82,14 @@ const nlos::app::Registration reg(
         app.add_option("--perspective-alpha", p.perspective_alpha,
                        "rsd-perspective: near/far spacing ratio (far spacing = voxel / alpha) [default: " +
                            num(d.perspective_alpha) + "]");
-        app.add_option("--sections", p.sections, "rsd*: depth sections [default: " + num(d.sections) + "]");
+        app.add_option("--sections", p.sections,
+                       "rsd*: depth sections, each with the time window its voxels can receive light from [default: " +
+                           num(d.sections) + "]");
         app.add_option("--frames", p.frames, "rsd-transient: output frames (0: every bin) [default: 0]");
         app.add_option("--frequency-block", p.frequency_block,
                        "rsd, rsd-fresnel, rsd-perspective, rsd-photo: propagate at most this many frequencies at a time, "
-                       "holding only their padded spectra (0: all at once) [default: 0]");
+                       "holding only their spectra (0: automatic, all at once unless the memory budget needs "
+                       "blocks) [default: 0]");
         // Baselines
         app.add_option("--snr", p.snr, "LCT Wiener filter signal-to-noise ratio; the regulariser is 1/snr, as in the authors' code [default: " + num(d.snr) + "]");
         app.add_option("--filter", p.filter, "fbp filter: laplacian | log [default: " + d.filter + "]");

@@ -43,8 +43,9 @@ struct Params {
     // rsd: number of depth sections (the thesis's "spatial sections"), 1 = one section.
     int sections = 1;
     // rsd, rsd-fresnel, rsd-perspective, rsd-photo: propagate at most this many frequencies at a
-    // time (0: all at once). Lowers peak memory to one block's padded spectra, at the cost of one
-    // more inverse FFT per depth plane per block.
+    // time (0: automatic, all at once unless the memory budget needs blocks). Lowers peak memory
+    // to one block's spectra, at the cost of one more inverse FFT per depth plane per block (the
+    // confocal gated cameras) and a complex accumulator of the volume (time-gated cameras).
     int frequency_block = 0;
     // rsd-transient: number of output frames (0: every bin of the time window).
     int frames = 0;

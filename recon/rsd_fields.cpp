@@ -142,9 +142,8 @@ void FieldPropagator::load(const Wavefronts& w) {
 
 void FieldPropagator::run(std::size_t ja, std::size_t jb, const Sink& sink) {
     if (ja != next_ || jb > nz_ || jb < ja) throw Error("FieldPropagator::run: runs must follow one another");
-    const SpectralPlane& p = *p_;
-    const std::size_t mx = p.mx(), my = p.my(), nout = out_->nx() * out_->ny();
-    const bool fresnel = p.kind() == KernelKind::Fresnel, first = ja == 0;
+    const std::size_t my = p_->my(), nout = out_->nx() * out_->ny();
+    const bool first = ja == 0;
     std::size_t most = 0;
     for (const Freq& F : freqs_) most = std::max(most, F.count);
     if (!works_)
@@ -162,9 +161,23 @@ void FieldPropagator::run(std::size_t ja, std::size_t jb, const Sink& sink) {
             w->si.resize(most);
             return w;
         });
-    tbb::parallel_for(std::size_t(0), freqs_.size(), std::size_t(1), [&](std::size_t f) {
+    // Frequencies are dealt to the slots round-robin and each slot runs its own in order, so what a
+    // sink accumulates per slot, and in which order, does not depend on the scheduling: the output
+    // is the same for every run with the same thread count.
+    const std::size_t nslots = std::min(slots(), freqs_.size());
+    tbb::parallel_for(std::size_t(0), nslots, std::size_t(1), [&](std::size_t slot) {
+        for (std::size_t f = slot; f < freqs_.size(); f += nslots) run_frequency(f, slot, ja, jb, first, sink);
+    });
+    next_ = jb;
+}
+
+void FieldPropagator::run_frequency(std::size_t f, std::size_t slot, std::size_t ja, std::size_t jb, bool first,
+                                    const Sink& sink) {
+    const SpectralPlane& p = *p_;
+    const std::size_t my = p.my();
+    const bool fresnel = p.kind() == KernelKind::Fresnel;
+    {
         Work& w = *works_->local();
-        const std::size_t slot = static_cast<std::size_t>(tbb::this_task_arena::current_thread_index());
         const Freq& F = freqs_[f];
         const double k = kfactor_ * omega_[f];
         std::fill(w.k.begin(), w.k.end(), k);
@@ -204,9 +217,7 @@ void FieldPropagator::run(std::size_t ja, std::size_t jb, const Sink& sink) {
             out_->apply(j, w.X.data(), F.row_half, w.field.data(), *w.out);
             sink(f, j, w.field.data(), slot);
         }
-    });
-    next_ = jb;
-    (void)mx;
+    }
 }
 
 }  // namespace nlos::recon

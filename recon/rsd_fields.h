@@ -33,11 +33,13 @@ public:
     // Transforms the wavefronts (one per frequency of the band); they may be freed afterwards.
     void load(const Wavefronts& w);
     // Planes [ja, jb); runs must follow one another from plane 0. For every frequency f and plane j,
-    // sink(f, j, field, slot): field holds out.nx() * out.ny() values, slot is the calling thread's
-    // index in [0, slots()) (for the sink's per-thread accumulators). Frequencies run in parallel.
+    // sink(f, j, field, slot): field holds out.nx() * out.ny() values; slot in [0, slots()) names the
+    // sequence of calls this one belongs to (for the sink's per-slot accumulators): slot s receives
+    // frequencies s, s + n, s + 2n, ... in order, n = min(slots(), band size), one slot per task,
+    // slots in parallel, so the sums a sink makes are deterministic for a given thread count.
     using Sink = std::function<void(std::size_t f, std::size_t j, const cfloat* field, std::size_t slot)>;
     void run(std::size_t ja, std::size_t jb, const Sink& sink);
-    static std::size_t slots();
+    static std::size_t slots();  // the arena's concurrency
 
 private:
     struct Row {
@@ -57,6 +59,7 @@ private:
     std::vector<Freq> freqs_;
     FftBuffer state_;
     struct Work;
+    void run_frequency(std::size_t f, std::size_t slot, std::size_t ja, std::size_t jb, bool first, const Sink& sink);
     std::unique_ptr<tbb::enumerable_thread_specific<std::unique_ptr<Work>>> works_;  // kept across runs
 };
 

@@ -286,3 +286,20 @@ TEST_CASE("frequency blocks give the volume of all frequencies at once", "[rsd][
     bad.frequency_block = -1;
     CHECK_THROWS_AS(find_method("rsd").run(conf, bad), InputError);
 }
+
+TEST_CASE("rsd cameras give the same volume on every run", "[rsd]") {
+    // The field cameras sum over frequencies in per-thread accumulators; frequencies are dealt to them
+    // by index, not by the scheduler, so two runs with the same thread count agree bit for bit.
+    Capture single = synth_single_laser({{kTarget, 1.0}}, Vec3(0.1, 0, 0), 24, 24, 0.5, synth_opts());
+    Capture conf = synth_confocal({{kTarget, 1.0}}, 24, 24, 0.5, synth_opts());
+    struct Case { const char* method; const Capture* c; };
+    for (Case k : {Case{"rsd", &single}, Case{"rsd-photo", &conf}, Case{"rsd", &conf}}) {
+        Params p = params(k.method);
+        Volume a = find_method(k.method).run(*k.c, p), b = find_method(k.method).run(*k.c, p);
+        REQUIRE(a.data.size() == b.data.size());
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < a.data.size(); ++i) differ += a.data[i] != b.data[i];
+        INFO(k.method << (k.c == &single ? " single-laser" : " confocal"));
+        CHECK(differ == 0);
+    }
+}

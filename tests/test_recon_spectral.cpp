@@ -23,6 +23,7 @@
 #include "core/units.h"
 #include "recon/fast_math.h"
 #include "recon/method.h"
+#include "recon/phasor.h"
 #include "recon/rsd_fields.h"
 #include "recon/rsd_kernel.h"
 #include "recon/rsd_spectral.h"
@@ -273,5 +274,68 @@ TEST_CASE("the band-limited transfer function converges to the direct sum of Eq.
         if (n >= 48) CHECK(focus < 0.01);
         CHECK(l2 < 0.8 * prev_l2);
         prev_l2 = l2;
+    }
+}
+
+// The cameras end to end against the same band-limited propagation evaluated directly in double
+// precision, per frequency and plane (spectral_propagate_reference), then combined as each camera's
+// equation says: confocal time-gated |sum_f u_f| (Eq. 2.20, wavenumber 2 Omega), single laser
+// |sum_f u_f exp(i Omega_f |x_v - x_ls|)| (Eq. 2.16), photography sum_f |u_f|^2 / (dOmega / 2 pi).
+// The volume's z range keeps the whole capture in the driver's time window, so both sides use the
+// same wavefronts. Float32 tolerance as above, with the sum over the band's frequencies.
+TEST_CASE("rsd cameras equal their equations evaluated directly", "[spectral]") {
+    SynthOptions so;
+    so.bins = 200;
+    so.delta_t = 0.006;
+    const Vec3 target(0.03, -0.04, 0.45), laser(0.06, 0.0, 0.0);
+    Capture conf = synth_confocal({{target, 1.0}}, 12, 12, 0.5, so);
+    Capture single = synth_single_laser({{target, 1.0}}, laser, 12, 12, 0.5, so);
+    struct Case {
+        const char* method;
+        const Capture* c;
+        int kind;  // 0 gated confocal, 1 gated single laser, 2 photo (confocal)
+    };
+    for (Case k : {Case{"rsd", &conf, 0}, Case{"rsd", &single, 1}, Case{"rsd-photo", &conf, 2}}) {
+        const Capture& c = *k.c;
+        Params p;
+        p.method = k.method;
+        p.quiet = true;
+        p.volume.z_min = 0.35;
+        p.volume.z_max = 0.55;
+        p.volume.nz = 5;
+        Volume v = find_method(k.method).run(c, p);
+        PhasorPulse pulse = make_pulse(c, p);
+        Wavefronts w = make_wavefronts(c, 0, pulse, p.spectrum_threshold);
+        REQUIRE(v.info["frequencies"].get<std::size_t>() == w.band.size());
+        PlaneGeometry g;
+        g.nx_in = g.nx_out = 12;
+        g.ny_in = g.ny_out = 12;
+        g.dx = v.x[1] - v.x[0];
+        g.dy = v.y[1] - v.y[0];
+        SpectralPlane sp = SpectralPlane::equal(g, KernelKind::Rsd);
+        auto xs = axis_positions(12, 0, g.dx), ys = axis_positions(12, 0, g.dy);
+        const double kf = k.kind == 1 ? 1.0 : 2.0, dz = v.z[1] - v.z[0];
+        std::vector<double> ref(v.data.size(), 0.0);
+        for (std::size_t j = 0; j < v.nz(); ++j) {
+            std::vector<std::complex<double>> sum(144, 0.0);
+            std::vector<double> power(144, 0.0);
+            for (std::size_t f = 0; f < w.band.size(); ++f) {
+                auto u = spectral_propagate_reference(sp, &w.data[f * w.npoints], kf * w.band.omega[f], v.z[0], dz, j,
+                                                      xs, ys);
+                for (std::size_t q = 0; q < 144; ++q) {
+                    const std::size_t i = q / 12, jj = q % 12;
+                    double t = length(Vec3(v.x[i], v.y[jj], v.z[j]) - laser);
+                    sum[q] += k.kind == 1 ? u[q] * std::polar(1.0, w.band.omega[f] * t) : u[q];
+                    power[q] += std::norm(u[q]);
+                }
+            }
+            for (std::size_t q = 0; q < 144; ++q)
+                ref[q * v.nz() + j] = k.kind == 2 ? power[q] / w.quadrature : std::abs(sum[q]);
+        }
+        double tol = tolerance(double(sp.plane()), v.nz()) * std::sqrt(double(w.band.size()));
+        double e = rel_l2(v.data, ref);
+        std::printf("%s (%s) against its equation: rel l2 %.3g (tol %.3g), %zu frequencies\n", k.method,
+                    k.kind == 1 ? "single laser" : "confocal", e, tol, w.band.size());
+        CHECK(e < tol);
     }
 }
