@@ -139,31 +139,50 @@ void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double a
     info["fft_kind"] = "real-to-complex, in place";
 }
 
-NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nlohmann::json& info) {
+namespace {
+
+// The light-cone pipeline LCT and its backprojection share: each column's bin k weighted by
+// pre(k), resampled t -> u = t^2, the 3D convolution with the light cone (lct_filter_real),
+// resampled back v -> z, and bin k of the native volume mapped by post(k, value).
+template <class Pre, class Post>
+NativeVolume light_cone(const ConfocalCube& cube, Pre pre, bool wiener, double alpha, bool unit_psf, Post post,
+                        nlohmann::json& info) {
     PaddedShape s = padded_shape(cube.nx, cube.ny, cube.nt, cube.dx, cube.dy, cube.dt);
     SquareResampler rs(s.n);
     FftBuffer buf = big_buffer(s.half_padded());
     float* r = reinterpret_cast<float*>(buf.data());
+    std::vector<double> w(s.n);
+    for (std::size_t k = 0; k < s.n; ++k) w[k] = pre(k, s.dt);
     tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
         std::vector<float> tmp(s.n);
         for (std::size_t iy = 0; iy < s.ny; ++iy) {
             const float* col = cube.column(ix, iy);
-            for (std::size_t k = 0; k < s.n; ++k) {
-                double t = (k + 0.5) * s.dt;  // bin centre, metres of path
-                tmp[k] = o.compensate_falloff ? static_cast<float>(col[k] * (t * t) * (t * t)) : col[k];
-            }
+            for (std::size_t k = 0; k < s.n; ++k) tmp[k] = static_cast<float>(col[k] * w[k]);
             rs.forward(tmp.data(), r + s.rindex(ix, iy, 0));
         }
     });
-    lct_filter_real(s, buf, true, 1.0 / o.snr, info);
+    lct_filter_real(s, buf, wiener, alpha, info, unit_psf);
     NativeVolume nv = native_volume(cube, s, 0.25 * s.dt);
     tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
         for (std::size_t iy = 0; iy < s.ny; ++iy) {
             float* out = nv.data.data() + (ix * s.ny + iy) * s.n;
             rs.inverse(r + s.rindex(ix, iy, 0), out);
-            for (std::size_t k = 0; k < s.n; ++k) out[k] = std::max(out[k], 0.0f);
+            for (std::size_t k = 0; k < s.n; ++k) out[k] = post(k, out[k]);
         }
     });
+    return nv;
+}
+
+}  // namespace
+
+NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nlohmann::json& info) {
+    // t = (k + 1/2) dt, the bin centre in metres of path; t^4 undoes the diffuse 1/r^4.
+    auto pre = [&](std::size_t k, double dt) {
+        const double t = (k + 0.5) * dt;
+        return o.compensate_falloff ? (t * t) * (t * t) : 1.0;
+    };
+    auto post = [](std::size_t, float v) { return std::max(v, 0.0f); };
+    NativeVolume nv = light_cone(cube, pre, true, 1.0 / o.snr, true, post, info);
     info["snr"] = o.snr;
     info["wiener_alpha"] = 1.0 / o.snr;
     info["compensate_falloff"] = o.compensate_falloff;
@@ -173,37 +192,18 @@ NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nloh
 }
 
 NativeVolume lct_backproject(const ConfocalCube& cube, bool compensate_falloff, nlohmann::json& info) {
-    PaddedShape s = padded_shape(cube.nx, cube.ny, cube.nt, cube.dx, cube.dy, cube.dt);
-    SquareResampler rs(s.n);
-    FftBuffer buf = big_buffer(s.half_padded());
-    float* r = reinterpret_cast<float*>(buf.data());
     // In bin units (T = t / dt), the t -> u = T^2 resampling keeps each bin's integral, so a sample
     // at T carries density 1 / (2 T) per u bin; the light cone picks, for voxel depth z (T_v = 2z /
     // dt) and wall offset d, the u bin of T_p = 2 sqrt(z^2 + d^2) / dt; the inverse resampling
     // v -> z multiplies by 2 T_v. The result is sum_p (T_v / T_p) H_p(T_p): a cos(theta)-weighted
     // backprojection. Weighting the data by T before (and by 1 / T_v after) makes it the plain sum of
     // bp, and the falloff weight r^4 = (t / 2)^4 is a function of t alone.
-    tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
-        std::vector<float> tmp(s.n);
-        for (std::size_t iy = 0; iy < s.ny; ++iy) {
-            const float* col = cube.column(ix, iy);
-            for (std::size_t k = 0; k < s.n; ++k) {
-                const double T = k + 0.5, t = T * s.dt;
-                const double w = compensate_falloff ? T * (t * t) * (t * t) / 16 : T;
-                tmp[k] = static_cast<float>(col[k] * w);
-            }
-            rs.forward(tmp.data(), r + s.rindex(ix, iy, 0));
-        }
-    });
-    lct_filter_real(s, buf, false, 0.0, info, false);
-    NativeVolume nv = native_volume(cube, s, 0.25 * s.dt);
-    tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
-        for (std::size_t iy = 0; iy < s.ny; ++iy) {
-            float* out = nv.data.data() + (ix * s.ny + iy) * s.n;
-            rs.inverse(r + s.rindex(ix, iy, 0), out);
-            for (std::size_t k = 0; k < s.n; ++k) out[k] = static_cast<float>(out[k] / (k + 0.5));
-        }
-    });
+    auto pre = [&](std::size_t k, double dt) {
+        const double T = k + 0.5, t = T * dt;
+        return compensate_falloff ? T * (t * t) * (t * t) / 16 : T;
+    };
+    auto post = [](std::size_t k, float v) { return static_cast<float>(v / (k + 0.5)); };
+    NativeVolume nv = light_cone(cube, pre, false, 0.0, false, post, info);
     info["solver"] = "light-cone domain (LCT's t -> t^2 resampling and 3D FFT convolution with the light cone)";
     info["compensate_falloff"] = compensate_falloff;
     info["falloff_weight"] = compensate_falloff ? "|v-x_l|^2 |v-x_s|^2" : "1";

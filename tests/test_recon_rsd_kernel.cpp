@@ -14,30 +14,15 @@
 #include <random>
 
 #include "core/units.h"
+#include "field_compare.h"
 #include "recon/rsd_kernel.h"
 
 using namespace nlos;
 using namespace nlos::recon;
+using nlos::test::random_field;
+using nlos::test::rel_l2;
 
 namespace {
-
-std::vector<cfloat> random_field(std::size_t n, unsigned seed) {
-    std::mt19937 rng(seed);
-    std::normal_distribution<float> g(0.0f, 1.0f);
-    std::vector<cfloat> u(n);
-    for (auto& v : u) v = {g(rng), g(rng)};
-    return u;
-}
-
-template <class A>
-double rel_l2(const A& fast, const std::vector<std::complex<double>>& ref) {
-    double num = 0, den = 0;
-    for (std::size_t i = 0; i < ref.size(); ++i) {
-        num += std::norm(std::complex<double>(fast[i]) - ref[i]);
-        den += std::norm(ref[i]);
-    }
-    return std::sqrt(num / den);
-}
 
 double tolerance(double n_total) { return 50 * 6e-8 * std::log2(n_total); }
 

@@ -21,6 +21,7 @@
 #include <random>
 
 #include "core/units.h"
+#include "field_compare.h"
 #include "recon/fast_math.h"
 #include "recon/method.h"
 #include "recon/phasor.h"
@@ -32,28 +33,12 @@
 
 using namespace nlos;
 using namespace nlos::recon;
+using nlos::test::random_field;
+using nlos::test::rel_l2;
 
 namespace {
 
 constexpr double kEps = 6e-8;
-
-std::vector<cfloat> random_field(std::size_t n, unsigned seed) {
-    std::mt19937 rng(seed);
-    std::normal_distribution<float> g(0.0f, 1.0f);
-    std::vector<cfloat> u(n);
-    for (auto& v : u) v = {g(rng), g(rng)};
-    return u;
-}
-
-template <class A, class B>
-double rel_l2(const A& fast, const B& ref) {
-    double num = 0, den = 0;
-    for (std::size_t i = 0; i < ref.size(); ++i) {
-        num += std::norm(std::complex<double>(fast[i]) - std::complex<double>(ref[i]));
-        den += std::norm(std::complex<double>(ref[i]));
-    }
-    return std::sqrt(num / den);
-}
 
 double tolerance(double n_fft, double planes) { return 50 * kEps * std::log2(n_fft) + 30 * kEps * planes; }
 
