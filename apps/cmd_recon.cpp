@@ -92,11 +92,16 @@ const nlos::app::Registration reg(
                        "blocks) [default: 0]");
         // Baselines
         app.add_option("--snr", p.snr, "LCT Wiener filter signal-to-noise ratio; the regulariser is 1/snr, as in the authors' code [default: " + num(d.snr) + "]");
-        app.add_option("--filter", p.filter, "fbp filter: laplacian | log [default: " + d.filter + "]");
+        app.add_option("--filter", p.filter,
+                       "fbp filter: auto (laplacian, or log on data with a background floor) | laplacian | log "
+                       "[default: " + d.filter + "]");
         app.add_option("--log-sigma", p.log_sigma, "fbp LoG sigma, m [default: auto, 1 voxel]");
         app.add_flag("--midpoint", p.midpoint, "Non-confocal data: midpoint approximation to confocal (LCT, f-k, bp, fbp)");
         app.add_flag("--direct", p.direct,
                      "bp, fbp: direct ellipsoidal integration also for confocal data (default: through the light cone)");
+        app.add_option("--background", p.background,
+                       "The capture's constant floor (ambient + dark counts) removed first: auto (estimated from "
+                       "the capture), none, or counts per bin [default: auto]");
         app.add_option("--compensate-falloff", p.compensate_falloff,
                        "LCT / f-k radiometric r^2 / r^4 correction (true|false) [default: true]");
         app.add_option("--max-memory", a->max_memory_gib,

@@ -79,6 +79,7 @@ Spec parse_spec(const std::string& s) {
         else if (k == "allow_aliasing") p.allow_aliasing = number(k, val) != 0;
         else if (k == "spectrum_threshold") p.spectrum_threshold = number(k, val);
         else if (k == "filter") p.filter = val;
+        else if (k == "background") p.background = val;
         else if (k == "log_sigma") p.log_sigma = number(k, val);
         else if (k == "snr") p.snr = number(k, val);
         else if (k == "midpoint") p.midpoint = number(k, val) != 0;

@@ -50,10 +50,19 @@ def letter4(n=GRID, **changes):
     return cl.with_changes(c, **changes)
 
 
-def run_point(sweep, x, cfg, labels=ALL, keys=None, tag=None):
+# The defaults before the background model (recon/background.h): no floor removed, so no falloff
+# cap either, and fbp's Laplacian (fbp-log and fbp-laplacian name their filter).
+NOISE_METHODS = ["rsd", "bp", "fbp-laplacian", "fbp-log", "lct", "fk", "pf-lct"]
+
+
+def earlier_defaults(labels):
+    return [(f"{lab} earlier defaults", cl.spec(lab, background="none")) for lab in labels]
+
+
+def run_point(sweep, x, cfg, labels=ALL, keys=None, tag=None, extra=()):
     cap = os.path.join(opt.work, f"{sweep}_{tag or x}.h5")
     cl.render(opt, cfg, cap)
-    specs = [(lab, cl.spec(lab, **(keys(lab) if keys else {}))) for lab in labels]
+    specs = [(lab, cl.spec(lab, **(keys(lab) if keys else {}))) for lab in labels] + list(extra)
     rows = cl.sweep(opt, cap, specs, budget=BUDGET)
     for r in rows:
         r.update(sweep=sweep, x=x)
@@ -79,7 +88,7 @@ def chart(name, rows, xlabel, title, logx=False, note="", xticks=None, vline=Non
             c, mk = cl.STYLE.get(m.split(" ")[0], ("k", "o"))
             pts = [r for r in rows if r["method"] == m]
             good = [r for r in pts if r["status"] == "ok"]
-            ls = "--" if "midpoint" in m or "fixed wall" in m else "-"
+            ls = "--" if "midpoint" in m or "fixed wall" in m or "earlier" in m else "-"
             ax.plot([r["x"] for r in good], [r[key] for r in good], marker=mk, color=c, ls=ls, label=m)
             bad += [(r["x"], f"{m} {r['status']}") for r in pts if r["status"] != "ok"]
         if key == "depth_rmse_cm":
@@ -111,9 +120,23 @@ def exposure():
         # per ms: 20 signal photons per scan point, 0.01 ambient and 0.001 dark counts per bin
         cfg = letter4(sensor={"photons_per_point": 20.0 * e, "ambient_per_bin": 0.01 * e,
                               "dark_counts_per_bin": 0.001 * e, "jitter_fwhm_ps": 60})
-        rows += run_point("exposure", e, cfg)
+        rows += run_point("exposure", e, cfg, extra=earlier_defaults(NOISE_METHODS))
     chart("exposure", rows, "exposure (ms, log)", "Photon budget: letter 4 under Poisson noise, dark counts, ambient light",
-          logx=True, note="20 photons/point/ms, ambient 0.01 and dark 0.001 counts/bin/ms, 60 ps jitter")
+          logx=True, note="20 photons/point/ms, ambient 0.01 and dark 0.001 counts/bin/ms, 60 ps jitter; "
+                          "dashed: the earlier defaults (no background model)")
+
+
+def ambient():
+    # At 100 ms (2000 signal photons a point), ambient from 0 to 10x the exposure sweep's 0.01/bin/ms.
+    factors = [0, 1, 10] if Q else [0, 0.5, 1, 2, 5, 10]
+    rows = []
+    for a in factors:
+        cfg = letter4(sensor={"photons_per_point": 2000.0, "ambient_per_bin": 1.0 * a, "dark_counts_per_bin": 0.1,
+                              "jitter_fwhm_ps": 60})
+        rows += run_point("ambient", a, cfg, extra=earlier_defaults(NOISE_METHODS))
+    chart("ambient", rows, "ambient light (x 1 count/bin; 2000 signal photons/point)",
+          "Ambient light at a fixed exposure: letter 4, 100 ms", note="dark 0.1 counts/bin, 60 ps jitter; dashed: the "
+          "earlier defaults (no background model)")
 
 
 RGRID = 16 if Q else 32
@@ -285,7 +308,8 @@ def rotation():
     cl.save(fig, "stability_rotation")
 
 
-SWEEPS = {"exposure": exposure, "bounces": bounces, "lambda": lam, "midpoint": midpoint, "rotation": rotation}
+SWEEPS = {"exposure": exposure, "ambient": ambient, "bounces": bounces, "lambda": lam, "midpoint": midpoint,
+          "rotation": rotation}
 if only and only not in SWEEPS:
     sys.exit(f"error: --only must be one of {', '.join(SWEEPS)}")
 for name, fn in SWEEPS.items():

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/progress.h"
+#include "recon/background.h"
 #include "recon/bp.h"
 #include "recon/fbp.h"
 #include "recon/fk.h"
@@ -95,7 +96,13 @@ ConfocalCube prepare_cube(const Capture& c, const Params& p, const Grid3& g, Ext
             "x_m = (x_l + x_s) / 2 on a regular grid (bilinear splat, averaged), t_c = sqrt(t^2 - |x_l - x_s|^2) "
             "(normal moveout)";
     v.info["max_path"] = max_path;
-    return confocal ? confocal_cube(c, "--method " + m, max_path) : midpoint_cube(c, "--method " + m, max_path);
+    const Background bg = estimate_background(c, p.background);
+    v.info["background"] = bg.info();
+    ConfocalCube cube = confocal ? confocal_cube(c, "--method " + m, max_path, &bg.floor)
+                                 : midpoint_cube(c, "--method " + m, max_path, true, &bg.floor);
+    cube.falloff_cap = bg.signal_end;
+    if (p.compensate_falloff && std::isfinite(bg.signal_end)) v.info["falloff_cap_path"] = bg.signal_end;
+    return cube;
 }
 
 Volume run_lct(const Capture& c, const Params& p) {
@@ -163,8 +170,8 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
     Timer timer;
     ThreadScope ts(p.threads);
     require_time_domain(c, p.method);
-    if (filtered && p.filter != "laplacian" && p.filter != "log")
-        throw InputError("--filter", "unknown filter '" + p.filter + "' (known: laplacian, log)");
+    if (filtered && p.filter != "laplacian" && p.filter != "log" && p.filter != "auto")
+        throw InputError("--filter", "unknown filter '" + p.filter + "' (known: auto, laplacian, log)");
     Grid3 g = resolve_volume(c, p.volume);
     Volume v = make_volume(g, p);
     const bool light_cone = !p.direct && (c.is_confocal() || p.midpoint);
@@ -179,13 +186,23 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
     } else {
         check_method_memory(bp_memory_bytes(c, g) * (filtered ? 1.5 : 1.0), p,
                             p.method + " of " + std::to_string(pair_count(c)) + " scan pairs");
-        backproject(c, g, p.compensate_falloff, p.quiet, v, v.info);
+        const Background bg = estimate_background(c, p.background);
+        v.info["background"] = bg.info();
+        backproject(c, g, p.compensate_falloff, p.quiet, v, v.info, &bg.floor, bg.signal_end);
+        if (p.compensate_falloff && std::isfinite(bg.signal_end)) v.info["falloff_cap_path"] = bg.signal_end;
     }
     v.info["backprojection"] = light_cone ? "light cone (confocal cube, t -> t^2, one 3D convolution)"
                                           : "direct ellipsoidal integration";
     if (filtered) {
         double sigma = std::isnan(p.log_sigma) ? (g.x.size() > 1 ? g.x[1] - g.x[0] : g.z[1] - g.z[0]) : p.log_sigma;
-        fbp_filter(v, p.filter, sigma, v.info);
+        std::string filter = p.filter;
+        if (filter == "auto") {
+            const bool noisy = v.info.contains("background") && v.info["background"].value("mean_counts_per_bin", 0.0) > 0;
+            filter = noisy ? "log" : "laplacian";
+            v.info["filter_auto"] = noisy ? "log: the background model found a floor (counting noise)"
+                                          : "laplacian: no background floor";
+        }
+        fbp_filter(v, filter, sigma, v.info);
     }
     record_common(v, c, p, timer);
     return v;
@@ -207,7 +224,8 @@ void register_baseline_methods(std::vector<MethodInfo>& out) {
     out.push_back({"bp", "backprojection: confocal (and --midpoint) through the light cone, else (and --direct) direct "
                          "ellipsoidal integration, any scan geometry, O(voxels x pairs)",
                    named("bp", [](const Capture& c, const Params& p) { return run_bp_common(c, p, false); })});
-    out.push_back({"fbp", "filtered backprojection: bp then a 3D Laplacian (--filter laplacian) or LoG (--filter log)",
+    out.push_back({"fbp", "filtered backprojection: bp then a 3D Laplacian (--filter laplacian) or LoG (--filter log); "
+                          "auto: LoG on data with a background floor",
                    named("fbp", [](const Capture& c, const Params& p) { return run_bp_common(c, p, true); })});
     out.push_back({"lct", "light-cone transform with Wiener filter (O'Toole et al. 2018), confocal or --midpoint",
                    named("lct", run_lct)});

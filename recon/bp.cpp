@@ -29,7 +29,8 @@ constexpr std::size_t kBlock = 64;  // depths per block: a voxel column's accumu
 // is one load.
 template <bool confocal, bool compensate>
 NLOS_CLONES void bp_pair(const std::uint64_t* __restrict h, float nt, float off, float inv_dt, float al, float cl,
-                         float as, float cs, const float* __restrict z, std::size_t n, float* __restrict acc) {
+                         float as, float cs, float cap, const float* __restrict z, std::size_t n,
+                         float* __restrict acc) {
     for (std::size_t b = 0; b < n; ++b) {
         const float zb = z[b], z2 = zb * zb;
         const float rs = std::sqrt(as + 2.0f * zb * cs + z2);
@@ -46,18 +47,23 @@ NLOS_CLONES void bp_pair(const std::uint64_t* __restrict h, float nt, float off,
         std::memcpy(&h0, &w0, 4);
         std::memcpy(&h1, &w1, 4);
         float v = (1.0f - f) * h0 + f * h1;
-        if (compensate) v *= rl * rl * rs * rs;
+        if (compensate) {
+            // r_l^2 r_s^2, its growth held where the path passes the falloff cap
+            const float q = cap / (rl + rs), q2 = q < 1.0f ? q * q : 1.0f;
+            v *= rl * rl * rs * rs * (q2 * q2);
+        }
         acc[b] += ok ? v : 0.0f;
     }
 }
 
-using PairFn = void (*)(const std::uint64_t*, float, float, float, float, float, float, float, const float*, std::size_t,
-                        float*);
+using PairFn = void (*)(const std::uint64_t*, float, float, float, float, float, float, float, float, const float*,
+                        std::size_t, float*);
 
 }  // namespace
 
 void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool quiet, Volume& v,
-                 nlohmann::json& info) {
+                 nlohmann::json& info, const std::vector<float>* floor, double falloff_cap) {
+    const float cap = static_cast<float>(falloff_cap);
     if (is_fourier(c.h_format))
         throw InputError("bp", "needs time-domain data; this capture is Fourier-domain (" +
                                    std::string(to_string(c.h_format)) + ")");
@@ -69,10 +75,12 @@ void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool
     const std::size_t row = nt + 2;
     std::vector<std::uint64_t> data(P * row, 0);
     tbb::parallel_for(std::size_t(0), P, [&](std::size_t p) {
+        const float b = floor && !floor->empty() ? (*floor)[p] : 0.0f;
         auto bits = [&](long k) -> std::uint64_t {
             if (k < 0 || k >= static_cast<long>(nt)) return 0;
+            const float h = c.H[static_cast<std::size_t>(k) * P + p] - b;
             std::uint32_t u;
-            std::memcpy(&u, &c.H[static_cast<std::size_t>(k) * P + p], 4);
+            std::memcpy(&u, &h, 4);
             return u;
         };
         for (std::size_t i = 0; i < row; ++i)
@@ -123,7 +131,7 @@ void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool
                 const std::uint64_t* h = &data[p * row];
                 for (std::size_t t = 0; t < nc; ++t)
                     fn(h, ntf, offset_bins[p], inv_dt, la[q.laser * kTile + t], lc[q.laser * kTile + t],
-                       sa[q.sensor * kTile + t], sc[q.sensor * kTile + t], &zf[z0], B, &acc[t * kBlock]);
+                       sa[q.sensor * kTile + t], sc[q.sensor * kTile + t], cap, &zf[z0], B, &acc[t * kBlock]);
             }
             for (std::size_t t = 0; t < nc; ++t)
                 for (std::size_t b = 0; b < B; ++b) v.at(ix, iy0 + t, z0 + b) = acc[t * kBlock + b];

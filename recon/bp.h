@@ -6,6 +6,8 @@
 // compensating the measurement equation's 1/r^2 per leg, else 1. O(voxels x pairs), TBB over
 // voxel columns. Peak memory: H transposed to [pair][bin] plus the volume.
 #pragma once
+#include <limits>
+
 #include <nlohmann/json.hpp>
 
 #include "recon/resample.h"
@@ -15,7 +17,10 @@ namespace nlos::recon {
 double bp_memory_bytes(const Capture& c, const Grid3& g);
 
 // Fills v (axes from g). Throws InputError for Fourier-domain data.
+// `floor`: per scan pair, subtracted from every bin first (recon/background.h; nullptr: none).
+// `falloff_cap`: the falloff weight's path stops growing there (Background::signal_end).
 void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool quiet, Volume& v,
-                 nlohmann::json& info);
+                 nlohmann::json& info, const std::vector<float>* floor = nullptr,
+                 double falloff_cap = std::numeric_limits<double>::infinity());
 
 }  // namespace nlos::recon

@@ -178,7 +178,7 @@ NativeVolume light_cone(const ConfocalCube& cube, Pre pre, bool wiener, double a
 NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nlohmann::json& info) {
     // t = (k + 1/2) dt, the bin centre in metres of path; t^4 undoes the diffuse 1/r^4.
     auto pre = [&](std::size_t k, double dt) {
-        const double t = (k + 0.5) * dt;
+        const double t = cube.falloff_t((k + 0.5) * dt);
         return o.compensate_falloff ? (t * t) * (t * t) : 1.0;
     };
     auto post = [](std::size_t, float v) { return std::max(v, 0.0f); };
@@ -199,7 +199,7 @@ NativeVolume lct_backproject(const ConfocalCube& cube, bool compensate_falloff, 
     // backprojection. Weighting the data by T before (and by 1 / T_v after) makes it the plain sum of
     // bp, and the falloff weight r^4 = (t / 2)^4 is a function of t alone.
     auto pre = [&](std::size_t k, double dt) {
-        const double T = k + 0.5, t = T * dt;
+        const double T = k + 0.5, t = cube.falloff_t(T * dt);
         return compensate_falloff ? T * (t * t) * (t * t) / 16 : T;
     };
     auto post = [](std::size_t k, float v) { return static_cast<float>(v / (k + 0.5)); };

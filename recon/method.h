@@ -51,11 +51,16 @@ struct Params {
     int frames = 0;
     // LCT / f-k / FBP
     double snr = 0.1;                 // LCT Wiener filter: signal-to-noise ratio (regulariser 1/snr, as in the LCT code)
-    std::string filter = "laplacian"; // fbp: laplacian | log
+    // fbp: laplacian | log | auto (the Laplacian on noiseless data, the Laplacian of Gaussian when
+    // the background model finds a floor: a bare second difference only amplifies counting noise)
+    std::string filter = "auto";
     double log_sigma = kAuto;         // fbp LoG sigma (metres; auto: 1 voxel)
     bool midpoint = false;            // non-confocal data -> midpoint confocal approximation
     bool direct = false;              // bp / fbp: direct ellipsoidal integration even for confocal data
     bool compensate_falloff = true;   // LCT / f-k radiometric (r^2 / r^4) correction
+    // The capture's constant floor (ambient + dark counts) removed before any method reads it:
+    // "auto" (estimated from the capture, recon/background.h), "none", or counts per bin.
+    std::string background = "auto";
     int threads = 0;                  // 0: all cores
     bool quiet = false;
     double max_memory_bytes = 0;      // 0: the machine's available memory

@@ -13,7 +13,9 @@ namespace nlos::recon {
 
 // Throws InputError naming `method` for Fourier-domain data or a capture that is already confocal.
 // Bins past `max_path` (wall-to-wall path, 0: none) are dropped.
-ConfocalCube midpoint_cube(const Capture& c, const std::string& method, double max_path = 0, bool moveout = true);
+// `floor`: per spatial index of H, subtracted from every bin first (recon/background.h).
+ConfocalCube midpoint_cube(const Capture& c, const std::string& method, double max_path = 0, bool moveout = true,
+                           const std::vector<float>* floor = nullptr);
 
 // Grid size midpoint_cube would use.
 void midpoint_dims(const Capture& c, std::size_t& nx, std::size_t& ny);

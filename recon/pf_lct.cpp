@@ -45,7 +45,7 @@ NativeVolume pf_lct_reconstruct(const ConfocalCube& cube, const PfLctOptions& o,
         for (std::size_t iy = 0; iy < s.ny; ++iy) {
             const float* col = cube.column(ix, iy);
             for (std::size_t k = 0; k < s.n; ++k) {
-                double t = (k + 0.5) * s.dt;
+                double t = cube.falloff_t((k + 0.5) * s.dt);
                 scaled[k] = o.compensate_falloff ? static_cast<float>(col[k] * (t * t) * (t * t)) : col[k];
             }
             // filt[k] = sum_j scaled[k - j] K(j dt)

@@ -175,7 +175,9 @@ static void trim_band(SpectralBand& b, std::size_t f_begin, std::size_t f_end) {
 }
 
 Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPulse& pulse, double threshold,
-                           const TimeWindow& window, std::size_t f_begin, std::size_t f_end) {
+                           const TimeWindow& window, std::size_t f_begin, std::size_t f_end,
+                           const std::vector<float>* floor) {
+    const bool subtract = floor && !floor->empty();
     Wavefronts w;
     const std::size_t S = c.spatial_size();
     const std::size_t ns = c.sensor_grid.size();
@@ -259,7 +261,8 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
                 const std::size_t k1 = std::min(nk, k0 + T), i1 = std::min(nb, i0 + T);
                 for (std::size_t k = k0; k < k1; ++k) {
                     const float* row = &c.H[(r.k0 + k) * S + offset + s0];
-                    for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i];
+                    const float* b = subtract ? floor->data() + offset + s0 : nullptr;
+                    for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = subtract ? row[i] - b[i] : row[i];
                 }
             }
         // Bins nk..N-1 of every row stay zero (the padding), as made.

@@ -79,9 +79,11 @@ struct Wavefronts {
 };
 // Only frequencies [f_begin, f_end) of the selected band are kept (a frequency block); the
 // quadrature weight stays that of the whole band.
+// `floor`: per spatial index of H, subtracted from every bin first (recon/background.h).
 Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPulse& pulse, double threshold,
                            const TimeWindow& window = {}, std::size_t f_begin = 0,
-                           std::size_t f_end = std::numeric_limits<std::size_t>::max());
+                           std::size_t f_end = std::numeric_limits<std::size_t>::max(),
+                           const std::vector<float>* floor = nullptr);
 
 // The band make_wavefronts would keep (ascending; for plans and memory estimates before heavy work),
 // and its size.

@@ -98,7 +98,8 @@ double confocal_cube_bytes(const Capture& c, double max_path) {
     return 4.0 * confocal_cube_bins(c, max_path) * c.sensor_grid.size();
 }
 
-ConfocalCube confocal_cube(const Capture& c, const std::string& method, double max_path) {
+ConfocalCube confocal_cube(const Capture& c, const std::string& method, double max_path,
+                          const std::vector<float>* floor) {
     require_confocal(c, method);
     RegularAxes a = regular_axes(c, method);
     ConfocalCube q;
@@ -121,17 +122,18 @@ ConfocalCube confocal_cube(const Capture& c, const std::string& method, double m
             // Output bin k = source bin k - s, s = offset in bins; overlap of piecewise-constant bins.
             double s = path_offset(c, p) / c.delta_t;
             double sf = std::floor(s), frac = s - sf;
+            const double b = floor && !floor->empty() ? (*floor)[p] : 0.0;
             long shift = static_cast<long>(sf);
             for (std::size_t k = 0; k < q.nt; ++k) {
                 // source coordinate of the output bin start: k - s = (k - shift - 1) + (1 - frac)
                 long j = static_cast<long>(k) - shift;  // source bin aligned with output bin when frac == 0
                 double v = 0;
                 if (frac < 1e-9) {
-                    if (j >= 0 && j < static_cast<long>(nt_in)) v = c.H[j * S + p];
+                    if (j >= 0 && j < static_cast<long>(nt_in)) v = c.H[j * S + p] - b;
                 } else {
                     // output [k, k+1) covers source [j - frac, j + 1 - frac): part of bin j-1 and bin j
-                    if (j - 1 >= 0 && j - 1 < static_cast<long>(nt_in)) v += frac * c.H[(j - 1) * S + p];
-                    if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - frac) * c.H[j * S + p];
+                    if (j - 1 >= 0 && j - 1 < static_cast<long>(nt_in)) v += frac * (c.H[(j - 1) * S + p] - b);
+                    if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - frac) * (c.H[j * S + p] - b);
                 }
                 out[k] = static_cast<float>(v);
             }

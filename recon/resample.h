@@ -4,6 +4,7 @@
 // method's native volume onto the requested grid.
 #pragma once
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct ConfocalCube {
     WallFrame frame;
     std::size_t nx = 0, ny = 0, nt = 0;
     double x0 = 0, y0 = 0, dx = 0, dy = 0, dt = 0;
+    // Falloff compensation (t^4 and its kin) stops growing at this wall-to-wall path: past it the
+    // data hold noise only (recon/background.h, Background::signal_end).
+    double falloff_cap = std::numeric_limits<double>::infinity();
+    double falloff_t(double t) const { return t < falloff_cap ? t : falloff_cap; }
     std::vector<float> data;  // [ix][iy][k]
     float* column(std::size_t ix, std::size_t iy) { return data.data() + (ix * ny + iy) * nt; }
     const float* column(std::size_t ix, std::size_t iy) const { return data.data() + (ix * ny + iy) * nt; }
@@ -41,7 +46,10 @@ struct ConfocalCube {
 // when light reaches the wall (t_start and, when included, the device legs removed; fractional
 // shifts by linear overlap). Bins past `max_path` (metres of wall-to-wall path, 0: none) are
 // dropped. Throws InputError naming `method` for other scan types or irregular grids.
-ConfocalCube confocal_cube(const Capture& c, const std::string& method, double max_path = 0);
+// `floor`: per spatial index of H, subtracted from every bin first (the background model,
+// recon/background.h; nullptr: none).
+ConfocalCube confocal_cube(const Capture& c, const std::string& method, double max_path = 0,
+                          const std::vector<float>* floor = nullptr);
 
 // Bytes confocal_cube would hold (for memory checks before the work).
 double confocal_cube_bytes(const Capture& c, double max_path);

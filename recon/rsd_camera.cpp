@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/units.h"
+#include "recon/background.h"
 #include "recon/phasor.h"
 #include "recon/rsd_cameras.h"
 #include "recon/rsd_fields.h"
@@ -131,6 +132,7 @@ struct Setup {
     std::vector<TimeWindow> windows;  // per (section, source): index s * nsrc + l
     std::unique_ptr<SpectralPlane> plane;
     std::unique_ptr<PlaneOutput> out;
+    Background background;
     std::size_t za(std::size_t s) const { return s * nz / nsec; }
     std::size_t zb(std::size_t s) const { return (s + 1) * nz / nsec; }
     std::size_t nout() const { return nxo * nyo; }
@@ -260,6 +262,7 @@ Setup make_setup(const Capture& c, const Params& p, const RsdOptions& o) {
         s.n_tr = next_fast_size(c.nt() + static_cast<std::size_t>(std::ceil(6.0 * s.pulse.sigma / c.delta_t)));
     }
     resolve_windows(c, o, s);
+    s.background = estimate_background(c, p.background);
     return s;
 }
 
@@ -407,7 +410,8 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
             const TimeWindow& win = s.windows[sec * nsrc + l];
             const std::size_t nf_all = bands[sec * nsrc + l].size();
             for (std::size_t fb0 = 0; fb0 < std::max<std::size_t>(nf_all, 1); fb0 += mp.fblock) {
-                Wavefronts W = make_wavefronts(c, l, s.pulse, p.spectrum_threshold, win, fb0, fb0 + mp.fblock);
+                Wavefronts W = make_wavefronts(c, l, s.pulse, p.spectrum_threshold, win, fb0, fb0 + mp.fblock,
+                                               &s.background.floor);
                 flip_wavefronts(W, s.L);
                 if (l == 0 && fb0 == 0)
                     sec_info.push_back({{"z", {s.grid.z[za], s.grid.z[zb - 1]}},
@@ -511,6 +515,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         v.info["t_axis"] = s.confocal ? "round-trip path of a planar virtual pulse (frame t shows depth t/2 in focus)"
                                       : "path from the virtual source at the laser point";
     }
+    v.info["background"] = s.background.info();
     v.info["threads"] = s.threads;
     v.info["peak_memory_estimate_bytes"] = mp.bytes;
     v.info["run_time_s"] = timer.seconds();

@@ -1,0 +1,51 @@
+// The constant floor of a time-domain capture (ambient light and dark counts: the same expected
+// count in every bin of a scan point), estimated from the capture itself and removed before any
+// method reads it (`--background auto | none | <counts>`).
+//
+// Estimate (auto). A floor makes every bin live (nonzero at some scan point): leading dead bins are
+// the window before light or bins zeroed by --skip-bins and are skipped, and a run of 8 dead bins
+// after them means there is no floor (a noiseless render; nothing changes). The rest of the time
+// axis is cut into 16 segments; the mean over every scan point of each segment is the floor plus
+// what signal reaches that time, averaged over the wall. The segments whose mean lies within three
+// standard errors of the lowest (the Poisson error of a mean of P x bins counts when every value is
+// an integer, else 1e-3 of it) hold no signal to that precision: the quiet segments; fewer than
+// three means a decaying signal, not a floor, and nothing is removed. Each scan point's floor is the
+// mean of its own bins in the quiet segments (hundreds of bins: a standard error of sqrt(b / n)).
+// The floor is subtracted, so the data the methods see have zero mean where they hold no signal;
+// their noise remains (Poisson: variance b per bin). A method that compensates the 1/r^4 falloff
+// multiplies that noise by t^4; past `signal_end` there is nothing to compensate, so the weight is
+// held at its value there (recon/resample.h, ConfocalCube::falloff_cap).
+#pragma once
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/capture.h"
+
+namespace nlos::recon {
+
+struct Background {
+    std::string mode = "none";  // "auto", "none" or "value"
+    std::vector<float> floor;   // per spatial index of H (empty: nothing to subtract)
+    double mean = 0;            // mean floor, counts per bin
+    std::size_t quiet_bins = 0; // bins per scan point the estimate averaged (auto)
+    // Wall-to-wall path (metres) where the last time segment holding signal ends (its mean above
+    // the quiet segments' level by more than 5 standard errors); infinite when unknown (no floor,
+    // or a given one).
+    // The falloff compensation stops growing there: beyond it the data hold noise only.
+    double signal_end = std::numeric_limits<double>::infinity();
+    bool noisy() const { return mean > 0; }
+    // floor[p], or 0 when there is none.
+    float at(std::size_t p) const { return floor.empty() ? 0.0f : floor[p]; }
+    nlohmann::json info() const;
+};
+
+// `spec`: "auto", "none", or a number of counts per bin (the same for every scan point).
+// InputError naming --background for anything else, or a negative / non-finite number.
+// Fourier-domain captures: a constant floor lies at frequency 0, which no method uses; mode "none".
+Background estimate_background(const Capture& c, const std::string& spec);
+
+}  // namespace nlos::recon
