@@ -11,7 +11,7 @@
 // A method that throws gives status "failed" and the message; NaN scores give "diverged".
 // Method specs: LABEL=METHOD[,key=value...], keys: wavelength allow_aliasing cycles spectrum_threshold filter
 // log_sigma snr midpoint sections frequency_block perspective_alpha compensate_falloff x_min x_max
-// y_min y_max z_min z_max voxel voxel_z, e.g. fbp-log=fbp,filter=log  rsd-mid=lct,midpoint=1
+// y_min y_max z_min z_max voxel voxel_z background, e.g. fbp-log=fbp,filter=log  rsd-mid=lct,midpoint=1
 // --save PREFIX also writes each volume to PREFIX_LABEL.h5 (for `nlos analyze visibility --volumes`).
 // --repeat-budget S: after the first run, repeat only while the method's runs so far took less
 // than S seconds in total (slow methods then report fewer runs; `runs` says how many).

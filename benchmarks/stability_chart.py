@@ -4,6 +4,9 @@ renderer's ground truth (masked depth RMSE, SSIM of the front projection), failu
 chart edge. Sweeps (--only NAME to run one):
   exposure  letter 4 under the sensor model (render/sensor.h): photon budget, dark counts and
             ambient light all proportional to an exposure of 1..1000 ms, 60 ps jitter;
+  ambient   the same at 100 ms with the ambient light at 0..10x;
+  regularisers  lct's Wiener snr and pf-lct's wavelength swept on noiseless to 1 ms captures
+            (whether the best setting follows the noise; a table, no chart);
   bounces   the stock room (occluder, 0.5-2.5 m) with max bounce order 3..6;
   lambda    wall sampling against the phasor wavelength: letter 4 at wall spacings d with the
             phasor methods' lambda_c fixed, x = lambda_c / (2 d) (aliasing below 1), and at a fixed
@@ -14,7 +17,7 @@ chart edge. Sweeps (--only NAME to run one):
   rotation  the missing cone: a 0.2 m patch rotated by psi, energy recovered E(psi)/E(0) per method
             (nlos analyze visibility --volumes, as scripts/visibility_experiment.sh) with the cone's
             prediction.
-Writes benchmarks/results/stability_<sweep>.{csv,md,png}.
+Writes benchmarks/results/stability_<sweep>.{csv,md,png} (regularisers: csv and md).
 Usage: benchmarks/stability_chart.py [--quick | --full] [--build DIR] [--only SWEEP]"""
 import json
 import math
@@ -137,6 +140,50 @@ def ambient():
     chart("ambient", rows, "ambient light (x 1 count/bin; 2000 signal photons/point)",
           "Ambient light at a fixed exposure: letter 4, 100 ms", note="dark 0.1 counts/bin, 60 ps jitter; dashed: the "
           "earlier defaults (no background model)")
+
+
+def regularisers():
+    # Whether a regulariser should follow the noise level: LCT's Wiener snr and pf-lct's wavelength
+    # (its band-pass; cycles fixed) on captures from noiseless to 1 ms, and at 10x the ambient light.
+    # A noise-driven default is worth having only if the best setting moves with the noise.
+    spacing = 1.0 / GRID
+    snrs = [0.01, 0.1, 1, 10] if Q else [0.01, 0.03, 0.1, 0.3, 1, 3, 10, 100]
+    lams = [2, 4, 8] if Q else [2, 3, 4, 6, 8, 12]
+    specs = [(f"lct snr {v:g}", cl.spec("lct", snr=v)) for v in snrs]
+    specs += [(f"pf-lct lambda {f:g}x", cl.spec("pf-lct", wavelength=f * spacing)) for f in lams]
+    caps = [("noiseless", {})] + [
+        (f"{e} ms", {"photons_per_point": 20.0 * e, "ambient_per_bin": 0.01 * e, "dark_counts_per_bin": 0.001 * e,
+                     "jitter_fwhm_ps": 60}) for e in ([1, 100] if Q else [1, 10, 100, 1000])] + [
+        ("100 ms, 10x ambient", {"photons_per_point": 2000.0, "ambient_per_bin": 10.0, "dark_counts_per_bin": 0.1,
+                                 "jitter_fwhm_ps": 60})]
+    rows = []
+    for i, (name, sensor) in enumerate(caps):
+        cap = os.path.join(opt.work, f"regularisers_{i}.h5")
+        cl.render(opt, letter4(sensor=sensor) if sensor else letter4(), cap)
+        for r in cl.sweep(opt, cap, specs, budget=BUDGET):
+            r.update(sweep="regularisers", x=name)
+            print(f"[{opt.elapsed():5.0f} s] regularisers {name} {r['method']}: {r['status']} "
+                  f"ssim {cl.fmt(r.get('ssim'))}", flush=True)
+            rows.append(r)
+        os.remove(cap)
+    cl.write_csv("stability_regularisers", rows, KEYS)
+    best = {}
+    for r in rows:
+        if r["status"] == "ok":
+            fam = r["method"].split(" ")[0]
+            if (fam, r["x"]) not in best or r["ssim"] > best[(fam, r["x"])]["ssim"]:
+                best[(fam, r["x"])] = r
+    cl.write_pivot("stability_regularisers", rows, "method", "x",
+                   lambda r: f"{cl.fmt(r['depth_rmse_cm'], 2)} / {r['ssim']:.2f}"
+                   + (" **best**" if best.get((r["method"].split(" ")[0], r["x"])) is r else ""),
+                   f"Regularisers against the noise: letter 4, {GRID}^2, {opt.mode} mode. Exposure captures as in the "
+                   f"photon-budget sweep (20 photons/point/ms, ambient 0.01 and dark 0.001 counts/bin/ms, 60 ps "
+                   f"jitter); pf-lct's wavelength in wall spacings ({spacing * 100:.2f} cm; default 4x), lct's snr "
+                   f"default 0.1. Cells: depth RMSE (cm) / SSIM; best SSIM per method and capture marked.",
+                   row_order=[lab for lab, _ in specs])
+
+
+RGRID = 16 if Q else 32
 
 
 RGRID = 16 if Q else 32
@@ -308,7 +355,7 @@ def rotation():
     cl.save(fig, "stability_rotation")
 
 
-SWEEPS = {"exposure": exposure, "ambient": ambient, "bounces": bounces, "lambda": lam, "midpoint": midpoint,
+SWEEPS = {"exposure": exposure, "ambient": ambient, "regularisers": regularisers, "bounces": bounces, "lambda": lam, "midpoint": midpoint,
           "rotation": rotation}
 if only and only not in SWEEPS:
     sys.exit(f"error: --only must be one of {', '.join(SWEEPS)}")
