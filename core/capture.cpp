@@ -24,6 +24,16 @@ const char* to_string(HFormat f) {
 
 bool is_fourier(HFormat f) { return static_cast<int>(f) >= 10; }
 
+HFormat hformat_from_int(long long v, const std::string& where) {
+    switch (v) {
+        case 1: case 2: case 3: case 4: case 10: case 11: case 12: case 13: return static_cast<HFormat>(v);
+        default:
+            throw InputError(where, "value " + std::to_string(v) +
+                                        " is not a known H format (tal's HFormat: T_Sx_Sy 1, T_Lx_Ly_Sx_Sy 2, T_Si 3, "
+                                        "T_Li_Si 4, F_Sx_Sy 10, F_Lx_Ly_Sx_Sy 11, F_Si 12, F_Li_Si 13)");
+    }
+}
+
 WallGrid WallGrid::regular(const Vec3& center, const Vec3& u, const Vec3& v, const Vec3& normal,
                            double size_u, double size_v, std::size_t nx, std::size_t ny) {
     WallGrid g;
@@ -83,6 +93,22 @@ bool Capture::is_confocal() const {
 }
 
 void Capture::validate(const std::string& where) const {
+    validate_layout(where);
+    auto fail = [&](const std::string& field, const std::string& what) {
+        throw InputError(where + (field.empty() ? "" : ": " + field), what);
+    };
+    if (is_fourier(h_format)) {
+        if (Hf.size() != element_count()) fail("H", "complex data size does not match its shape");
+        for (auto& v : Hf)
+            if (!std::isfinite(v.real()) || !std::isfinite(v.imag())) fail("H", "contains NaN or Inf");
+    } else {
+        if (H.size() != element_count()) fail("H", "data size does not match its shape");
+        for (float v : H)
+            if (!std::isfinite(v)) fail("H", "contains NaN or Inf");
+    }
+}
+
+void Capture::validate_layout(const std::string& where) const {
     auto fail = [&](const std::string& field, const std::string& what) {
         throw InputError(where + (field.empty() ? "" : ": " + field), what);
     };
@@ -100,15 +126,10 @@ void Capture::validate(const std::string& where) const {
     for (std::size_t i = 0; i < shape.size(); ++i)
         if (shape[i] == 0) fail("H", "dimension " + std::to_string(i) + " is empty (zero bins or points)");
     if (is_fourier(h_format)) {
-        if (Hf.size() != element_count()) fail("H", "complex data size does not match its shape");
         if (frequencies.size() != nt())
             fail("scene_info.fourier.frequencies", "needs one frequency per row of H (" + std::to_string(nt()) + ")");
-        for (auto& v : Hf)
-            if (!std::isfinite(v.real()) || !std::isfinite(v.imag())) fail("H", "contains NaN or Inf");
-    } else {
-        if (H.size() != element_count()) fail("H", "data size does not match its shape");
-        for (float v : H)
-            if (!std::isfinite(v)) fail("H", "contains NaN or Inf");
+        for (double f : frequencies)
+            if (!std::isfinite(f)) fail("scene_info.fourier.frequencies", "contains NaN or Inf");
     }
     if (!std::isfinite(delta_t) || delta_t <= 0) fail("delta_t", "must be a positive bin width (metres of path)");
     if (!std::isfinite(t_start)) fail("t_start", "must be finite");

@@ -28,6 +28,9 @@ enum class GridFormat : int { Unknown = 0, N_3 = 1, X_Y_3 = 2 };
 
 const char* to_string(HFormat f);
 bool is_fourier(HFormat f);
+// tal's HFormat for a stored integer; InputError naming `where` for a value outside the enum
+// (0, UNKNOWN, included: no method can read data of an unknown layout).
+HFormat hformat_from_int(long long v, const std::string& where);
 
 // Points on the relay wall: either a list (N_3, dims = {N}) or a grid (X_Y_3, dims = {X, Y}).
 // xyz and normals are in C order: index = ix * Y + iy for a grid.
@@ -76,6 +79,10 @@ struct Capture {
     // Throws InputError (naming `where` and the field) when shapes, grids or values are inconsistent,
     // H holds NaN/Inf, or there are no bins.
     void validate(const std::string& where) const;
+    // The part of validate() that needs no data: the format, H's shape against it and against the
+    // grids, the grids, delta_t and t_start. Loaders call it with `shape` set and H still unread, so
+    // a file whose H claims more points than its grids hold fails before anything is allocated.
+    void validate_layout(const std::string& where) const;
 };
 
 // Bytes needed for a capture's H with `elements` entries of `bytes_per` bytes, checked against

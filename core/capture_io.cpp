@@ -1,11 +1,13 @@
 #include "core/capture_io.h"
 
 #include <matio.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <numeric>
 
 #include "core/atomic_file.h"
@@ -92,12 +94,9 @@ Capture read_tal(const H5File& f) {
         if (std::find_if(std::begin(known), std::end(known), [&](const char* s) { return k == s; }) == std::end(known))
             throw InputError(p + ": " + k, "unknown top-level key (tal's schema has no such field)");
     }
-    c.h_format = static_cast<HFormat>(f.read_int("H_format"));
-    if (is_fourier(c.h_format)) {
-        c.Hf = f.read_complex("H", &c.shape);
-    } else {
-        c.H = f.read_float("H", &c.shape);
-    }
+    c.h_format = hformat_from_int(f.read_int("H_format"), p + ": H_format");
+    if (!f.has("H")) throw InputError(p + ": H", "missing dataset");
+    c.shape = f.dims("H");
     int sgf = f.has("sensor_grid_format") && !f.is_null("sensor_grid_format") ? (int)f.read_int("sensor_grid_format") : 0;
     int lgf = f.has("laser_grid_format") && !f.is_null("laser_grid_format") ? (int)f.read_int("laser_grid_format") : 0;
     c.sensor_grid = read_grid(f, "sensor_grid_xyz", "sensor_grid_normals", sgf);
@@ -124,8 +123,20 @@ Capture read_tal(const H5File& f) {
     if (is_fourier(c.h_format)) {
         auto& fr = c.scene_info["fourier"]["frequencies"];
         if (!fr.is_array()) throw InputError(p + ": scene_info.fourier.frequencies", "missing for a Fourier-domain capture");
-        for (auto& v : fr) c.frequencies.push_back(v.get<double>());
+        for (auto& v : fr) {
+            if (!v.is_number()) throw InputError(p + ": scene_info.fourier.frequencies", "must be numbers");
+            c.frequencies.push_back(v.get<double>());
+        }
     }
+    // Everything H's shape must agree with is known: check it before reading (or allocating) H.
+    c.validate_layout(p);
+    double bytes = is_fourier(c.h_format) ? 8.0 : 4.0;
+    for (auto d : c.shape) bytes *= static_cast<double>(d);
+    check_fits_in_memory(bytes, p + ": H", "H");
+    std::vector<std::size_t> read_shape;
+    if (is_fourier(c.h_format)) c.Hf = f.read_complex("H", &read_shape);
+    else c.H = f.read_float("H", &read_shape);
+    if (read_shape != c.shape) throw InputError(p + ": H", "shape changed while reading");
     return c;
 }
 
@@ -162,7 +173,10 @@ std::vector<float> move_and_sum(const std::vector<float>& src, const std::vector
 Capture read_zaragoza(const H5File& f) {
     const std::string& p = f.path();
     Capture c;
-    std::vector<std::size_t> d;
+    std::vector<std::size_t> d = f.dims("data");
+    double bytes = 4.0;
+    for (auto x : d) bytes *= static_cast<double>(x);
+    check_fits_in_memory(bytes * 1.5, p + ": data", "data");  // the array and its sum over colours and bounces
     auto data = f.read_float("data", &d);
     std::vector<int> dest;
     if (d.size() == 7) {
@@ -257,17 +271,33 @@ std::vector<double> mat_to_double(matvar_t* v, const std::string& where) {
     return out;
 }
 
+void check_mat_v5(const std::string& path);
+
 // LCT / f-k captures: a confocal (x, y, t) cube in MATLAB's column-major order, t = 0 when light
 // reaches the wall (f-k's `tofgrid` gives a per-pixel offset in picoseconds that is removed here).
 // Axis convention: MATLAB index (i, j) is wall point (x_{N0-1-i}, y_{N1-1-j}); with it the letters of
 // the authors' "S U" capture read upright and unmirrored seen from the wall (checked on data_s_u.mat).
 Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOptions& opt) {
+    check_mat_v5(path);
     MatFile mf(path);
     const char* name = kind == CaptureFileKind::LctMat ? "rect_data" : "meas";
+    {
+        MatVar info(Mat_VarReadInfo(mf.m, name));
+        if (!info.v) throw InputError(path + ": " + name, "missing variable");
+        if (info.v->rank != 3) throw InputError(path + ": " + name, "expected a 3D (x, y, t) array");
+        double elems = 1;
+        for (int i = 0; i < 3; ++i) elems *= static_cast<double>(info.v->dims[i]);
+        if (elems == 0) throw InputError(path + ": " + name, "is empty");
+        // matio's copy (at most 8 bytes a value), its conversion to double, and the float capture
+        check_fits_in_memory(elems * 20.0, path + ": " + name, "the capture");
+    }
     MatVar data(Mat_VarRead(mf.m, name));
-    if (!data.v) throw InputError(path + ": " + name, "missing variable");
+    if (!data.v || !data.v->data) throw InputError(path + ": " + name, "cannot read the variable (damaged file?)");
     if (data.v->rank != 3) throw InputError(path + ": " + name, "expected a 3D (x, y, t) array");
     std::size_t n0 = data.v->dims[0], n1 = data.v->dims[1], nt_raw = data.v->dims[2];
+    if (data.v->data_size <= 0 ||
+        static_cast<double>(data.v->nbytes) < static_cast<double>(n0) * n1 * nt_raw * data.v->data_size)
+        throw InputError(path + ": " + name, "holds fewer values than its dimensions say (damaged file?)");
     auto vals = mat_to_double(data.v, path + ": " + name);
     double half = opt.half_width;
     if (half <= 0) {
@@ -320,6 +350,76 @@ Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOpt
                     {"bin_width_ps", bin_ps * ds},
                     {"half_width", half}};
     return c;
+}
+
+// MATLAB level-5 files (the format of the LCT and f-k captures): a 128-byte header, then data
+// elements, each a tag (type, byte count) and its bytes; miCOMPRESSED (15) elements are one zlib
+// stream each. matio reads a truncated or damaged file without complaint (a cut compressed array
+// comes back as zeros), so every element is checked to lie within the file and every compressed
+// stream to inflate to its end with a valid checksum before matio reads anything.
+// Other versions (7.3 = HDF5) are left to their reader.
+void check_mat_v5(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(0, std::ios::end);
+    const std::uint64_t n = static_cast<std::uint64_t>(in.tellg());
+    in.seekg(0);
+    unsigned char h[128];
+    if (n < 128 || !in.read(reinterpret_cast<char*>(h), 128))
+        throw InputError(path, "truncated MATLAB file: shorter than its 128-byte header");
+    bool swap;
+    if (h[126] == 'I' && h[127] == 'M') swap = false;
+    else if (h[126] == 'M' && h[127] == 'I') swap = true;
+    else throw InputError(path, "damaged MATLAB file: no endian indicator in its header");
+    auto u32 = [&](const unsigned char* b) {
+        std::uint32_t v = std::uint32_t(b[0]) | (std::uint32_t(b[1]) << 8) | (std::uint32_t(b[2]) << 16) |
+                          (std::uint32_t(b[3]) << 24);
+        return swap ? __builtin_bswap32(v) : v;
+    };
+    unsigned version = swap ? (unsigned(h[124]) << 8 | h[125]) : (unsigned(h[125]) << 8 | h[124]);
+    if (version != 0x0100) return;  // not level 5 (7.3 is HDF5 inside)
+    std::uint64_t at = 128;
+    std::vector<unsigned char> chunk(1 << 20), sink(1 << 18);
+    while (at < n) {
+        auto where = [&] { return "element at byte " + std::to_string(at); };
+        unsigned char tag[8];
+        if (n - at < 8 || !in.seekg(static_cast<std::streamoff>(at)) || !in.read(reinterpret_cast<char*>(tag), 8))
+            throw InputError(path, "truncated MATLAB file: " + where() + " has no complete tag");
+        std::uint32_t type = u32(tag), count = u32(tag + 4);
+        if (type >> 16) {  // small data element: 1-4 bytes packed in the tag
+            at += 8;
+            continue;
+        }
+        if (count > n - at - 8)
+            throw InputError(path, "truncated MATLAB file: " + where() + " declares " + std::to_string(count) +
+                                       " bytes, " + std::to_string(n - at - 8) + " remain");
+        if (type == 15) {
+            z_stream z{};
+            if (inflateInit(&z) != Z_OK) throw Error(path + ": zlib inflateInit failed");
+            std::uint64_t left = count;
+            int rc = Z_OK;
+            while (rc == Z_OK) {
+                if (z.avail_in == 0 && left > 0) {
+                    std::size_t take = static_cast<std::size_t>(std::min<std::uint64_t>(left, chunk.size()));
+                    if (!in.read(reinterpret_cast<char*>(chunk.data()), static_cast<std::streamsize>(take))) break;
+                    left -= take;
+                    z.next_in = chunk.data();
+                    z.avail_in = static_cast<uInt>(take);
+                }
+                z.next_out = sink.data();
+                z.avail_out = static_cast<uInt>(sink.size());
+                rc = inflate(&z, Z_NO_FLUSH);
+                if (rc == Z_BUF_ERROR && z.avail_in == 0 && left > 0) rc = Z_OK;  // needs the next chunk
+            }
+            inflateEnd(&z);
+            if (rc != Z_STREAM_END)
+                throw InputError(path, "damaged MATLAB file: the compressed " + where() +
+                                           (rc == Z_BUF_ERROR || rc == Z_OK ? " ends before its zlib stream does"
+                                                                            : " does not decompress (corrupt data)"));
+            at += 8 + static_cast<std::uint64_t>(count);
+        } else {
+            at += 8 + ((static_cast<std::uint64_t>(count) + 7) & ~std::uint64_t(7));
+        }
+    }
 }
 
 bool has_mat_magic(const std::string& path) {

@@ -215,7 +215,9 @@ Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given)
     } catch (const std::exception& e) {
         throw InputError(path, std::string("malformed glTF: ") + e.what());
     }
-    if (!ok) {
+    // tinygltf reports some violations (a baseColorFactor without 4 values) in `err` and goes on
+    // with the default: any error it reports fails the load.
+    if (!ok || !err.empty()) {
         std::string e = err;
         std::replace(e.begin(), e.end(), '\n', ' ');
         while (!e.empty() && e.back() == ' ') e.pop_back();
@@ -240,16 +242,30 @@ Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given)
     Scene s;
     s.source_ = path;
     // Materials: glTF's, then a default (glTF's default material), then the wall's.
-    for (auto& gm : model.materials) {
+    // glTF 2.0 bounds every factor to [0, 1] (baseColorFactor: 4 values): a value outside is an
+    // InputError naming the material and the factor, never clamped (an albedo above 1 creates energy).
+    for (std::size_t mi = 0; mi < model.materials.size(); ++mi) {
+        const auto& gm = model.materials[mi];
         Material m;
         m.name = gm.name;
         const auto& pbr = gm.pbrMetallicRoughness;
-        double r = pbr.baseColorFactor.size() >= 3
-                       ? (pbr.baseColorFactor[0] + pbr.baseColorFactor[1] + pbr.baseColorFactor[2]) / 3.0
-                       : 1.0;
-        m.albedo = std::clamp(r, 0.0, 1.0);
-        m.metallic = std::clamp(pbr.metallicFactor, 0.0, 1.0);
-        double rough = std::clamp(pbr.roughnessFactor, 0.0, 1.0);
+        const std::string where = path + ": materials[" + std::to_string(mi) + "]" +
+                                  (gm.name.empty() ? "" : " \"" + gm.name + "\"");
+        auto unit = [&](double v, const std::string& factor) {
+            if (!(v >= 0.0 && v <= 1.0))
+                throw InputError(where + "." + factor, "value " + std::to_string(v) + " is outside [0, 1] (glTF 2.0)");
+            return v;
+        };
+        if (pbr.baseColorFactor.size() != 4)
+            throw InputError(where + ".pbrMetallicRoughness.baseColorFactor",
+                             "needs 4 values (RGBA), found " + std::to_string(pbr.baseColorFactor.size()));
+        for (std::size_t k = 0; k < 4; ++k)
+            unit(pbr.baseColorFactor[k], "pbrMetallicRoughness.baseColorFactor[" + std::to_string(k) + "]");
+        for (std::size_t k = 0; k < gm.emissiveFactor.size(); ++k)
+            unit(gm.emissiveFactor[k], "emissiveFactor[" + std::to_string(k) + "]");
+        m.albedo = (pbr.baseColorFactor[0] + pbr.baseColorFactor[1] + pbr.baseColorFactor[2]) / 3.0;
+        m.metallic = unit(pbr.metallicFactor, "pbrMetallicRoughness.metallicFactor");
+        double rough = unit(pbr.roughnessFactor, "pbrMetallicRoughness.roughnessFactor");
         m.alpha = std::max(rough * rough, 1e-3);
         m.two_sided = gm.doubleSided;
         s.materials_.push_back(m);

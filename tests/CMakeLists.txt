@@ -23,6 +23,11 @@ foreach(src ${NLOS_TEST_SOURCES})
     add_dependencies(${name} nlos)
   endif()
   target_link_libraries(${name} PRIVATE nlos_catch_main nlos_core ${libs})
+  if(name MATCHES "^test_capture_io|^test_fuzz")
+    # They write damaged files through the HDF5 and matio APIs directly.
+    target_include_directories(${name} PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+    target_link_libraries(${name} PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES} PkgConfig::MATIO)
+  endif()
   target_compile_definitions(${name} PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NLOS_EXE="$<TARGET_FILE:nlos>")
   add_test(NAME ${name} COMMAND ${name})
   # FFTW wisdom (core/fft.h) kept per build tree, so tests neither read nor write the user's cache.

@@ -1,8 +1,14 @@
 // Capture file I/O: tal schema round trip, validation errors, atomic writes.
 #include <catch2/catch.hpp>
 
+#include <hdf5.h>
+#include <matio.h>
+
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "core/capture_io.h"
 #include "core/error.h"
@@ -125,4 +131,127 @@ TEST_CASE("missing and malformed input files name the file", "[io][errors]") {
     std::string p = tmp("garbage.h5");
     { FILE* f = std::fopen(p.c_str(), "w"); std::fputs("not hdf5", f); std::fclose(f); }
     CHECK_THROWS_AS(read_capture(p), InputError);
+}
+
+// ---- Damaged files: each once passed as something it is not -------------------------------------
+
+namespace {
+
+// An LCT capture as the authors' code saves it: `rect_data` (x, y, t) doubles, zlib-compressed
+// (MATLAB's default for level-5 files), and `width`.
+void write_lct_mat(const std::string& path, std::size_t n, std::size_t nt) {
+    fs::remove(path);
+    mat_t* m = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
+    REQUIRE(m);
+    std::vector<double> v(n * n * nt);
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<double>((i * 7919) % 13);
+    std::size_t dims[3] = {n, n, nt};
+    matvar_t* var = Mat_VarCreate("rect_data", MAT_C_DOUBLE, MAT_T_DOUBLE, 3, dims, v.data(), 0);
+    REQUIRE(Mat_VarWrite(m, var, MAT_COMPRESSION_ZLIB) == 0);
+    Mat_VarFree(var);
+    double w = 0.5;
+    std::size_t d1[2] = {1, 1};
+    var = Mat_VarCreate("width", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, d1, &w, 0);
+    REQUIRE(Mat_VarWrite(m, var, MAT_COMPRESSION_ZLIB) == 0);
+    Mat_VarFree(var);
+    Mat_Close(m);
+}
+
+std::vector<char> slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void spit(const std::string& path, const std::vector<char>& b) {
+    std::ofstream(path, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+}
+
+std::string input_error(const std::string& path) {
+    try {
+        read_capture(path);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("truncated or corrupt MATLAB captures are errors, not empty captures", "[io][errors]") {
+    std::string p = tmp("lct.mat");
+    write_lct_mat(p, 8, 64);
+    Capture c = read_capture(p);
+    REQUIRE(c.shape == std::vector<std::size_t>{64, 8, 8});
+    double total = 0;
+    for (float v : c.H) total += v;
+    CHECK(total > 0);
+    auto bytes = slurp(p);
+    // A partial download: every cut through the compressed array fails, naming the file.
+    for (std::size_t cut : {std::size_t(100), std::size_t(140), bytes.size() / 2, bytes.size() - 40}) {
+        std::vector<char> b(bytes.begin(), bytes.begin() + cut);
+        spit(tmp("cut.mat"), b);
+        std::string e = input_error(tmp("cut.mat"));
+        INFO("cut at " << cut << ": " << e);
+        CHECK(e.find("cut.mat") != std::string::npos);
+        CHECK((e.find("truncated") != std::string::npos || e.find("damaged") != std::string::npos ||
+               e.find("MATLAB") != std::string::npos));
+    }
+    // One flipped bit inside the compressed stream: zlib's checksum (or its decoder) catches it.
+    auto b = bytes;
+    b[128 + 8 + 200] ^= 0x10;
+    spit(tmp("flip.mat"), b);
+    std::string e = input_error(tmp("flip.mat"));
+    CHECK(e.find("flip.mat") != std::string::npos);
+    CHECK(e.find("damaged MATLAB file") != std::string::npos);
+}
+
+TEST_CASE("an H that claims more points than its grids hold fails before it is read", "[io][errors]") {
+    std::string p = tmp("claims.h5");
+    write_capture(p, small_confocal(8, 4, 4));
+    {
+        // Replace H by a chunked, never-written 8 x 4096 x 4096 float dataset (512 MiB claimed,
+        // a few KiB on disk), as a damaged or hostile file can.
+        hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        REQUIRE(f >= 0);
+        REQUIRE(H5Ldelete(f, "H", H5P_DEFAULT) >= 0);
+        hsize_t dims[3] = {8, 4096, 4096}, chunk[3] = {1, 64, 64};
+        hid_t sp = H5Screate_simple(3, dims, nullptr);
+        hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+        H5Pset_chunk(pl, 3, chunk);
+        hid_t d = H5Dcreate2(f, "H", H5T_NATIVE_FLOAT, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
+        REQUIRE(d >= 0);
+        H5Dclose(d);
+        H5Pclose(pl);
+        H5Sclose(sp);
+        H5Fclose(f);
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    std::string e = input_error(p);
+    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    CHECK(e.find("claims.h5: sensor_grid_xyz") != std::string::npos);
+    CHECK(e.find("does not match H's sensor axes") != std::string::npos);
+    // Reading the claimed 512 MiB of fill values took seconds before the check moved ahead of it;
+    // failing on the layout reads kilobytes.
+    CHECK(secs < 0.5);
+}
+
+TEST_CASE("an H_format outside tal's enum is named as such", "[io][errors]") {
+    std::string p = tmp("format57.h5");
+    write_capture(p, small_confocal(8, 4, 4));
+    {
+        hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        REQUIRE(f >= 0);
+        REQUIRE(H5Ldelete(f, "H_format", H5P_DEFAULT) >= 0);
+        int v = 57;
+        hsize_t one = 1;
+        hid_t sp = H5Screate_simple(1, &one, nullptr);
+        hid_t d = H5Dcreate2(f, "H_format", H5T_NATIVE_INT, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        H5Dwrite(d, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v);
+        H5Dclose(d);
+        H5Sclose(sp);
+        H5Fclose(f);
+    }
+    std::string e = input_error(p);
+    CHECK(e.find("format57.h5: H_format") != std::string::npos);
+    CHECK(e.find("value 57 is not a known H format") != std::string::npos);
 }

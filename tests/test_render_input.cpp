@@ -167,6 +167,31 @@ TEST_CASE("bad scenes are InputErrors naming the file", "[render][scene][errors]
     write_gltf(d + "/oob.gltf", R"([{"mesh": 0}])", 0, false, 600);  // indices read past the buffer
     e = input_error([&] { Scene::load_gltf(d + "/oob.gltf", wall, false); });
     CHECK(contains(e, "oob.gltf"));
+
+    // Material factors outside glTF 2.0's [0, 1] (an albedo of 5 would create energy) are errors
+    // naming the material and the factor, not clamped.
+    auto with_material = [&](const std::string& name, const std::string& from, const std::string& to) {
+        write_gltf(d + "/" + name, R"([{"mesh": 0}])");
+        std::ifstream in(d + "/" + name);
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        in.close();
+        auto at = text.find(from);
+        REQUIRE(at != std::string::npos);
+        text.replace(at, from.size(), to);
+        std::ofstream(d + "/" + name) << text;
+        return input_error([&] { Scene::load_gltf(d + "/" + name, wall, false); });
+    };
+    e = with_material("albedo5.gltf", "[0.2, 0.4, 0.6, 1]", "[5, 5, 5, 1]");
+    CHECK(contains(e, "albedo5.gltf: materials[0].pbrMetallicRoughness.baseColorFactor[0]"));
+    CHECK(contains(e, "outside [0, 1]"));
+    e = with_material("rough.gltf", "\"roughnessFactor\": 0.5", "\"roughnessFactor\": -3");
+    CHECK(contains(e, "rough.gltf: materials[0].pbrMetallicRoughness.roughnessFactor"));
+    e = with_material("metal.gltf", "\"metallicFactor\": 0.25", "\"metallicFactor\": 1.5");
+    CHECK(contains(e, "metallicFactor"));
+    e = with_material("rgb.gltf", "[0.2, 0.4, 0.6, 1]", "[0.2, 0.4, 0.6]");
+    CHECK(contains(e, "rgb.gltf"));
+    CHECK(contains(e, "must be 4"));  // tinygltf's words
+    CHECK(with_material("ok.gltf", "[0.2, 0.4, 0.6, 1]", "[1, 1, 1, 1]").empty());  // the bound itself is valid
     std::filesystem::remove_all(d);
 }
 
