@@ -6,6 +6,7 @@
 #include <map>
 
 #include "apps/command.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace nlos::app {
@@ -23,6 +24,9 @@ Registration::Registration(std::string name, std::string description, Setup setu
 
 int main(int argc, char** argv) {
     using namespace nlos::app;
+    // Ctrl-C / kill: remove the temporary outputs of this run before the process ends (exit status
+    // 128 + signal), so an interrupted command never leaves a partial file.
+    nlos::install_signal_cleanup();
     CLI::App app{"nlos: transient rendering, reconstruction and analysis for non-line-of-sight imaging"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string(NLOS_VERSION));

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace nlos {
@@ -68,14 +69,15 @@ void save_wisdom(const FftPolicy& p) {
     std::filesystem::path f(p.wisdom_file);
     if (f.has_parent_path()) std::filesystem::create_directories(f.parent_path(), ec);
     fftwf_import_wisdom_from_filename(p.wisdom_file.c_str());
-    std::string tmp = p.wisdom_file + ".tmp." + std::to_string(getpid());
+    TempFile tmp_file(p.wisdom_file + ".tmp." + std::to_string(getpid()));
+    const std::string& tmp = tmp_file.path();
     bool ok = fftwf_export_wisdom_to_filename(tmp.c_str()) != 0;
     if (ok) {
         std::filesystem::rename(tmp, f, ec);
         ok = !ec;
+        if (ok) tmp_file.release();
     }
     if (!ok) {
-        std::filesystem::remove(tmp, ec);
         if (!warned)
             std::fprintf(stderr, "nlos: cannot save FFTW wisdom to %s (plans will be measured again next run)\n",
                          p.wisdom_file.c_str());

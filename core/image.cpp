@@ -15,7 +15,8 @@ static void write_oiio(const std::string& path, const std::vector<float>& px, st
     AtomicOutput out(path);
     std::string ext = std::filesystem::path(path).extension().string();
     // OIIO picks the format from the extension: write the temporary under the same extension.
-    std::string tmp = out.temp_path() + ext;
+    TempFile tmp_file(out.temp_path() + ext);
+    const std::string tmp = tmp_file.path();
     {
         auto img = OIIO::ImageOutput::create(path);
         if (!img) throw InputError(path, "no image writer for this file extension");
@@ -28,6 +29,7 @@ static void write_oiio(const std::string& path, const std::vector<float>& px, st
     std::error_code ec;
     std::filesystem::rename(tmp, out.temp_path(), ec);
     if (ec) throw Error(path + ": " + ec.message());
+    tmp_file.release();
     out.commit();
 }
 

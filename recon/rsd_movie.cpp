@@ -27,7 +27,8 @@ std::string write_transient_movie(const std::string& prefix, const Volume& v, do
             }
     std::string path = prefix + "_movie.gif";
     AtomicOutput out(path);
-    std::string tmp = out.temp_path() + ".gif";  // OIIO picks the writer from the extension
+    TempFile tmp_file(out.temp_path() + ".gif");  // OIIO picks the writer from the extension
+    const std::string tmp = tmp_file.path();
     {
         auto img = OIIO::ImageOutput::create(path);
         if (!img) throw Error(path + ": OpenImageIO has no GIF writer here");
@@ -54,6 +55,7 @@ std::string write_transient_movie(const std::string& prefix, const Volume& v, do
     std::error_code ec;
     std::filesystem::rename(tmp, out.temp_path(), ec);
     if (ec) throw Error(path + ": " + ec.message());
+    tmp_file.release();
     out.commit();
     return path;
 }

@@ -3,9 +3,14 @@
 // give byte-identical captures and scenes.
 #include <catch2/catch.hpp>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -197,6 +202,38 @@ TEST_CASE("dataset runs are deterministic: shards, regeneration, resume, MPI", "
         REQUIRE(run_cli("dataset " + cfg + " -o " + D + " -q", dir).code == 0);
         CHECK(read_json(D + "/summary.json")["last_run"]["rendered"] == 1);
         require_identical(A, D);
+    }
+    SECTION("a run killed by SIGTERM or SIGINT leaves no temporaries and resumes to the same bytes") {
+        for (int sig : {SIGTERM, SIGINT}) {
+            const std::string K = dir + "/K" + std::to_string(sig);
+            pid_t pid = fork();
+            REQUIRE(pid >= 0);
+            if (pid == 0) {
+                std::string exe = NLOS_EXE, a1 = "dataset", a3 = "-o", a5 = "-q", a6 = "--threads", a7 = "1";
+                std::string c = cfg, o = K;
+                char* argv[] = {exe.data(), a1.data(), c.data(), a3.data(), o.data(), a5.data(), a6.data(), a7.data(), nullptr};
+                ::execv(exe.c_str(), argv);
+                ::_exit(127);
+            }
+            // Interrupt once the first item is complete (its sidecar exists), in the middle of the rest.
+            auto t0 = std::chrono::steady_clock::now();
+            while (!fs::exists(item(K, 0, ".json")) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+                std::this_thread::sleep_for(std::chrono::milliseconds(5));
+            ::kill(pid, sig);
+            int st = 0;
+            REQUIRE(waitpid(pid, &st, 0) == pid);
+            INFO("signal " << sig);
+            if (WIFSIGNALED(st)) {
+                CHECK(WTERMSIG(st) == sig);
+            } else {
+                CHECK(WEXITSTATUS(st) == 0);  // it finished before the signal came: nothing to resume
+            }
+            for (auto& e : fs::recursive_directory_iterator(K))
+                CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+            REQUIRE(run_cli("dataset " + cfg + " -o " + K + " -q", dir).code == 0);
+            CHECK(read_json(K + "/summary.json")["complete"] == 4);
+            require_identical(A, K);
+        }
     }
 #ifdef NLOS_MPIEXEC
     SECTION("2 MPI ranks, items over ranks and scan points over ranks, give the same bytes") {
