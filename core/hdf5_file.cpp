@@ -2,9 +2,11 @@
 
 #include <hdf5.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
+#include "core/capture.h"
 #include "core/error.h"
 
 namespace nlos {
@@ -37,6 +39,50 @@ std::size_t count_of(const std::vector<std::size_t>& d) {
     for (auto x : d) n *= x;
     return n;
 }
+// The element count of a dataset about to be read, checked: no overflow, and the array fits in
+// memory (a damaged header can claim any dimensions).
+std::size_t checked_count(const std::vector<std::size_t>& d, std::size_t elem_bytes, const std::string& where) {
+    if (d.size() == 1 && d[0] == 0) return 0;
+    double bytes = static_cast<double>(elem_bytes);
+    std::size_t n = 1;
+    for (auto x : d) {
+        bytes *= static_cast<double>(x);
+        n *= x;
+    }
+    if (!(bytes < 9.0e18)) throw InputError(where, "claims an impossible size");
+    check_fits_in_memory(bytes, where, "this dataset");
+    return n;
+}
+
+// A dataset whose storage was never (completely) written reads back as fill values: a partial
+// download or an interrupted writer looks like an empty capture. Refused: every chunk of a chunked
+// dataset must exist, and a contiguous one must have storage.
+void check_written(hid_t d, const std::vector<std::size_t>& dims, const std::string& where) {
+    if (count_of(dims) == 0) return;
+    Handle plist(H5Dget_create_plist(d), H5Pclose);
+    H5D_layout_t layout = H5Pget_layout(plist);
+    if (layout == H5D_CHUNKED) {
+        int rank = H5Pget_chunk(plist, 0, nullptr);
+        std::vector<hsize_t> chunk(rank > 0 ? rank : 0);
+        if (rank <= 0 || H5Pget_chunk(plist, rank, chunk.data()) != rank || chunk.size() != dims.size())
+            throw InputError(where, "has a damaged chunk layout");
+        double total = 1;
+        for (std::size_t k = 0; k < dims.size(); ++k) {
+            if (chunk[k] == 0) throw InputError(where, "has a damaged chunk layout");
+            total *= static_cast<double>((dims[k] + chunk[k] - 1) / chunk[k]);
+        }
+        hsize_t have = 0;
+        if (H5Dget_num_chunks(d, H5S_ALL, &have) < 0) throw InputError(where, "cannot read its chunk index (damaged file?)");
+        if (static_cast<double>(have) < total)
+            throw InputError(where, "only " + std::to_string(have) + " of its " + std::to_string(static_cast<long long>(total)) +
+                                        " chunks were ever written (an incomplete or damaged file)");
+    } else if (layout == H5D_CONTIGUOUS) {
+        if (H5Dget_storage_size(d) == 0) throw InputError(where, "was never written (an incomplete or damaged file)");
+    } else if (layout != H5D_COMPACT) {
+        throw InputError(where, "has an unsupported storage layout");
+    }
+}
+
 hid_t complex_type() {
     hid_t t = H5Tcreate(H5T_COMPOUND, 2 * sizeof(float));
     H5Tinsert(t, "r", 0, H5T_NATIVE_FLOAT);
@@ -128,8 +174,9 @@ static std::vector<T> read_numeric(hid_t file, const std::string& name, const st
     H5T_class_t c = H5Tget_class(t);
     if (c != H5T_FLOAT && c != H5T_INTEGER && c != H5T_ENUM)
         throw InputError(where, "expected a numeric dataset");
-    std::vector<T> out(count_of(dims));
+    std::vector<T> out(checked_count(dims, sizeof(T), where));
     if (!out.empty()) {
+        check_written(d, dims, where);
         if (c == H5T_ENUM) {  // read through the enum's base integer type
             Handle base(H5Tget_super(t), H5Tclose);
             std::vector<long long> tmp(out.size());
@@ -137,6 +184,7 @@ static std::vector<T> read_numeric(hid_t file, const std::string& name, const st
             std::vector<unsigned char> raw(out.size() * H5Tget_size(t));
             if (H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()) < 0) throw InputError(where, "cannot read");
             std::size_t sz = H5Tget_size(t);
+            if (sz != 1 && sz != 2 && sz != 4 && sz != 8) throw InputError(where, "an enum of unsupported size");
             bool sign = H5Tget_sign(base) == H5T_SGN_2;
             for (std::size_t i = 0; i < out.size(); ++i) {
                 long long v = 0;
@@ -171,7 +219,8 @@ std::vector<std::complex<float>> H5File::read_complex(const std::string& name, s
     if (H5Tget_class(t) != H5T_COMPOUND || H5Tget_nmembers(t) != 2)
         throw InputError(where(name), "expected a complex (compound r, i) dataset");
     auto dims = space_dims(s);
-    std::vector<std::complex<float>> out(count_of(dims));
+    std::vector<std::complex<float>> out(checked_count(dims, sizeof(std::complex<float>), where(name)));
+    if (!out.empty()) check_written(d, dims, where(name));
     Handle ct(complex_type(), H5Tclose);
     if (!out.empty() && H5Dread(d, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
         throw InputError(where(name), "cannot read complex data");
@@ -182,6 +231,8 @@ std::vector<std::complex<float>> H5File::read_complex(const std::string& name, s
 long long H5File::read_int(const std::string& name) const {
     auto v = read_double(name);
     if (v.size() != 1) throw InputError(where(name), "expected a single value");
+    if (!(std::abs(v[0]) < 9.0e15) || v[0] != std::floor(v[0]))
+        throw InputError(where(name), "expected an integer, found " + std::to_string(v[0]));
     return static_cast<long long>(v[0]);
 }
 
@@ -196,6 +247,7 @@ std::string H5File::read_string(const std::string& name) const {
     Handle t(H5Dget_type(d), H5Tclose);
     Handle s(H5Dget_space(d), H5Sclose);
     if (H5Tget_class(t) != H5T_STRING) throw InputError(where(name), "expected a string");
+    if (H5Sget_simple_extent_npoints(s) != 1) throw InputError(where(name), "expected a single string");
     if (H5Tis_variable_str(t) > 0) {
         char* p = nullptr;
         Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
@@ -207,6 +259,7 @@ std::string H5File::read_string(const std::string& name) const {
         return out;
     }
     std::size_t n = H5Tget_size(t);
+    if (n == 0 || n > (std::size_t(1) << 30)) throw InputError(where(name), "a string of impossible size");
     std::string out(n, '\0');
     if (H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) throw InputError(where(name), "cannot read string");
     out.resize(std::strlen(out.c_str()));
