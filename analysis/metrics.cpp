@@ -199,8 +199,13 @@ GroundTruthMaps parse_ground_truth(const nlohmann::json& j0, const std::string& 
     read("albedo", g.albedo);
     double su = 1, sv = 1;
     if (j.contains("extent") && j["extent"].is_array() && j["extent"].size() == 2) {
-        su = j["extent"][0].get<double>();
-        sv = j["extent"][1].get<double>();
+        const auto& e = j["extent"];
+        if (!e[0].is_number() || !e[1].is_number())
+            throw InputError(where, "scene_info.ground_truth.extent: two numbers expected");
+        su = e[0].get<double>();
+        sv = e[1].get<double>();
+        if (!(std::isfinite(su) && std::isfinite(sv) && su > 0 && sv > 0))
+            throw InputError(where, "scene_info.ground_truth.extent: two positive finite sizes expected");
     } else {
         throw InputError(where, "scene_info.ground_truth.extent: missing (the [u, v] size the maps cover)");
     }

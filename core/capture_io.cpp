@@ -195,7 +195,9 @@ Capture read_zaragoza(const H5File& f) {
     auto grid = [&](const std::string& name, const std::string& nname) {
         std::vector<std::size_t> gd;
         auto v = f.read_double(name, &gd);
-        if (!gd.empty() && gd[0] == 3) v = full_transpose(v, gd);
+        if (gd.size() < 2 || (gd[0] != 3 && gd.back() != 3))
+            throw InputError(p + ": " + name, "expected points of 3 coordinates (an array of shape (3, ...) or (..., 3))");
+        if (gd[0] == 3) v = full_transpose(v, gd);
         WallGrid g;
         g.format = GridFormat::X_Y_3;
         g.dims.assign(gd.begin(), gd.end() - 1);
@@ -204,6 +206,9 @@ Capture read_zaragoza(const H5File& f) {
             std::vector<std::size_t> nd;
             auto nv = f.read_double(nname, &nd);
             if (!nd.empty() && nd[0] == 3) nv = full_transpose(nv, nd);
+            if (nv.size() != v.size())
+                throw InputError(p + ": " + nname, "holds " + std::to_string(nv.size() / 3) + " normals for " +
+                                                       std::to_string(v.size() / 3) + " points");
             g.normals = to_vec3(nv);
         } else {
             g.normals.assign(g.xyz.size(), Vec3(0, 0, 1));
@@ -358,6 +363,61 @@ Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOpt
 // comes back as zeros), so every element is checked to lie within the file and every compressed
 // stream to inflate to its end with a valid checksum before matio reads anything.
 // Other versions (7.3 = HDF5) are left to their reader.
+// One numeric miMATRIX element (its 8-byte tag included, `avail` bytes of it at hand, `total` in
+// the file): the real part must hold exactly the elements its dimensions claim. matio reads what
+// the dimensions claim and does not check a short read, so a damaged dimension would load
+// uninitialised memory as data.
+void check_mat_matrix(const std::string& path, const std::string& where, const unsigned char* e, std::size_t avail,
+                      std::uint64_t total, bool swap) {
+    auto u32 = [&](const unsigned char* b) {
+        std::uint32_t v = std::uint32_t(b[0]) | (std::uint32_t(b[1]) << 8) | (std::uint32_t(b[2]) << 16) |
+                          (std::uint32_t(b[3]) << 24);
+        return swap ? __builtin_bswap32(v) : v;
+    };
+    const std::string bad = "damaged MATLAB file: the matrix " + where;
+    std::size_t at = 8;  // past the miMATRIX tag
+    // Reads a subelement's tag: (type, bytes, offset of its data, offset past it).
+    auto sub = [&](std::uint32_t& type, std::uint64_t& bytes, std::size_t& data) {
+        if (at + 8 > avail) throw InputError(path, bad + " ends inside its header");
+        type = u32(e + at);
+        if (type >> 16) {  // small element: size in the upper half, data in the tag's second word
+            bytes = type >> 16;
+            type &= 0xffff;
+            data = at + 4;
+            at += 8;
+        } else {
+            bytes = u32(e + at + 4);
+            data = at + 8;
+            at += 8 + static_cast<std::size_t>(std::min<std::uint64_t>((bytes + 7) & ~std::uint64_t(7), total));
+        }
+    };
+    std::uint32_t type;
+    std::uint64_t bytes;
+    std::size_t data;
+    sub(type, bytes, data);  // array flags
+    if (type != 6 || bytes != 8 || data + 8 > avail) throw InputError(path, bad + " has damaged array flags");
+    const unsigned cls = u32(e + data) & 0xff;
+    if (cls < 6 || cls > 15) return;  // cell, struct, object, char, sparse: not a capture's data
+    if (u32(e + data) & 0x800) return;  // complex: two parts (matio's own checks)
+    sub(type, bytes, data);  // dimensions
+    if (type != 5 || bytes < 8 || bytes % 4 || data + bytes > avail) throw InputError(path, bad + " has damaged dimensions");
+    double count = 1;
+    std::string dims;
+    for (std::uint64_t k = 0; k < bytes; k += 4) {
+        std::int32_t d = static_cast<std::int32_t>(u32(e + data + k));
+        if (d < 0) throw InputError(path, bad + " has a negative dimension");
+        count *= d;
+        dims += (k ? "x" : "") + std::to_string(d);
+    }
+    sub(type, bytes, data);  // name
+    if (type != 1) throw InputError(path, bad + " has a damaged name");
+    sub(type, bytes, data);  // real part
+    static const int kSize[] = {0, 1, 1, 2, 2, 4, 4, 4, 0, 8, 0, 0, 8, 8};
+    if (type >= std::size(kSize) || kSize[type] == 0) throw InputError(path, bad + " has data of unknown type " + std::to_string(type));
+    if (static_cast<double>(bytes) != count * kSize[type] || data + bytes > total)
+        throw InputError(path, bad + " claims " + dims + " elements but holds " + std::to_string(bytes / kSize[type]));
+}
+
 void check_mat_v5(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     in.seekg(0, std::ios::end);
@@ -397,6 +457,7 @@ void check_mat_v5(const std::string& path) {
             if (inflateInit(&z) != Z_OK) throw Error(path + ": zlib inflateInit failed");
             std::uint64_t left = count;
             int rc = Z_OK;
+            std::vector<unsigned char> head;  // the first bytes of the inflated element
             while (rc == Z_OK) {
                 if (z.avail_in == 0 && left > 0) {
                     std::size_t take = static_cast<std::size_t>(std::min<std::uint64_t>(left, chunk.size()));
@@ -408,15 +469,27 @@ void check_mat_v5(const std::string& path) {
                 z.next_out = sink.data();
                 z.avail_out = static_cast<uInt>(sink.size());
                 rc = inflate(&z, Z_NO_FLUSH);
+                if (head.size() < 4096)
+                    head.insert(head.end(), sink.data(),
+                                sink.data() + std::min<std::size_t>(4096 - head.size(), sink.size() - z.avail_out));
                 if (rc == Z_BUF_ERROR && z.avail_in == 0 && left > 0) rc = Z_OK;  // needs the next chunk
             }
+            const std::uint64_t inflated = z.total_out;
             inflateEnd(&z);
             if (rc != Z_STREAM_END)
                 throw InputError(path, "damaged MATLAB file: the compressed " + where() +
                                            (rc == Z_BUF_ERROR || rc == Z_OK ? " ends before its zlib stream does"
                                                                             : " does not decompress (corrupt data)"));
+            if (head.size() >= 8 && u32(head.data()) == 14) check_mat_matrix(path, where(), head.data(), head.size(), inflated, swap);
             at += 8 + static_cast<std::uint64_t>(count);
         } else {
+            if (type == 14) {
+                std::vector<unsigned char> e(static_cast<std::size_t>(std::min<std::uint64_t>(8 + count, 4096)));
+                in.seekg(static_cast<std::streamoff>(at));
+                if (!in.read(reinterpret_cast<char*>(e.data()), static_cast<std::streamsize>(e.size())))
+                    throw InputError(path, "truncated MATLAB file: " + where() + " cannot be read");
+                check_mat_matrix(path, where(), e.data(), e.size(), 8 + static_cast<std::uint64_t>(count), swap);
+            }
             at += 8 + ((static_cast<std::uint64_t>(count) + 7) & ~std::uint64_t(7));
         }
     }
@@ -427,6 +500,14 @@ bool has_mat_magic(const std::string& path) {
     char buf[128] = {0};
     in.read(buf, sizeof buf);
     return std::strncmp(buf, "MATLAB", 6) == 0;
+}
+
+CaptureFileKind hdf5_capture_kind(const H5File& f) {
+    if (f.has("data")) return CaptureFileKind::ZaragozaHdf5;
+    if (f.has("H")) return CaptureFileKind::TalHdf5;
+    if (f.has("rect_data")) return CaptureFileKind::LctMat;   // MATLAB v7.3 files are HDF5
+    if (f.has("meas")) return CaptureFileKind::FkMat;
+    throw InputError(f.path(), "unrecognised capture file: no `H` (tal) or `data` (Zaragoza) dataset");
 }
 
 }  // namespace
@@ -442,22 +523,18 @@ CaptureFileKind detect_capture_kind(const std::string& path) {
         if (b.v) return CaptureFileKind::FkMat;
         throw InputError(path, "MATLAB file has neither `rect_data` (LCT) nor `meas` (f-k)");
     }
-    H5File f(path, H5File::Mode::Read);
-    if (f.has("data")) return CaptureFileKind::ZaragozaHdf5;
-    if (f.has("H")) return CaptureFileKind::TalHdf5;
-    if (f.has("rect_data")) return CaptureFileKind::LctMat;   // MATLAB v7.3 files are HDF5
-    if (f.has("meas")) return CaptureFileKind::FkMat;
-    throw InputError(path, "unrecognised capture file: no `H` (tal) or `data` (Zaragoza) dataset");
+    return hdf5_capture_kind(H5File(path, H5File::Mode::Read));
 }
 
 Capture read_capture(const std::string& path, const MatReadOptions& mat) {
-    CaptureFileKind kind = detect_capture_kind(path);
     Capture c;
-    if (kind == CaptureFileKind::LctMat || kind == CaptureFileKind::FkMat) {
-        c = read_mat(path, kind, mat);
+    if (has_mat_magic(path)) {
+        c = read_mat(path, detect_capture_kind(path), mat);
     } else {
-        H5File f(path, H5File::Mode::Read);
-        c = kind == CaptureFileKind::TalHdf5 ? read_tal(f) : read_zaragoza(f);
+        H5File f(path, H5File::Mode::Read);  // opened (and probed) once
+        CaptureFileKind kind = hdf5_capture_kind(f);
+        if (kind == CaptureFileKind::LctMat || kind == CaptureFileKind::FkMat) c = read_mat(path, kind, mat);
+        else c = kind == CaptureFileKind::TalHdf5 ? read_tal(f) : read_zaragoza(f);
     }
     c.validate(path);
     return c;

@@ -30,6 +30,10 @@ ConfigNode ConfigNode::load(const std::string& path) {
             if (s[i] == '\n') { ++line; col = 1; } else ++col;
         }
         throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(col), "malformed JSON");
+    } catch (const nlohmann::json::exception& e) {
+        // A number out of double's range (1e999) is JSON's grammar but no value: nlohmann reports it
+        // as out_of_range.406.
+        throw InputError(path, std::string("malformed JSON: ") + e.what());
     }
     if (!j.is_object()) throw InputError(path, "config must be a JSON object");
     return from_json(j, path);

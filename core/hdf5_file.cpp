@@ -1,10 +1,16 @@
 #include "core/hdf5_file.h"
 
 #include <hdf5.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "core/capture.h"
 #include "core/error.h"
@@ -54,6 +60,21 @@ std::size_t checked_count(const std::vector<std::size_t>& d, std::size_t elem_by
     return n;
 }
 
+// A float type must be IEEE 754 binary16/32/64 (what numpy and h5py write): HDF5 converts from any
+// layout it can describe, so a damaged type message (an exponent bias of 151) would read as
+// plausible, wrongly scaled numbers.
+void check_ieee(hid_t t, const std::string& where) {
+    if (H5Tget_class(t) != H5T_FLOAT) return;
+    std::size_t spos, epos, esize, mpos, msize;
+    if (H5Tget_fields(t, &spos, &epos, &esize, &mpos, &msize) < 0) throw InputError(where, "has a damaged float type");
+    const std::size_t size = H5Tget_size(t), bias = H5Tget_ebias(t);
+    const bool ok = H5Tget_offset(t) == 0 && mpos == 0 && H5Tget_norm(t) == H5T_NORM_IMPLIED &&
+                    ((size == 2 && spos == 15 && epos == 10 && esize == 5 && msize == 10 && bias == 15) ||
+                     (size == 4 && spos == 31 && epos == 23 && esize == 8 && msize == 23 && bias == 127) ||
+                     (size == 8 && spos == 63 && epos == 52 && esize == 11 && msize == 52 && bias == 1023));
+    if (!ok) throw InputError(where, "has a float type that is not IEEE 754 (a damaged file?)");
+}
+
 // A dataset whose storage was never (completely) written reads back as fill values: a partial
 // download or an interrupted writer looks like an empty capture. Refused: every chunk of a chunked
 // dataset must exist, and a contiguous one must have storage.
@@ -61,6 +82,17 @@ void check_written(hid_t d, const std::vector<std::size_t>& dims, const std::str
     if (count_of(dims) == 0) return;
     Handle plist(H5Dget_create_plist(d), H5Pclose);
     H5D_layout_t layout = H5Pget_layout(plist);
+    if (layout != H5D_COMPACT && H5Dget_storage_size(d) == 0)
+        throw InputError(where, "was never written (an incomplete or damaged file)");
+    if (layout == H5D_CONTIGUOUS || layout == H5D_COMPACT) {
+        // The layout message records the stored size apart from the dataspace's dimensions: a
+        // damaged dimension claims more values than are stored.
+        Handle t(H5Dget_type(d), H5Tclose);
+        const double need = static_cast<double>(count_of(dims)) * static_cast<double>(H5Tget_size(t));
+        if (static_cast<double>(H5Dget_storage_size(d)) < need)
+            throw InputError(where, "claims " + std::to_string(count_of(dims)) + " values but stores " +
+                                        std::to_string(H5Dget_storage_size(d)) + " bytes (a damaged file)");
+    }
     if (layout == H5D_CHUNKED) {
         int rank = H5Pget_chunk(plist, 0, nullptr);
         std::vector<hsize_t> chunk(rank > 0 ? rank : 0);
@@ -77,7 +109,13 @@ void check_written(hid_t d, const std::vector<std::size_t>& dims, const std::str
             throw InputError(where, "only " + std::to_string(have) + " of its " + std::to_string(static_cast<long long>(total)) +
                                         " chunks were ever written (an incomplete or damaged file)");
     } else if (layout == H5D_CONTIGUOUS) {
-        if (H5Dget_storage_size(d) == 0) throw InputError(where, "was never written (an incomplete or damaged file)");
+        // A contiguous dataset's storage lies in the file: one that claims more than the file holds
+        // is truncated or has damaged dimensions (read, it would only fail, after the allocation).
+        Handle f(H5Iget_file_id(d), H5Fclose);
+        hsize_t file_bytes = 0;
+        if (H5Fget_filesize(f, &file_bytes) >= 0 && H5Dget_storage_size(d) > file_bytes)
+            throw InputError(where, "claims " + std::to_string(H5Dget_storage_size(d)) + " bytes in a file of " +
+                                        std::to_string(file_bytes) + " (a truncated or damaged file)");
     } else if (layout != H5D_COMPACT) {
         throw InputError(where, "has an unsupported storage layout");
     }
@@ -103,12 +141,80 @@ hid_t make_space(const std::vector<std::size_t>& dims) {
     std::vector<hsize_t> d(dims.begin(), dims.end());
     return H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr);
 }
+
+// libhdf5 1.10 trusts the metadata of files written without checksums (h5py's and tal's default
+// format): some damaged object headers make H5Dopen2 read out of bounds and crash, which no
+// check in this process can precede. So a file is first opened in a forked child that opens every
+// object, reads every dataset's header, and reads small datasets (and strings) whole; if the child dies of a
+// signal or does not finish within 10 s, the file is refused as damaged here instead. The child
+// runs only HDF5 calls and ends with _exit; errors it meets are left for this process to report.
+int probe_child(const char* path) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) return 0;
+    auto visit = [](hid_t g, const char* name, const H5L_info_t*, void*) -> herr_t {
+        hid_t o = H5Oopen(g, name, H5P_DEFAULT);
+        if (o < 0) return 0;
+        H5O_info_t info;
+        if (H5Oget_info2(o, &info, H5O_INFO_BASIC) >= 0 && info.type == H5O_TYPE_DATASET) {
+            hid_t s = H5Dget_space(o), t = H5Dget_type(o), pl = H5Dget_create_plist(o);
+            hssize_t n = s >= 0 ? H5Sget_simple_extent_npoints(s) : -1;
+            std::size_t sz = t >= 0 ? H5Tget_size(t) : 0;
+            (void)H5Dget_storage_size(o);
+            bool vlen = t >= 0 && (H5Tget_class(t) == H5T_VLEN || H5Tis_variable_str(t) > 0);
+            if (vlen && t >= 0 && H5Tis_variable_str(t) > 0 && n > 0 && n <= 1024) {
+                hid_t mt = H5Tcopy(H5T_C_S1);
+                H5Tset_size(mt, H5T_VARIABLE);
+                H5Tset_cset(mt, H5Tget_cset(t));  // as read_string reads it
+                std::vector<char*> strs(static_cast<std::size_t>(n), nullptr);
+                if (H5Dread(o, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, strs.data()) >= 0)
+                    H5Dvlen_reclaim(mt, s, H5P_DEFAULT, strs.data());
+                H5Tclose(mt);
+            }
+            if (!vlen && n > 0 && sz > 0 && static_cast<double>(n) * static_cast<double>(sz) <= 4.0 * (1 << 20)) {
+                hid_t nt = H5Tget_native_type(t, H5T_DIR_ASCEND);
+                if (nt >= 0) {
+                    std::vector<unsigned char> buf(static_cast<std::size_t>(n) * H5Tget_size(nt));
+                    (void)H5Dread(o, nt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+                    H5Tclose(nt);
+                }
+            }
+            if (pl >= 0) H5Pclose(pl);
+            if (t >= 0) H5Tclose(t);
+            if (s >= 0) H5Sclose(s);
+        }
+        H5Oclose(o);
+        return 0;
+    };
+    H5Lvisit(f, H5_INDEX_NAME, H5_ITER_INC, visit, nullptr);
+    H5Fclose(f);
+    return 0;
+}
+
+void probe_in_child(const std::string& path) {
+    pid_t pid = fork();
+    if (pid < 0) return;  // no process to spare: read without the probe
+    if (pid == 0) {
+        ::signal(SIGALRM, SIG_DFL);
+        ::alarm(10);
+        ::_exit(probe_child(path.c_str()));
+    }
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFSIGNALED(st)) {
+        if (WTERMSIG(st) == SIGALRM)
+            throw InputError(path, "damaged HDF5 metadata: libhdf5 did not finish reading it within 10 s");
+        throw InputError(path, std::string("damaged HDF5 metadata: libhdf5 crashed reading it (") + strsignal(WTERMSIG(st)) + ")");
+    }
+}
 }  // namespace
 
 H5File::H5File(const std::string& path, Mode mode) : path_(path) {
     if (mode == Mode::Read) {
         if (!std::filesystem::exists(path)) throw InputError(path, "file does not exist");
         if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path, "not an HDF5 file");
+        probe_in_child(path);
         id_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
         if (id_ < 0) throw InputError(path, "cannot open HDF5 file");
     } else {
@@ -164,9 +270,73 @@ bool H5File::is_string(const std::string& name) const {
     return H5Tget_class(t) == H5T_STRING;
 }
 
+
+// A variable-length string lives in a global heap collection ("GCOL"), which libhdf5 1.10 walks
+// object by object when it reads one, trusting each object's stored size: a damaged size of 0
+// makes that walk loop forever, a large one reads past the collection. Before reading a scalar
+// variable-length string of contiguous layout (how this project and h5py write them), the same
+// walk is made here on the file's bytes, and a collection it cannot walk (or one without the
+// referenced object, or with an object shorter than the string) is refused. Other layouts and
+// address sizes are left to the library.
+static void check_vlen_heap(hid_t d, hid_t file, const std::string& where) {
+    haddr_t off = H5Dget_offset(d);
+    Handle fcpl(H5Fget_create_plist(file), H5Pclose);
+    std::size_t sa = 0, ss = 0;
+    hsize_t userblock = 0;
+    if (off == HADDR_UNDEF || fcpl < 0 || H5Pget_sizes(fcpl, &sa, &ss) < 0 || sa != 8 || ss != 8 ||
+        H5Pget_userblock(fcpl, &userblock) < 0)
+        return;
+    ssize_t nl = H5Fget_name(file, nullptr, 0);
+    if (nl <= 0) return;
+    std::string path(static_cast<std::size_t>(nl) + 1, '\0');
+    H5Fget_name(file, path.data(), path.size());
+    path.resize(static_cast<std::size_t>(nl));
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return;
+    in.seekg(0, std::ios::end);
+    const auto file_size = static_cast<std::uint64_t>(in.tellg());
+    auto read_at = [&](std::uint64_t at, void* out, std::size_t n) {
+        if (at > file_size || n > file_size - at) throw InputError(where, "points past the end of the file (a damaged file)");
+        in.seekg(static_cast<std::streamoff>(at));
+        in.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
+        if (!in) throw InputError(where, "cannot be read (a damaged file)");
+    };
+    // The stored element: sequence length (4), collection address (8), object index (4).
+    unsigned char ref[16];
+    read_at(userblock + off, ref, 16);
+    std::uint32_t len = 0, index = 0;
+    std::uint64_t addr = 0;
+    std::memcpy(&len, ref, 4);
+    std::memcpy(&addr, ref + 4, 8);
+    std::memcpy(&index, ref + 12, 4);
+    if (addr == 0 && len == 0) return;  // a null string: no heap object
+    const std::string bad = "its string's heap collection is damaged";
+    unsigned char head[16];
+    read_at(userblock + addr, head, 16);
+    std::uint64_t size = 0;
+    std::memcpy(&size, head + 8, 8);
+    if (std::memcmp(head, "GCOL", 4) != 0 || size < 16 || size > file_size - (userblock + addr)) throw InputError(where, bad);
+    std::vector<unsigned char> heap(static_cast<std::size_t>(size));
+    read_at(userblock + addr, heap.data(), heap.size());
+    bool found = false;
+    for (std::uint64_t pos = 16; pos + 16 <= size;) {
+        std::uint16_t idx = 0;
+        std::uint64_t osize = 0;
+        std::memcpy(&idx, &heap[pos], 2);
+        std::memcpy(&osize, &heap[pos + 8], 8);
+        // As libhdf5 advances: an object takes its header and its size rounded up to 8; the free
+        // space object (index 0) takes its size, header included.
+        std::uint64_t need = idx > 0 ? (osize > size ? size + 1 : 16 + ((osize + 7) & ~std::uint64_t(7))) : osize;
+        if (need == 0 || need > size - pos) throw InputError(where, bad);
+        if (idx > 0 && idx == index) found = osize >= len;
+        pos += need;
+    }
+    if (!found) throw InputError(where, bad);
+}
+
 template <typename T>
 static std::vector<T> read_numeric(hid_t file, const std::string& name, const std::string& where, hid_t memtype,
-                                   std::vector<std::size_t>* dims_out) {
+                                   std::vector<std::size_t>* dims_out, std::size_t expect_count = 0) {
     Handle d(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
     Handle s(H5Dget_space(d), H5Sclose);
     Handle t(H5Dget_type(d), H5Tclose);
@@ -174,9 +344,13 @@ static std::vector<T> read_numeric(hid_t file, const std::string& name, const st
     H5T_class_t c = H5Tget_class(t);
     if (c != H5T_FLOAT && c != H5T_INTEGER && c != H5T_ENUM)
         throw InputError(where, "expected a numeric dataset");
-    std::vector<T> out(checked_count(dims, sizeof(T), where));
+    check_ieee(t, where);
+    if (expect_count && count_of(dims) != expect_count)
+        throw InputError(where, "expected a single value, found " + std::to_string(count_of(dims)));
+    const std::size_t n = checked_count(dims, sizeof(T), where);
+    if (n) check_written(d, dims, where);  // before the allocation: damaged dimensions cost nothing
+    std::vector<T> out(n);
     if (!out.empty()) {
-        check_written(d, dims, where);
         if (c == H5T_ENUM) {  // read through the enum's base integer type
             Handle base(H5Tget_super(t), H5Tclose);
             std::vector<long long> tmp(out.size());
@@ -218,9 +392,15 @@ std::vector<std::complex<float>> H5File::read_complex(const std::string& name, s
     Handle t(H5Dget_type(d), H5Tclose);
     if (H5Tget_class(t) != H5T_COMPOUND || H5Tget_nmembers(t) != 2)
         throw InputError(where(name), "expected a complex (compound r, i) dataset");
+    for (unsigned k = 0; k < 2; ++k) {
+        Handle m(H5Tget_member_type(t, k), H5Tclose);
+        if (m < 0 || H5Tget_class(m) != H5T_FLOAT) throw InputError(where(name), "expected a complex dataset of two floats");
+        check_ieee(m, where(name));
+    }
     auto dims = space_dims(s);
-    std::vector<std::complex<float>> out(checked_count(dims, sizeof(std::complex<float>), where(name)));
-    if (!out.empty()) check_written(d, dims, where(name));
+    const std::size_t n = checked_count(dims, sizeof(std::complex<float>), where(name));
+    if (n) check_written(d, dims, where(name));
+    std::vector<std::complex<float>> out(n);
     Handle ct(complex_type(), H5Tclose);
     if (!out.empty() && H5Dread(d, ct, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
         throw InputError(where(name), "cannot read complex data");
@@ -229,7 +409,8 @@ std::vector<std::complex<float>> H5File::read_complex(const std::string& name, s
 }
 
 long long H5File::read_int(const std::string& name) const {
-    auto v = read_double(name);
+    Handle check(open_dataset(name), H5Dclose);
+    auto v = read_numeric<double>(id_, name, where(name), H5T_NATIVE_DOUBLE, nullptr, 1);
     if (v.size() != 1) throw InputError(where(name), "expected a single value");
     if (!(std::abs(v[0]) < 9.0e15) || v[0] != std::floor(v[0]))
         throw InputError(where(name), "expected an integer, found " + std::to_string(v[0]));
@@ -237,7 +418,8 @@ long long H5File::read_int(const std::string& name) const {
 }
 
 double H5File::read_scalar(const std::string& name) const {
-    auto v = read_double(name);
+    Handle check(open_dataset(name), H5Dclose);
+    auto v = read_numeric<double>(id_, name, where(name), H5T_NATIVE_DOUBLE, nullptr, 1);
     if (v.size() != 1) throw InputError(where(name), "expected a single value, found " + std::to_string(v.size()));
     return v[0];
 }
@@ -249,6 +431,7 @@ std::string H5File::read_string(const std::string& name) const {
     if (H5Tget_class(t) != H5T_STRING) throw InputError(where(name), "expected a string");
     if (H5Sget_simple_extent_npoints(s) != 1) throw InputError(where(name), "expected a single string");
     if (H5Tis_variable_str(t) > 0) {
+        check_vlen_heap(d, id_, where(name));
         char* p = nullptr;
         Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
         H5Tset_size(mt, H5T_VARIABLE);

@@ -5,8 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <iterator>
+
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "render/scene.h"
@@ -197,6 +201,45 @@ struct Loader {
     }
 };
 
+
+// tinygltf keeps its default for a factor of the wrong JSON type (`"baseColorFactor": 0`, a nested
+// array in it): the factors' types are checked on the document itself, so such a file is refused
+// instead of rendering white. `glb`: the JSON is the first chunk (12-byte header, 8-byte chunk
+// header; tinygltf has checked that layout already).
+void check_material_types(const std::string& path, bool glb) {
+    std::ifstream f(path, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (glb) {
+        std::uint32_t len = 0;
+        if (text.size() < 20) return;
+        std::memcpy(&len, text.data() + 12, 4);
+        text = text.substr(20, std::min<std::size_t>(len, text.size() - 20));
+    }
+    auto doc = nlohmann::json::parse(text, nullptr, false);
+    if (doc.is_discarded() || !doc.is_object() || !doc.contains("materials")) return;
+    const auto& mats = doc["materials"];
+    if (!mats.is_array()) throw InputError(path + ": materials", "must be an array");
+    auto numbers = [&](const nlohmann::json& v, std::size_t n, const std::string& where) {
+        if (n == 1 ? !v.is_number() : !(v.is_array() && v.size() == n && std::all_of(v.begin(), v.end(), [](auto& e) {
+                return e.is_number();
+            })))
+            throw InputError(where, n == 1 ? "must be a number" : "must be an array of " + std::to_string(n) + " numbers");
+    };
+    for (std::size_t i = 0; i < mats.size(); ++i) {
+        const auto& m = mats[i];
+        std::string where = path + ": materials[" + std::to_string(i) + "]";
+        if (!m.is_object()) throw InputError(where, "must be an object");
+        if (m.contains("emissiveFactor")) numbers(m["emissiveFactor"], 3, where + ".emissiveFactor");
+        if (!m.contains("pbrMetallicRoughness")) continue;
+        const auto& pbr = m["pbrMetallicRoughness"];
+        where += ".pbrMetallicRoughness";
+        if (!pbr.is_object()) throw InputError(where, "must be an object");
+        if (pbr.contains("baseColorFactor")) numbers(pbr["baseColorFactor"], 4, where + ".baseColorFactor");
+        if (pbr.contains("metallicFactor")) numbers(pbr["metallicFactor"], 1, where + ".metallicFactor");
+        if (pbr.contains("roughnessFactor")) numbers(pbr["roughnessFactor"], 1, where + ".roughnessFactor");
+    }
+}
+
 }  // namespace
 
 Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given) {
@@ -223,6 +266,7 @@ Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given)
         while (!e.empty() && e.back() == ' ') e.pop_back();
         throw InputError(path, "malformed glTF" + (e.empty() ? std::string() : ": " + e));
     }
+    check_material_types(path, glb);
     Loader L{model, path, {}, {}, {}, {}};
     std::vector<int> roots;
     if (!model.scenes.empty()) {

@@ -4,7 +4,7 @@
 set -euo pipefail
 PKGS=(build-essential cmake pkg-config ninja-build
       libembree-dev libtbb-dev libfftw3-dev libtinygltf-dev nlohmann-json3-dev
-      catch2 libopenexr-dev libopenimageio-dev libhdf5-dev libcli11-dev libmatio-dev
+      catch2 libopenexr-dev libopenimageio-dev libhdf5-dev libcli11-dev libmatio-dev zlib1g-dev
       python3-numpy python3-h5py python3-matplotlib python3-yaml
       openmpi-bin libopenmpi-dev)
 missing=()
