@@ -10,6 +10,13 @@ endif()
 # No fast-math: the estimators and FFT checks rely on IEEE semantics.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# AddressSanitizer + UndefinedBehaviorSanitizer over the whole tree (scripts/test.sh --sanitize
+# builds build-asan with it): any UB report aborts the test that met it.
+option(NLOS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(NLOS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # Off by default (portable x86-64 binaries). On: the reconstruction library is compiled for this
 # machine's CPU, which vectorises the RSD engine's product and transpose loops (benchmarks/README.md).
 option(NLOS_NATIVE "Compile nlos_recon with -O3 -march=native" OFF)

@@ -207,6 +207,11 @@ void probe_in_child(const std::string& path) {
             throw InputError(path, "damaged HDF5 metadata: libhdf5 did not finish reading it within 10 s");
         throw InputError(path, std::string("damaged HDF5 metadata: libhdf5 crashed reading it (") + strsignal(WTERMSIG(st)) + ")");
     }
+    // The child ends with 0 whatever libhdf5 reported; anything else is an abnormal end (under
+    // AddressSanitizer, a memory error inside libhdf5 exits with 1).
+    if (WIFEXITED(st) && WEXITSTATUS(st) != 0)
+        throw InputError(path, "damaged HDF5 metadata: libhdf5 failed reading it (the probe exited with " +
+                                   std::to_string(WEXITSTATUS(st)) + ")");
 }
 }  // namespace
 

@@ -33,6 +33,9 @@ foreach(src ${NLOS_TEST_SOURCES})
   # FFTW wisdom (core/fft.h) kept per build tree, so tests neither read nor write the user's cache.
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "NLOS_FFTW_WISDOM=${CMAKE_BINARY_DIR}/tests/fftw3f.wisdom")
 endforeach()
+# The fuzz test measures itself against a budget (2000+ mutants within 2 minutes): it runs alone,
+# after the others, so their load does not decide its count.
+set_tests_properties(test_cli_fuzz PROPERTIES RUN_SERIAL TRUE)
 if(NLOS_MPI AND MPIEXEC_EXECUTABLE)
   # test_cli_dataset runs `<mpiexec> -np 2 nlos dataset ...` when it knows the launcher; Open MPI
   # also needs --oversubscribe on machines with fewer slots than ranks.

@@ -243,8 +243,9 @@ TEST_CASE("dataset runs are deterministic: shards, regeneration, resume, MPI", "
         auto sh = [&](const std::string& args) {
             std::string cmd = mpi + " " + args + " > " + dir + "/mpi_out.txt 2> " + dir + "/mpi_err.txt";
             int st = std::system(cmd.c_str());
-            INFO(slurp(dir + "/mpi_err.txt"));
-            return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+            int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+            if (code != 0) UNSCOPED_INFO(args << ": exit " << code << ", stderr: " << slurp(dir + "/mpi_err.txt"));
+            return code;
         };
         REQUIRE(sh("dataset " + cfg + " -o " + E + " --threads 1 -q") == 0);
         nlohmann::json se = read_json(E + "/summary.json");

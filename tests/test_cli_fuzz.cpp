@@ -168,11 +168,12 @@ std::string base64_decode(const std::string& s) {
         return c == '+' ? 62 : c == '/' ? 63 : -1;
     };
     std::string out;
-    int acc = 0, bits = 0;
+    std::uint32_t acc = 0;
+    int bits = 0;
     for (char c : s) {
         int v = val(c);
         if (v < 0) continue;
-        acc = (acc << 6) | v;
+        acc = ((acc << 6) | static_cast<std::uint32_t>(v)) & 0xffffffu;
         bits += 6;
         if (bits >= 8) {
             bits -= 8;
@@ -853,6 +854,7 @@ TEST_CASE("mutants of every input kind load correctly or are refused as bad inpu
     Rng rng(seed);
     auto t0 = std::chrono::steady_clock::now();
     std::size_t done = 0, loaded = 0, refused = 0;
+    std::vector<std::size_t> tried(seeds.size()), kind_loaded(seeds.size());
     std::vector<std::string> failures;
     std::vector<std::pair<std::size_t, std::string>> cli_sample;  // (seed index, mutant path)
     for (std::size_t i = 0; i < want; ++i) {
@@ -900,7 +902,8 @@ TEST_CASE("mutants of every input kind load correctly or are refused as bad inpu
         }
         Result r = run_child(s, mpath, &seed_caps[si], 20);
         ++done;
-        if (r.outcome == kLoaded) ++loaded;
+        ++tried[si];
+        if (r.outcome == kLoaded) ++loaded, ++kind_loaded[si];
         else if (r.outcome == kInputError) ++refused;
         else {
             std::string keep = fail_dir + "/" + fs::path(mpath).filename().string();
@@ -913,6 +916,10 @@ TEST_CASE("mutants of every input kind load correctly or are refused as bad inpu
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     WARN("fuzz: " << done << " mutants in " << secs << " s (seed " << seed << "): " << loaded << " loaded, " << refused
                   << " refused, " << failures.size() << " failed");
+    std::string per_kind;
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+        per_kind += (i ? ", " : "") + seeds[i].name + " " + std::to_string(tried[i]) + " (" + std::to_string(kind_loaded[i]) + " loaded)";
+    WARN("per seed: " << per_kind);
     for (auto& f : failures) UNSCOPED_INFO(f);
     CHECK(failures.empty());
     CHECK(done >= std::min<std::size_t>(want, 2000));
