@@ -307,8 +307,14 @@ Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOpt
     double half = opt.half_width;
     if (half <= 0) {
         MatVar w(Mat_VarRead(mf.m, "width"));
-        if (w.v) half = mat_to_double(w.v, path + ": width").at(0);
-        else half = 1.0;
+        if (w.v) {
+            auto wv = mat_to_double(w.v, path + ": width");
+            if (wv.size() != 1 || !(std::isfinite(wv[0]) && wv[0] > 0))
+                throw InputError(path + ": width", "expected one positive half-width in metres");
+            half = wv[0];
+        } else {
+            half = 1.0;
+        }
     }
     double bin_ps = opt.bin_width_ps > 0 ? opt.bin_width_ps : (kind == CaptureFileKind::LctMat ? 4.0 : 32.0);
     std::vector<double> shift(n0 * n1, 0.0);  // bins to shift each pixel earlier
@@ -317,7 +323,10 @@ Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOpt
         if (tg.v) {
             auto t = mat_to_double(tg.v, path + ": tofgrid");
             if (t.size() != n0 * n1) throw InputError(path + ": tofgrid", "must have one entry per pixel");
-            for (std::size_t k = 0; k < t.size(); ++k) shift[k] = std::floor(t[k] / bin_ps);
+            for (std::size_t k = 0; k < t.size(); ++k) {
+                if (!(std::abs(t[k]) < 1e12)) throw InputError(path + ": tofgrid", "holds a non-finite or absurd offset");
+                shift[k] = std::floor(t[k] / bin_ps);
+            }
         }
     }
     std::size_t ds = std::max<std::size_t>(1, opt.downsample_t);
