@@ -7,6 +7,9 @@
 
 #include <cerrno>
 #include <cmath>
+#include <iterator>
+#include <sstream>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -148,11 +151,15 @@ hid_t make_space(const std::vector<std::size_t>& dims) {
 // object, reads every dataset's header, and reads small datasets (and strings) whole; if the child dies of a
 // signal or does not finish within 10 s, the file is refused as damaged here instead. The child
 // runs only HDF5 calls and ends with _exit; errors it meets are left for this process to report.
+// (Python's bindings hold one lock over every call that touches HDF5, so their threads never fork
+// a probe while another is inside libhdf5.)
+void check_vlen_heap(hid_t d, hid_t file, const std::string& where);
+
 int probe_child(const char* path) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) return 0;
-    auto visit = [](hid_t g, const char* name, const H5L_info_t*, void*) -> herr_t {
+    auto visit = [](hid_t g, const char* name, const H5L_info_t*, void* file) -> herr_t {
         hid_t o = H5Oopen(g, name, H5P_DEFAULT);
         if (o < 0) return 0;
         H5O_info_t info;
@@ -162,7 +169,15 @@ int probe_child(const char* path) {
             std::size_t sz = t >= 0 ? H5Tget_size(t) : 0;
             (void)H5Dget_storage_size(o);
             bool vlen = t >= 0 && (H5Tget_class(t) == H5T_VLEN || H5Tis_variable_str(t) > 0);
-            if (vlen && t >= 0 && H5Tis_variable_str(t) > 0 && n > 0 && n <= 1024) {
+            bool heap_ok = true;  // a collection the walk refuses is left to the parent's precise message
+            if (vlen && n == 1) {
+                try {
+                    check_vlen_heap(o, *static_cast<hid_t*>(file), "");
+                } catch (...) {
+                    heap_ok = false;
+                }
+            }
+            if (heap_ok && vlen && t >= 0 && H5Tis_variable_str(t) > 0 && n > 0 && n <= 1024) {
                 hid_t mt = H5Tcopy(H5T_C_S1);
                 H5Tset_size(mt, H5T_VARIABLE);
                 H5Tset_cset(mt, H5Tget_cset(t));  // as read_string reads it
@@ -186,9 +201,25 @@ int probe_child(const char* path) {
         H5Oclose(o);
         return 0;
     };
-    H5Lvisit(f, H5_INDEX_NAME, H5_ITER_INC, visit, nullptr);
+    H5Lvisit(f, H5_INDEX_NAME, H5_ITER_INC, visit, &f);
     H5Fclose(f);
     return 0;
+}
+
+// CPU seconds a process has used (utime + stime of /proc/<pid>/stat), or -1.
+double cpu_seconds(pid_t pid) {
+    std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+    std::string s((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    std::size_t at = s.rfind(')');
+    if (at == std::string::npos) return -1;
+    std::istringstream in(s.substr(at + 2));
+    std::string field;
+    unsigned long long ut = 0, st = 0;
+    for (int k = 3; k <= 15 && in >> field; ++k) {
+        if (k == 14) ut = std::stoull(field);
+        if (k == 15) st = std::stoull(field);
+    }
+    return static_cast<double>(ut + st) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 void probe_in_child(const std::string& path) {
@@ -196,11 +227,28 @@ void probe_in_child(const std::string& path) {
     if (pid < 0) return;  // no process to spare: read without the probe
     if (pid == 0) {
         ::signal(SIGALRM, SIG_DFL);
-        ::alarm(10);
+        ::alarm(30);  // a backstop only: the parent decides at 10 s
         ::_exit(probe_child(path.c_str()));
     }
+    // Poll (from 0.1 ms up to 20 ms apart) for up to 10 s. A child still running then is either
+    // looping in libhdf5 (it used the CPU) or blocked on a lock that another thread of this process
+    // held at the fork (libhdf5's own, when another thread was inside it: the child used no CPU);
+    // the first refuses the file, the second reads it without the probe.
     int st = 0;
-    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long wait_us = 100;; wait_us = std::min<long>(2 * wait_us, 20000)) {
+        pid_t r = waitpid(pid, &st, WNOHANG);
+        if (r == pid) break;
+        if (r < 0 && errno != EINTR) return;
+        if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(10)) {
+            double cpu = cpu_seconds(pid);
+            ::kill(pid, SIGKILL);
+            while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+            }
+            if (cpu >= 0 && cpu < 1.0) return;  // blocked, not parsing: no verdict
+            throw InputError(path, "damaged HDF5 metadata: libhdf5 did not finish reading it within 10 s");
+        }
+        ::usleep(static_cast<useconds_t>(wait_us));
     }
     if (WIFSIGNALED(st)) {
         if (WTERMSIG(st) == SIGALRM)
@@ -276,6 +324,7 @@ bool H5File::is_string(const std::string& name) const {
 }
 
 
+namespace {
 // A variable-length string lives in a global heap collection ("GCOL"), which libhdf5 1.10 walks
 // object by object when it reads one, trusting each object's stored size: a damaged size of 0
 // makes that walk loop forever, a large one reads past the collection. Before reading a scalar
@@ -283,7 +332,7 @@ bool H5File::is_string(const std::string& name) const {
 // walk is made here on the file's bytes, and a collection it cannot walk (or one without the
 // referenced object, or with an object shorter than the string) is refused. Other layouts and
 // address sizes are left to the library.
-static void check_vlen_heap(hid_t d, hid_t file, const std::string& where) {
+void check_vlen_heap(hid_t d, hid_t file, const std::string& where) {
     haddr_t off = H5Dget_offset(d);
     Handle fcpl(H5Fget_create_plist(file), H5Pclose);
     std::size_t sa = 0, ss = 0;
@@ -338,6 +387,7 @@ static void check_vlen_heap(hid_t d, hid_t file, const std::string& where) {
     }
     if (!found) throw InputError(where, bad);
 }
+}  // namespace
 
 template <typename T>
 static std::vector<T> read_numeric(hid_t file, const std::string& name, const std::string& where, hid_t memtype,

@@ -1,0 +1,122 @@
+// Running a library call from Python: on a worker thread with the GIL released, while the calling
+// thread waits, watches for Ctrl-C (PyErr_CheckSignals) and feeds a progress callback.
+//
+// Cancellation and progress come from nlos::Progress, the one object every long loop of the
+// library already advances (render/integrator.cpp, recon/rsd_camera.cpp, recon/bp.cpp):
+// python/src/progress_hook.cpp provides the module's own definition of that class, which reports
+// each advance to the call that constructed it and throws CallCancelled out of advance() once the
+// call is cancelled. The library unwinds as from any other exception (its buffers are RAII, TBB
+// cancels the remaining tasks), so an interrupted call leaves no state and writes no file.
+// Methods without a Progress (lct, fk, pf-lct, fbp through the light cone, the analyses) finish
+// their call before KeyboardInterrupt is raised; they are seconds long at most at usual sizes.
+#pragma once
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <pybind11/pybind11.h>
+
+namespace nlos::pyglue {
+
+// Thrown out of Progress::advance() on a cancelled call.
+struct CallCancelled : std::exception {
+    const char* what() const noexcept override { return "interrupted"; }
+};
+
+// What a running call shares with the Progress objects it constructs and its waiting caller.
+struct CallState {
+    std::atomic<bool> cancel{false};
+    std::atomic<std::size_t> done{0}, total{0};
+    std::atomic<unsigned> stage{0};  // incremented per Progress constructed (a new label)
+    std::mutex label_mutex;
+    std::string label;
+};
+
+// The call running on this thread (the worker), or null.
+CallState* current_call();
+void set_current_call(CallState* s);
+
+// Throws CallCancelled if this thread's call was cancelled: before writing an output file, so that
+// a call interrupted during a step without a Progress (lct, fk, ...) writes nothing either.
+inline void throw_if_cancelled() {
+    if (CallState* s = current_call(); s && s->cancel) throw CallCancelled();
+}
+
+// Runs f() on a worker thread and waits for it with the GIL released. Every `poll` the GIL is
+// taken back to check for signals (Ctrl-C: the call is cancelled, and after it has stopped the
+// KeyboardInterrupt is raised) and to call progress(done, total, label) when it moved.
+// Exceptions of f() are rethrown in the caller.
+template <class F>
+auto run_call(F&& f, const pybind11::object& progress) -> decltype(f()) {
+    namespace py = pybind11;
+    using R = decltype(f());
+    CallState st;
+    std::mutex m;
+    std::condition_variable cv;
+    bool finished = false;
+    std::exception_ptr err;
+    std::optional<R> result;
+    std::thread worker([&] {
+        set_current_call(&st);
+        try {
+            result.emplace(f());
+        } catch (...) {
+            err = std::current_exception();
+        }
+        set_current_call(nullptr);
+        std::lock_guard<std::mutex> lk(m);
+        finished = true;
+        cv.notify_all();
+    });
+    bool interrupted = false;  // a Python error (KeyboardInterrupt, or the callback's) is pending
+    std::size_t last_done = static_cast<std::size_t>(-1);
+    unsigned last_stage = 0;
+    auto report = [&]() -> bool {  // with the GIL; false if the callback raised
+        if (progress.is_none()) return true;
+        std::size_t d = st.done.load(), t = st.total.load();
+        unsigned s = st.stage.load();
+        if (s == 0 || (d == last_done && s == last_stage)) return true;
+        last_done = d;
+        last_stage = s;
+        std::string label;
+        {
+            std::lock_guard<std::mutex> lk(st.label_mutex);
+            label = st.label;
+        }
+        try {
+            progress(d, t, label);
+        } catch (py::error_already_set& e) {
+            e.restore();
+            return false;
+        }
+        return true;
+    };
+    for (;;) {
+        bool done_now;
+        {
+            py::gil_scoped_release release;
+            std::unique_lock<std::mutex> lk(m);
+            done_now = cv.wait_for(lk, std::chrono::milliseconds(interrupted ? 1000 : 100), [&] { return finished; });
+        }
+        if (done_now) break;
+        if (interrupted) continue;
+        if (PyErr_CheckSignals() != 0 || !report()) {
+            interrupted = true;
+            st.cancel = true;
+        }
+    }
+    {
+        py::gil_scoped_release release;
+        worker.join();
+    }
+    if (interrupted) throw py::error_already_set();
+    if (err) std::rethrow_exception(err);
+    if (!report()) throw py::error_already_set();
+    return std::move(*result);
+}
+
+}  // namespace nlos::pyglue
