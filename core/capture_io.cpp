@@ -372,17 +372,20 @@ Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOpt
 // comes back as zeros), so every element is checked to lie within the file and every compressed
 // stream to inflate to its end with a valid checksum before matio reads anything.
 // Other versions (7.3 = HDF5) are left to their reader.
+// A MATLAB v5 32-bit word, in the file's byte order (`swap`: the other one).
+std::uint32_t mat_u32(const unsigned char* b, bool swap) {
+    std::uint32_t v = std::uint32_t(b[0]) | (std::uint32_t(b[1]) << 8) | (std::uint32_t(b[2]) << 16) |
+                      (std::uint32_t(b[3]) << 24);
+    return swap ? __builtin_bswap32(v) : v;
+}
+
 // One numeric miMATRIX element (its 8-byte tag included, `avail` bytes of it at hand, `total` in
 // the file): the real part must hold exactly the elements its dimensions claim. matio reads what
 // the dimensions claim and does not check a short read, so a damaged dimension would load
 // uninitialised memory as data.
 void check_mat_matrix(const std::string& path, const std::string& where, const unsigned char* e, std::size_t avail,
                       std::uint64_t total, bool swap) {
-    auto u32 = [&](const unsigned char* b) {
-        std::uint32_t v = std::uint32_t(b[0]) | (std::uint32_t(b[1]) << 8) | (std::uint32_t(b[2]) << 16) |
-                          (std::uint32_t(b[3]) << 24);
-        return swap ? __builtin_bswap32(v) : v;
-    };
+    auto u32 = [swap](const unsigned char* b) { return mat_u32(b, swap); };
     const std::string bad = "damaged MATLAB file: the matrix " + where;
     std::size_t at = 8;  // past the miMATRIX tag
     // Reads a subelement's tag: (type, bytes, offset of its data, offset past it).
@@ -439,11 +442,7 @@ void check_mat_v5(const std::string& path) {
     if (h[126] == 'I' && h[127] == 'M') swap = false;
     else if (h[126] == 'M' && h[127] == 'I') swap = true;
     else throw InputError(path, "damaged MATLAB file: no endian indicator in its header");
-    auto u32 = [&](const unsigned char* b) {
-        std::uint32_t v = std::uint32_t(b[0]) | (std::uint32_t(b[1]) << 8) | (std::uint32_t(b[2]) << 16) |
-                          (std::uint32_t(b[3]) << 24);
-        return swap ? __builtin_bswap32(v) : v;
-    };
+    auto u32 = [swap](const unsigned char* b) { return mat_u32(b, swap); };
     unsigned version = swap ? (unsigned(h[124]) << 8 | h[125]) : (unsigned(h[125]) << 8 | h[124]);
     if (version != 0x0100) return;  // not level 5 (7.3 is HDF5 inside)
     std::uint64_t at = 128;

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/hdf5_file.h"
 #include "core/units.h"
+#include "test_files.h"
 
 using namespace nlos;
 namespace fs = std::filesystem;
@@ -137,34 +138,8 @@ TEST_CASE("missing and malformed input files name the file", "[io][errors]") {
 
 namespace {
 
-// An LCT capture as the authors' code saves it: `rect_data` (x, y, t) doubles, zlib-compressed
-// (MATLAB's default for level-5 files), and `width`.
-void write_lct_mat(const std::string& path, std::size_t n, std::size_t nt) {
-    fs::remove(path);
-    mat_t* m = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
-    REQUIRE(m);
-    std::vector<double> v(n * n * nt);
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<double>((i * 7919) % 13);
-    std::size_t dims[3] = {n, n, nt};
-    matvar_t* var = Mat_VarCreate("rect_data", MAT_C_DOUBLE, MAT_T_DOUBLE, 3, dims, v.data(), 0);
-    REQUIRE(Mat_VarWrite(m, var, MAT_COMPRESSION_ZLIB) == 0);
-    Mat_VarFree(var);
-    double w = 0.5;
-    std::size_t d1[2] = {1, 1};
-    var = Mat_VarCreate("width", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, d1, &w, 0);
-    REQUIRE(Mat_VarWrite(m, var, MAT_COMPRESSION_ZLIB) == 0);
-    Mat_VarFree(var);
-    Mat_Close(m);
-}
-
-std::vector<char> slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void spit(const std::string& path, const std::vector<char>& b) {
-    std::ofstream(path, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
-}
+using test::slurp_bytes;
+using test::spit_bytes;
 
 std::string input_error(const std::string& path) {
     try {
@@ -179,17 +154,17 @@ std::string input_error(const std::string& path) {
 
 TEST_CASE("truncated or corrupt MATLAB captures are errors, not empty captures", "[io][errors]") {
     std::string p = tmp("lct.mat");
-    write_lct_mat(p, 8, 64);
+    test::write_mat_capture(p, "rect_data", 8, 64, true, false);
     Capture c = read_capture(p);
     REQUIRE(c.shape == std::vector<std::size_t>{64, 8, 8});
     double total = 0;
     for (float v : c.H) total += v;
     CHECK(total > 0);
-    auto bytes = slurp(p);
+    auto bytes = slurp_bytes(p);
     // A partial download: every cut through the compressed array fails, naming the file.
     for (std::size_t cut : {std::size_t(100), std::size_t(140), bytes.size() / 2, bytes.size() - 40}) {
         std::vector<char> b(bytes.begin(), bytes.begin() + cut);
-        spit(tmp("cut.mat"), b);
+        spit_bytes(tmp("cut.mat"), b);
         std::string e = input_error(tmp("cut.mat"));
         INFO("cut at " << cut << ": " << e);
         CHECK(e.find("cut.mat") != std::string::npos);
@@ -199,7 +174,7 @@ TEST_CASE("truncated or corrupt MATLAB captures are errors, not empty captures",
     // One flipped bit inside the compressed stream: zlib's checksum (or its decoder) catches it.
     auto b = bytes;
     b[128 + 8 + 200] ^= 0x10;
-    spit(tmp("flip.mat"), b);
+    spit_bytes(tmp("flip.mat"), b);
     std::string e = input_error(tmp("flip.mat"));
     CHECK(e.find("flip.mat") != std::string::npos);
     CHECK(e.find("damaged MATLAB file") != std::string::npos);

@@ -55,6 +55,7 @@
 #include "dataset/spec.h"
 #include "render/config.h"
 #include "render/scene.h"
+#include "test_files.h"
 
 using namespace nlos;
 namespace fs = std::filesystem;
@@ -82,13 +83,8 @@ bool is_capture(Kind k) {
            k == Kind::LctMat || k == Kind::LctMatPlain || k == Kind::FkMat;
 }
 
-Bytes slurp_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-void spit(const std::string& path, const Bytes& b) {
-    std::ofstream(path, std::ios::binary | std::ios::trunc).write(b.data(), static_cast<std::streamsize>(b.size()));
-}
+using test::slurp_bytes;
+void spit(const std::string& path, const Bytes& b) { test::spit_bytes(path, b); }
 void spit(const std::string& path, const std::string& s) { spit(path, Bytes(s.begin(), s.end())); }
 
 // ---- Seeds -------------------------------------------------------------------------------------
@@ -107,29 +103,7 @@ Capture confocal(std::size_t nt, std::size_t n) {
 }
 
 void write_mat(const std::string& path, const char* var, std::size_t n, std::size_t nt, bool compress, bool tofgrid) {
-    fs::remove(path);
-    mat_t* m = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
-    REQUIRE(m);
-    std::vector<double> v(n * n * nt);
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<double>((i * 7919) % 13);
-    std::size_t dims[3] = {n, n, nt};
-    auto z = compress ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE;
-    matvar_t* x = Mat_VarCreate(var, MAT_C_DOUBLE, MAT_T_DOUBLE, 3, dims, v.data(), 0);
-    REQUIRE(Mat_VarWrite(m, x, z) == 0);
-    Mat_VarFree(x);
-    double w = 0.5;
-    std::size_t d1[2] = {1, 1};
-    x = Mat_VarCreate("width", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, d1, &w, 0);
-    REQUIRE(Mat_VarWrite(m, x, z) == 0);
-    Mat_VarFree(x);
-    if (tofgrid) {
-        std::vector<double> t(n * n, 64.0);  // picoseconds: two 32 ps bins
-        std::size_t d2[2] = {n, n};
-        x = Mat_VarCreate("tofgrid", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, d2, t.data(), 0);
-        REQUIRE(Mat_VarWrite(m, x, z) == 0);
-        Mat_VarFree(x);
-    }
-    Mat_Close(m);
+    test::write_mat_capture(path, var, n, nt, compress, tofgrid);
 }
 
 void write_zaragoza(const std::string& path, std::size_t nt, std::size_t n) {
@@ -458,7 +432,7 @@ std::string mutate_json(std::string& text, Rng& r) {
     return what;
 }
 
-// HDF5 structural mutations, made through the HDF5 API on a copy of the seed.
+// HDF5 structural mutations, made through the HDF5 API on a copy of the seed file.
 std::string mutate_hdf5(const std::string& path, Rng& r) {
     hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     if (f < 0) return "cannot open";
@@ -643,7 +617,7 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
             auto raw = raw_h5(path, "H", fourier);
             if (raw.empty() && seed_capture) {
                 // The reference read failed where ours did not (a damaged link heap that our order of
-                // opening survives): the damage is then outside H and delta_t, which must be the seed's.
+                // opening survives): the damage is then outside H and delta_t, which must be as in the seed file.
                 return c.H == seed_capture->H && c.Hf == seed_capture->Hf && c.shape == seed_capture->shape &&
                        c.delta_t == seed_capture->delta_t;
             }
@@ -671,7 +645,7 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
             Capture c = read_capture(path);
             if (seed.kind == Kind::FkMat) {
                 // A truncation at an element boundary leaves a valid file without tofgrid (MAT v5 does
-                // not count its variables): then it must hold what the seed written without one holds.
+                // not count its variables): then it must hold what the seed file written without one holds.
                 mat_t* m = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
                 matvar_t* tg = m ? Mat_VarReadInfo(m, "tofgrid") : nullptr;
                 bool has_tof = tg != nullptr;
