@@ -4,13 +4,22 @@
 
 namespace nlos {
 
+namespace {
+thread_local ProgressObserver* t_observer = nullptr;
+}
+
+void set_progress_observer(ProgressObserver* o) { t_observer = o; }
+
 Progress::Progress(std::string label, std::size_t total, bool quiet)
-    : label_(std::move(label)), total_(total), quiet_(quiet) {}
+    : label_(std::move(label)), total_(total), quiet_(quiet), observer_(t_observer) {
+    if (observer_) observer_->started(label_, total_);
+}
 
 Progress::~Progress() { finish(); }
 
 void Progress::advance(std::size_t n) {
     std::size_t d = done_.fetch_add(n) + n;
+    if (observer_) observer_->advanced(d);
     if (quiet_) return;
     double t = timer_.seconds();
     if (t - last_ < 0.5 && d < total_) return;

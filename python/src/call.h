@@ -3,9 +3,8 @@
 //
 // Cancellation and progress come from nlos::Progress, the one object every long loop of the
 // library already advances (render/integrator.cpp, recon/rsd_camera.cpp, recon/bp.cpp):
-// python/src/progress_hook.cpp provides the module's own definition of that class, which reports
-// each advance to the call that constructed it and throws CallCancelled out of advance() once the
-// call is cancelled. The library unwinds as from any other exception (its buffers are RAII, TBB
+// the call is the observer (core/progress.h) of every Progress its worker thread constructs: each
+// advance is reported to it, and advance() throws CallCancelled once the call is cancelled. The library unwinds as from any other exception (its buffers are RAII, TBB
 // cancels the remaining tasks), so an interrupted call leaves no state and writes no file.
 // Methods without a Progress (lct, fk, pf-lct, fbp through the light cone, the analyses) finish
 // their call before KeyboardInterrupt is raised; they are seconds long at most at usual sizes.
@@ -20,6 +19,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include "core/progress.h"
+
 namespace nlos::pyglue {
 
 // Thrown out of Progress::advance() on a cancelled call.
@@ -27,13 +28,29 @@ struct CallCancelled : std::exception {
     const char* what() const noexcept override { return "interrupted"; }
 };
 
-// What a running call shares with the Progress objects it constructs and its waiting caller.
-struct CallState {
+// What a running call shares with the Progress objects it constructs (as their observer,
+// core/progress.h) and its waiting caller.
+struct CallState : ProgressObserver {
     std::atomic<bool> cancel{false};
     std::atomic<std::size_t> done{0}, total{0};
     std::atomic<unsigned> stage{0};  // incremented per Progress constructed (a new label)
     std::mutex label_mutex;
     std::string label;
+
+    void started(const std::string& l, std::size_t t) override {
+        {
+            std::lock_guard<std::mutex> lk(label_mutex);
+            label = l;
+        }
+        done = 0;
+        total = t;
+        stage.fetch_add(1);
+        if (cancel) throw CallCancelled();
+    }
+    void advanced(std::size_t d) override {
+        done = d;
+        if (cancel) throw CallCancelled();
+    }
 };
 
 // The call running on this thread (the worker), or null.
