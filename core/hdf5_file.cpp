@@ -1,7 +1,10 @@
 #include "core/hdf5_file.h"
 
 #include <hdf5.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/stat.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +17,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
+#include <tuple>
 
 #include "core/capture.h"
 #include "core/error.h"
@@ -222,7 +228,82 @@ double cpu_seconds(pid_t pid) {
     return static_cast<double>(ut + st) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
+// Waits up to `seconds` for the child to end (status in st): true if it did. A pidfd wakes the
+// parent the moment the child exits; without one (an old kernel), waitpid is polled from 0.1 ms
+// up to 20 ms apart.
+bool wait_child(pid_t pid, int& st, double seconds) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+#ifdef SYS_pidfd_open
+    int fd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
+    if (fd >= 0) {
+        for (;;) {
+            pollfd p{fd, POLLIN, 0};
+            int left_ms = static_cast<int>(std::max(0.0, seconds - elapsed()) * 1000) + 1;
+            int r = ::poll(&p, 1, left_ms);
+            if (r < 0 && errno == EINTR) continue;
+            if (r > 0 || elapsed() >= seconds || r < 0) break;
+        }
+        ::close(fd);
+        pid_t r = waitpid(pid, &st, WNOHANG);
+        while (r < 0 && errno == EINTR) r = waitpid(pid, &st, WNOHANG);
+        return r == pid;
+    }
+#endif
+    for (long wait_us = 100;; wait_us = std::min<long>(2 * wait_us, 20000)) {
+        pid_t r = waitpid(pid, &st, WNOHANG);
+        if (r == pid) return true;
+        if (r < 0 && errno != EINTR) return false;
+        if (elapsed() > seconds) return false;
+        ::usleep(static_cast<useconds_t>(wait_us));
+    }
+}
+
+// A file's identity and change times: a file that probed clean is not probed again in this process
+// (a training loop's next epoch, a capture read twice) until it changes. Any write (or a new file
+// under a reused inode) sets ctime to the current time, which the user cannot set back; but the
+// kernel's file clock is coarse (a few ms), so a file changed in the same tick can keep its stamp.
+// Only a file whose ctime was over a second old when it was probed is remembered: any later change
+// gives it a later ctime.
+struct FileStamp {
+    dev_t dev = 0;
+    ino_t ino = 0;
+    off_t size = 0;
+    long long mtime_ns = 0, ctime_ns = 0;
+    bool operator<(const FileStamp& o) const {
+        return std::tie(dev, ino, size, mtime_ns, ctime_ns) < std::tie(o.dev, o.ino, o.size, o.mtime_ns, o.ctime_ns);
+    }
+};
+
+bool stamp_of(const std::string& path, FileStamp& s) {
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0) return false;
+    timespec now{};
+    ::clock_gettime(CLOCK_REALTIME, &now);
+    s.dev = st.st_dev;
+    s.ino = st.st_ino;
+    s.size = st.st_size;
+    s.mtime_ns = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+    s.ctime_ns = static_cast<long long>(st.st_ctim.tv_sec) * 1000000000LL + st.st_ctim.tv_nsec;
+    const long long now_ns = static_cast<long long>(now.tv_sec) * 1000000000LL + now.tv_nsec;
+    return s.ctime_ns < now_ns - 1000000000LL;  // settled: see above
+}
+
+std::mutex probed_mutex;
+std::set<FileStamp> probed_clean;
+std::size_t probes_run = 0;
+
 void probe_in_child(const std::string& path) {
+    FileStamp stamp;
+    const bool stamped = stamp_of(path, stamp);  // false: not remembered either way
+    if (stamped) {
+        std::lock_guard<std::mutex> lock(probed_mutex);
+        if (probed_clean.count(stamp)) return;
+    }
+    {
+        std::lock_guard<std::mutex> lock(probed_mutex);
+        ++probes_run;
+    }
     pid_t pid = fork();
     if (pid < 0) return;  // no process to spare: read without the probe
     if (pid == 0) {
@@ -230,25 +311,18 @@ void probe_in_child(const std::string& path) {
         ::alarm(30);  // a backstop only: the parent decides at 10 s
         ::_exit(probe_child(path.c_str()));
     }
-    // Poll (from 0.1 ms up to 20 ms apart) for up to 10 s. A child still running then is either
-    // looping in libhdf5 (it used the CPU) or blocked on a lock that another thread of this process
-    // held at the fork (libhdf5's own, when another thread was inside it: the child used no CPU);
-    // the first refuses the file, the second reads it without the probe.
+    // A child still running at 10 s is either looping in libhdf5 (it used the CPU) or blocked on a
+    // lock that another thread of this process held at the fork (libhdf5's own, when another thread
+    // was inside it: the child used no CPU); the first refuses the file, the second reads it
+    // without the probe.
     int st = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long wait_us = 100;; wait_us = std::min<long>(2 * wait_us, 20000)) {
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid) break;
-        if (r < 0 && errno != EINTR) return;
-        if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(10)) {
-            double cpu = cpu_seconds(pid);
-            ::kill(pid, SIGKILL);
-            while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-            }
-            if (cpu >= 0 && cpu < 1.0) return;  // blocked, not parsing: no verdict
-            throw InputError(path, "damaged HDF5 metadata: libhdf5 did not finish reading it within 10 s");
+    if (!wait_child(pid, st, 10.0)) {
+        double cpu = cpu_seconds(pid);
+        ::kill(pid, SIGKILL);
+        while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
         }
-        ::usleep(static_cast<useconds_t>(wait_us));
+        if (cpu >= 0 && cpu < 1.0) return;  // blocked, not parsing: no verdict
+        throw InputError(path, "damaged HDF5 metadata: libhdf5 did not finish reading it within 10 s");
     }
     if (WIFSIGNALED(st)) {
         if (WTERMSIG(st) == SIGALRM)
@@ -260,8 +334,18 @@ void probe_in_child(const std::string& path) {
     if (WIFEXITED(st) && WEXITSTATUS(st) != 0)
         throw InputError(path, "damaged HDF5 metadata: libhdf5 failed reading it (the probe exited with " +
                                    std::to_string(WEXITSTATUS(st)) + ")");
+    FileStamp after;  // unchanged while the child read it
+    if (stamped && stamp_of(path, after) && !(stamp < after) && !(after < stamp)) {
+        std::lock_guard<std::mutex> lock(probed_mutex);
+        probed_clean.insert(stamp);
+    }
 }
 }  // namespace
+
+std::size_t hdf5_probe_count() {
+    std::lock_guard<std::mutex> lock(probed_mutex);
+    return probes_run;
+}
 
 H5File::H5File(const std::string& path, Mode mode) : path_(path) {
     if (mode == Mode::Read) {

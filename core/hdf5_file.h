@@ -3,6 +3,7 @@
 // requested native type; every failure throws InputError naming the file and dataset.
 #pragma once
 #include <complex>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -49,5 +50,11 @@ private:
     std::string where(const std::string& name) const { return path_ + ": " + name; }
     std::int64_t open_dataset(const std::string& name) const;
 };
+
+// Every HDF5 file opened for reading is first opened in a forked child (hdf5_file.cpp: damaged
+// metadata can crash libhdf5, and the child dies instead of this process). A file that probed clean
+// and whose ctime was over a second old then is not probed again in this process until it changes.
+// The number of probes run so far (for tests and benchmarks).
+std::size_t hdf5_probe_count();
 
 }  // namespace nlos
