@@ -3,12 +3,13 @@
 # 0.8 m rotated by psi = 0..60 deg (confocal 48 x 48 on a 1 m wall, 16 ps bins, 66 ps jitter),
 # reconstruct each with a method (default lct), and compare the recovered energy E(psi)/E(0) and
 # psi_1/2 with the Fourier cone's prediction for the same layout.
-# Usage: scripts/visibility_experiment.sh [method] [out-dir]   (needs a build: scripts/build.sh)
+# Usage: scripts/visibility_experiment.sh [method] [out-dir]   (needs a build: scripts/build.sh;
+# NLOS=path/to/nlos to use another)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 METHOD=${1:-lct}
 OUT=${2:-out/visibility}
-NLOS=./build/nlos
+NLOS=${NLOS:-./build/nlos}
 mkdir -p "$OUT"
 PSIS="0 10 20 30 40 50 60"
 vols=()
