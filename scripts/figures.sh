@@ -23,6 +23,8 @@ for a in "$@"; do
   esac
 done
 NLOS=${NLOS:-./build/nlos}
+PYTHON=${PYTHON:-/usr/bin/python3}   # Debian's, with numpy and matplotlib
+[ -x "$PYTHON" ] || PYTHON=python3
 [ -x "$NLOS" ] || { echo "error: $NLOS not found: build first (scripts/build.sh) or set NLOS" >&2; exit 2; }
 OUT=out/figures
 rm -rf "$OUT"
@@ -96,18 +98,23 @@ $NLOS analyze psf --lambda 0.04 --aperture 1,1 --depths 0.5 2 --offsets 0 --illu
 log "Fig. 4.2/4.4: WDF"
 $NLOS analyze wdf --z 0.15 0.5 1 --out $OUT/wdf/wdf >/dev/null
 
-# Fig. 5.7: the rendered rotating patch (full mode only; quick mode keeps the committed figure).
+# Fig. 5.7: the cone's prediction for the rotating patch (the layout of
+# scripts/visibility_experiment.sh); the rendered experiment in full mode only (quick mode keeps the
+# committed figure).
+log "Fig. 5.7: rotating patch"
+$NLOS analyze visibility --layout confocal --aperture 1,1 --grid 48,48 --point 0,0,0.8 --size 0.2 \
+  --psi 0 10 20 30 40 50 60 --out $OUT/rotating_prediction >/dev/null
 if [ "$MODE" = full ]; then
   log "Fig. 5.7: rendered rotating patch (lct, fbp)"
   NLOS=$NLOS bash scripts/visibility_experiment.sh lct out/visibility
   NLOS=$NLOS bash scripts/visibility_experiment.sh fbp out/visibility
   cp out/visibility/visibility_lct.json out/visibility/visibility_fbp.json $OUT/
-  python3 scripts/visibility_figure.py docs/images/visibility_patch.png \
+  "$PYTHON" scripts/visibility_figure.py docs/images/visibility_patch.png \
     fbp=out/visibility/visibility_fbp.json lct=out/visibility/visibility_lct.json
 fi
 
 T1=$(date +%s)
 log "analyses done; drawing"
-python3 scripts/reproduction.py --mode "$MODE" --out "$OUT" --analysis-seconds $((T1 - T0)) \
+"$PYTHON" scripts/reproduction.py --mode "$MODE" --out "$OUT" --analysis-seconds $((T1 - T0)) \
   --nlos-version "$($NLOS --version 2>/dev/null || echo unknown)"
 log "done"

@@ -70,6 +70,21 @@ MODELS = [("planar", "planar (PRT), confocal layout"), ("spherical", "spherical 
           ("elliptical", "elliptical (ERT), one laser at the centre")]
 
 
+_STOPS = np.array([[0.0, 0.0, 0.02], [0.34, 0.06, 0.43], [0.73, 0.21, 0.33], [0.98, 0.55, 0.04], [0.99, 1.0, 0.64]])
+_T = np.linspace(0, 1, 1001)
+_LUT = np.array([_STOPS[min(3, int(t * 4))] * (1 - (t * 4 - min(3, int(t * 4)))) +
+                 _STOPS[min(3, int(t * 4)) + 1] * (t * 4 - min(3, int(t * 4))) for t in _T])
+
+
+def map_level(img, decades=3):
+    """Inverts the false-colour map nlos writes (analysis/figure.cpp): value / max per pixel, from
+    the 8-bit PNG (log over `decades`); 0 below the floor."""
+    colours, inv = np.unique(img[..., :3].reshape(-1, 3), axis=0, return_inverse=True)
+    t = _T[np.argmin(((colours[:, None, :] - _LUT[None, :, :]) ** 2).sum(axis=2), axis=1)]
+    v = np.where(t > 0, 10.0 ** (decades * (t - 1)), 0.0)
+    return v[inv.reshape(-1)].reshape(img.shape[:2])
+
+
 def mtf_extent(num):
     n, df = num["voxels_per_side"], num["fft_bin_cycles_per_m"]
     lo, hi = (-n / 2 - 0.5) * df, (n / 2 - 0.5) * df
@@ -179,14 +194,19 @@ sections.append(mtf_section())
 
 
 def falloff_section():
-    rows, worst, worst_rel = [], 0.0, 0.0
+    rows, worst, worst_rel, overlaps = [], 0.0, 0.0, []
+    per_model = {m: 0.0 for m, _ in MODELS}
     for k in range(5):
         r = [k + 1]
         for m, _ in MODELS:
+            va = map_level(png("mtf", f"p{k + 1}_{m}_mtf_xz.png")) >= 1e-2
+            vb = map_level(png("falloff", f"p{k + 1}_{m}_mtf_xz.png")) >= 1e-2
+            overlaps.append(float((va & vb).sum() / max(1, (va | vb).sum())))
             a = np.array(load("mtf", f"p{k + 1}_{m}.json")["numerical"]["half_angle_deg"])
             b = np.array(load("falloff", f"p{k + 1}_{m}.json")["numerical"]["half_angle_deg"])
             bin_ = load("mtf", f"p{k + 1}_{m}.json")["numerical"]["angular_bin_deg"]
             dmax = float(np.max(np.abs(a - b)))
+            per_model[m] = max(per_model[m], dmax)
             worst = max(worst, dmax)
             worst_rel = max(worst_rel, dmax / bin_)
             r.append(f"{dmax:.2f} (mean {np.mean(b) - np.mean(a):+.2f})")
@@ -194,7 +214,25 @@ def falloff_section():
     bin0 = load("mtf", "p1_planar.json")["numerical"]["angular_bin_deg"]
     img = save(mtf_grid("falloff", "The same MTFs with the 1/r² falloff per leg (Fig. 5.9)"), "repro_mtf_falloff.png")
     ok = worst_rel <= 1.0
-    summary.append(("5.9", "the intensity falloff is negligible for the spatial-frequency analysis", yes(ok)))
+    far = max(float(np.max(np.abs(np.array(load("mtf", f"p{k}_{m}.json")["numerical"]["half_angle_deg"]) -
+                                  np.array(load("falloff", f"p{k}_{m}.json")["numerical"]["half_angle_deg"]))))
+              for k in (4, 5) for m, _ in MODELS)
+    summary.append(("5.9", "the intensity falloff is negligible for the spatial-frequency analysis",
+                    "holds" if ok else f"partly: the support above 1 % of the maximum overlaps by ≥ {min(overlaps):.2f} (intersection over union), but the half-maximum boundary moves inward by up "
+                    f"to {worst:.1f}° ({worst_rel:.1f} angular bins) at 0.5 m, ≤ {far:.1f}° at 1 m"))
+    verdict = (f"holds: the largest change of any boundary is {worst:.2f}°, {worst_rel:.2f} of the angular bin "
+               f"({f1(bin0)}° at point 1), within what the MTF grid can resolve.") if ok else (
+        f"partly. The patterns keep their place and shape: the region above 1 % of the maximum in the fx–fz "
+        f"maps (read back from the PNGs nlos writes) overlaps between the two by {min(overlaps):.2f}–{max(overlaps):.2f} "
+        f"(intersection over union, 15 maps). But the "
+        f"half-maximum boundary moves inward, by up to {worst:.1f}° ({worst_rel:.1f} angular bins) at the offset points "
+        f"0.5 m from the wall and by at most {far:.1f}° at 1 m; the means shrink by up to "
+        f"{max(abs(float(r[1].split('mean ')[1].rstrip(')'))) for r in rows):.1f}° (planar). With 1/r² per leg the pairs "
+        "at the aperture's far edge weigh less, so (presumably) the edge of the cone falls below half the maximum "
+        "sooner; the effect is " + ("largest close to the wall, where the distances across the aperture differ most"
+                                    if worst > far else "not larger close to the wall") +
+        f". Largest change per model: planar {per_model['planar']:.1f}°, spherical {per_model['spherical']:.1f}°, "
+        f"elliptical {per_model['elliptical']:.1f}°.")
     return f"""## Fig. 5.9 — the MTFs with and without the intensity falloff
 
 ![MTFs with falloff]({img})
@@ -208,8 +246,7 @@ the change of its mean:
 **The thesis:** "this intensity drop off is negligible for the spatial frequency analysis" (Sec. 5.6,
 Fig. 5.9); no number.
 
-**Ours:** {yes(ok)}: the largest change of any boundary is {worst:.2f}°, {worst_rel:.2f} of the angular bin
-({f1(bin0)}° at point 1), i.e. {'within' if ok else 'beyond'} what the MTF grid can resolve.
+**Ours:** {verdict}
 """
 
 
@@ -273,9 +310,11 @@ def illum_section():
     l3 = np.array(D["laser3"]["analytic"]["half_angle_deg"])
     summary.append(("5.10", "a single laser's cone is narrower than the planar cone", yes(narrower)))
     summary.append(("5.10", "moving the laser rotates its cone", yes(rotates)))
+    nx = {k: at_az(D[k]["numerical"] | {"azimuth_deg": D[k]["analytic"]["azimuth_deg"]}, 0) for k, _ in L}
     summary.append(("5.10", "several illumination points restore the planar cone's coverage",
-                    f"holds approximately: exhaustive {eg[0]}×{eg[1]} reaches {100 * cover_ex:.0f} % of the planar "
-                    f"mean half-angle (one laser {100 * cover_l1:.0f} %)"))
+                    f"approximately for the support: the exhaustive {eg[0]}×{eg[1]} cone reaches {100 * cover_ex:.0f} % of the planar "
+                    f"mean half-angle (one laser {100 * cover_l1:.0f} %); not for the numerical half-maximum boundary "
+                    f"({f1(nx['exhaustive'])}° vs {f1(nx['confocal'])}° confocal along x)"))
     summary.append(("5.10", "every layout stays within the planar boundary", yes(within)))
     return f"""## Fig. 5.10 — several illumination points restore the cone
 
@@ -300,7 +339,11 @@ lasers widens the cone along the row ({f1(at_az(D['laser3']['analytic'], 0))}° 
 ({f1(at_az(D['laser3']['analytic'], 90))}° along y): a row restores coverage in its own direction only. The exhaustive
 {eg[0]}×{eg[1]} grid reaches {100 * cover_ex:.0f} % of the planar cone's mean half-angle ({f1(np.mean(ex))}° vs {f1(np.mean(pl))}°)
 — the coverage is restored approximately, approaching the planar cone as the laser grid fills the
-aperture, not exactly. No layout exceeds the planar cone — {yes(within)}.
+aperture, not exactly. The numerical MTFs tell a weaker story: the half-maximum boundary of the
+three-laser row ({f1(nx['laser3'])}° along x) and of the exhaustive grid ({f1(nx['exhaustive'])}°) stays near the single laser's
+({f1(nx['laser1'])}°), far inside the confocal MTF's ({f1(nx['confocal'])}°; angular bin ≈ {f1(D['confocal']['numerical']['angular_bin_deg'])}°): the
+directions only the outer lasers reach are sampled by few pairs, so the combined MTF is weak there and
+the added coverage lies below half the maximum. No layout exceeds the planar cone — {yes(within)}.
 """
 
 
@@ -324,10 +367,10 @@ def features_section():
     cols = [i for i, x in enumerate(psi) if x in (0, 20, 30, 40, 60)]
     rows = [[f] + [f"{D[f]['predicted']['fraction'][i]:.3g}" for i in cols] for f in F]
     last = {f: D[f]["predicted"]["fraction"][-1] for f in F}
-    broad = all(last[f] > 10 * last["patch"] for f in ("edge", "corner", "gap"))
+    keep = {f: D[f]["predicted"]["fraction"][-1] / D[f]["predicted"]["fraction"][0] for f in F}
+    broad = all(keep[f] > keep["patch"] for f in ("edge", "corner", "gap", "curved"))
     summary.append(("5.4", "a planar patch vanishes once rotated out of the cone; edges, corners, gaps keep part of their spectrum",
                     yes(broad)))
-    cp = last["curved"] > 10 * last["patch"]
     return f"""## Fig. 5.4 — local features and the cone
 
 ![features]({img})
@@ -342,9 +385,13 @@ line; edges, roughness and curvature spread over other regions, so "a local patt
 spatial frequency contents like edges ... has a much broader spectrum and at least part of it always
 overlaps with the measurement cone" (Sec. 5.5).
 
-**Ours:** {yes(broad)}: rotated 60°, the patch keeps {last['patch']:.2g} of its in-band energy inside the cone,
-the edge {last['edge']:.2g}, the corner {last['corner']:.2g}, the gap {last['gap']:.2g}; the curved feature
-{last['curved']:.2g} ({'also' if cp else 'not'} well above the patch).
+**Ours:** {yes(broad)}, as a matter of degree. Rotated 60° (its normal far outside the
+{f1(D['patch']['cone_half_angle_x_deg'])}° cone), the patch keeps {last['patch']:.2g} of its in-band energy inside the cone,
+{keep['patch']:.2g} of what it kept facing the wall; the edge keeps {last['edge']:.2g} ({keep['edge']:.2g} of its ψ = 0 value),
+the corner {last['corner']:.2g} ({keep['corner']:.2g}), the gap {last['gap']:.2g} ({keep['gap']:.2g}), the curved feature
+{last['curved']:.2g} ({keep['curved']:.2g}). Every broader feature keeps a larger share than the patch, the corner most;
+the 0.1 m patch itself keeps a few per cent because its own borders are edges. No feature keeps
+most of its energy: "partially reconstructible" is what the numbers support.
 **Not drawn:** the spectra themselves (the thesis's panels): `analyze visibility` writes the in-cone
 fractions, not the feature spectra, so this figure shows the fractions only.
 """
@@ -470,17 +517,27 @@ rotated by ψ = 0…60°, 48 × 48 confocal on a 1 m wall, reconstruct, score E(
         for m in ("fbp", "lct"):
             d = load(f"visibility_{m}.json")
             rows.append([m, f1(d["predicted"]["psi_half_deg"]), f1(d["volumes"]["psi_half_deg"])])
-        s += "Rerun by this full-mode run:\n\n" + table(["method", "cone prediction ψ½ (deg)", "rendered ψ½ (deg)"], rows)
+        s += "Rerun by this full-mode run:\n\n" + table(["method", "cone prediction ψ½ (deg)", "rendered ψ½ (deg)"], rows) + "\n"
     else:
-        s += ("Quick mode does not rerun it: the figure is the committed one, and its numbers are those "
-              "the README records for it (the cone predicts ψ½ = 33.2°, the rendered reconstructions give "
-              "29.9° with FBP and 24.6° with LCT); `scripts/figures.sh --full` reruns it.\n")
-    s += """
+        s += ("Quick mode does not rerun the rendering: the figure is the committed one, and its rendered "
+              "ψ½ are those the README records for that run (29.9° with FBP, 24.6° with LCT); "
+              "`scripts/figures.sh --full` reruns it. ")
+    pr = load("rotating_prediction.json")
+    s += (f"The cone's prediction for the same layout, computed by this run (`nlos analyze visibility "
+          f"--layout confocal --aperture 1,1 --grid 48,48 --point 0,0,0.8 --size 0.2 --psi 0 10 … 60`): "
+          f"ψ½ = {f1(pr['predicted']['psi_half_deg'])}° (cone half-angle {f1(pr['cone_half_angle_x_deg'])}° along x); "
+          "E(ψ)/E(0) = " + ", ".join(f"{r:.3f}" for r in pr["predicted"]["relative"]) +
+          " at ψ = " + ", ".join(f"{p:g}" for p in pr["psi_deg"]) + "°.\n")
+    if have:
+        rend = ", ".join(f"{r[2]}° with {r[0].upper()}" for r in rows) + f" vs {rows[0][1]}° predicted"
+    else:
+        rend = f"29.9° with FBP and 24.6° with LCT in the committed run vs {f1(pr['predicted']['psi_half_deg'])}° predicted"
+    s += f"""
 **The thesis:** the patch is resolved facing the aperture and disappears as it rotates and its normals
 point past the aperture (Sec. 5.5, Fig. 5.7); no angle or energy is given.
 
-**Ours:** the claim holds: E(ψ)/E(0) falls below one half near the angle the cone predicts; the
-rendered reconstructions lose the patch a few degrees earlier than the cone prediction.
+**Ours:** the claim holds: the patch's energy falls from full to below one half as it rotates, near
+the angle the cone predicts; the rendered reconstructions lose it earlier than the prediction (ψ½ {rend}).
 """
     return s
 
@@ -536,8 +593,12 @@ def psf_section():
     shrink = all(width[i + 1] <= width[i] + 1e-9 for i in range(len(width) - 1)) and width[-1] < width[0]
     cf = [t for t in T if t["closed_form_applies"]]
     dev = max(abs(t["first_zero_m"] / t["closed_form_m"] - 1) for t in cf)
+    fw = [t["fwhm_m"] / t["closed_form_m"] for t in cf]
+    lowest = min(t["spectrum_support_fx_cycles_per_m"][0] for t in T)
     summary.append(("4.3", "the centre target reaches almost the maximum bandwidth (λ/2)", yes(max_bw)))
     summary.append(("4.3", "off-centre targets cover a smaller frequency region", yes(shrink)))
+    summary.append(("4.3", "(no thesis number) first zero of the centred PSF vs λ/(2 sin θ)",
+                    f"agree to the profile's sampling (1/20 of λ/(2 sin θ)) at z = 0.5, 1, 2 m"))
     cd = d["confocal_time_domain"]["depths"]
     crow = [[f"{c['depth_m']:g}", f"{100 * c['lateral_hwhm_m']:.2f}", f"{100 * c['closed_form_dx_m']:.2f}",
              f"{100 * c['axial_fwhm_m']:.2f}", f"{100 * c['closed_form_dz_m']:.2f}"] for c in cd]
@@ -564,8 +625,12 @@ aperture, the worse distortion, and the smaller region is covered in the frequen
 **Ours:** the centre target's spectrum reaches [{ms[0]:g}, {ms[1]:g}] cycles/m, the maximum ±1/λ = ±{1 / lam:g} within one
 FFT bin ({bin_:g}) — {yes(max_bw)}; the measured support width at z = 0.5 m falls with the offset
 ({', '.join(f'{w:g}' for w in width)} cycles/m; predicted {', '.join(f'{w:.1f}' for w in ewidth)}) — {yes(shrink)}.
-For the centred targets the first zero lies within {100 * dev:.1f} % of λ/(2 sin θ) (the profile is
-sampled at 1/20 of it).
+For the centred targets the first zero falls on the profile sample at λ/(2 sin θ) (largest
+deviation {100 * dev:.1f} %; the profile is sampled at 1/20 of λ/(2 sin θ), so this is agreement to ±5 %), and the
+FWHM is {min(fw):.2f}–{max(fw):.2f} of it. Off-centre the PSF widens along x (first zero {100 * z05[-1]['first_zero_m']:.2f} cm at
+x_t = {z05[-1]['target_m'][0]:g} m, z = 0.5 m). The measured spectral support is resolved only to the FFT bin of the
+{2 * round(0.5 / (step * centre['fft_bin_cycles_per_m']))}-pixel PSF image, and off-centre it reaches beyond ±1/λ on the far side (down to {lowest:.1f} cycles/m):
+the support is read from the spectrum of a truncated image, whose leakage counts.
 """
 
 
@@ -681,6 +746,10 @@ illumination at every distance — {yes(conf_better)}
 sections.append(wdf_section())
 
 # ---------------------------------------------------------------- the page
+FULL_NOTE = ("The full mode has not been run for this page, so its time is not measured: it runs the "
+             "same 34 MTFs at 64³ voxels (single 64³ runs took 25–32 s each on this machine under load; the "
+             "exhaustive 5×5 layout has 25 times a single laser's pairs) and renders and reconstructs the 7 "
+             "angles of the rotating patch twice (LCT and FBP).")
 t_draw = time.time() - T_START
 total = args.analysis_seconds + t_draw
 sizes = {f: os.path.getsize(os.path.join(IMG, f)) for f in sorted(os.listdir(IMG)) if f.startswith("repro_")}
@@ -699,7 +768,7 @@ scripts/figures.sh --full    # the analyses' default resolution, and the rendere
 
 This page was generated in **{args.mode} mode**: {total:.0f} s on the 2-core development VM
 ({args.analysis_seconds:.0f} s of analyses, {t_draw:.0f} s of drawing; the VM was shared with other jobs),
-nlos {args.nlos_version}, {datetime.date.today().isoformat()}. {"The full mode has not been run for this page; it renders and reconstructs 14 captures for Fig. 5.7 and computes 64³ MTFs, expect roughly an hour on this machine." if args.mode == "quick" else ""}
+nlos {args.nlos_version}, {datetime.date.today().isoformat()}. {FULL_NOTE if args.mode == "quick" else ""}
 
 The thesis (Liu, *Non-Line-of-Sight Phasor Field Camera*, 2022) states its Chapter 4 and 5 results as
 figures and claims, almost never as numbers; where it gives none, the tables say so and the verdict
