@@ -32,9 +32,9 @@ mkdir -p "$OUT"/{mtf,falloff,illum,features,walls,patches,psf,wdf}
 T0=$(date +%s)
 
 if [ "$MODE" = quick ]; then
-  MTF=(--n 32 --nu 20); PSF_N=32; MAP=12; EXH=3,3
+  MTF=(--n 32 --nu 20); PSF_N=32; MAP=12; EXH=3,3; WDF_N=512
 else
-  MTF=(--n 64 --nu 45); PSF_N=64; MAP=24; EXH=5,5
+  MTF=(--n 64 --nu 45); PSF_N=64; MAP=24; EXH=5,5; WDF_N="512 1024"
 fi
 log() { echo "[$(( $(date +%s) - T0 )) s] $*" >&2; }
 
@@ -96,7 +96,12 @@ $NLOS analyze psf --lambda 0.04 --aperture 1,1 --depths 0.5 2 --offsets 0 --illu
 
 # Fig. 4.2 / 4.4: WDFs of 1D wavefronts, RSD vs Fresnel; confocal vs single-point illumination.
 log "Fig. 4.2/4.4: WDF"
+# The drawn grid (256 samples, 0.64 m), then wider grids: a row is trusted where both WDF-domain
+# operators reproduce direct propagation on its grid.
 $NLOS analyze wdf --z 0.15 0.5 1 --out $OUT/wdf/wdf >/dev/null
+for n in $WDF_N; do
+  $NLOS analyze wdf --z 0.15 0.5 1 --n $n --out $OUT/wdf/wdf_n$n >/dev/null
+done
 
 # Fig. 5.7: the cone's prediction for the rotating patch (the layout of
 # scripts/visibility_experiment.sh); the rendered experiment in full mode only (quick mode keeps the

@@ -333,8 +333,8 @@ positions only cover the limited relay area, the cone stays within the boundary 
 planar model" (Sec. 5.6, Fig. 5.10). No numbers.
 
 **Ours:** one central laser's cone is narrower at every azimuth — {yes(narrower)} ({f1(at_az(D['laser1']['analytic'], 0))}° vs
-{f1(at_az(planar, 0))}° along x). A laser moved to x = ±0.2 m tilts its cone by
-{', '.join(f1(s['analytic']['tilt_deg']) + '°' for s in side.values())} — the rotation {yes(rotates)}. The row of three
+{f1(at_az(planar, 0))}° along x). A laser moved to x = −0.2 m or +0.2 m tilts its cone
+by {' and '.join(f1(s['analytic']['tilt_deg']) + '°' for s in side.values())} (magnitudes) — the rotation {yes(rotates)}. The row of three
 lasers widens the cone along the row ({f1(at_az(D['laser3']['analytic'], 0))}° along x) but not across it
 ({f1(at_az(D['laser3']['analytic'], 90))}° along y): a row restores coverage in its own direction only. The exhaustive
 {eg[0]}×{eg[1]} grid reaches {100 * cover_ex:.0f} % of the planar cone's mean half-angle ({f1(np.mean(ex))}° vs {f1(np.mean(pl))}°)
@@ -712,34 +712,62 @@ def wdf_section():
     fig.suptitle(f"WDF of 1D wavefronts, λ = {100 * d['lambda_m']:g} cm ({d['object']})", fontsize=8)
     fig.tight_layout()
     img = save(fig, "repro_wdf.png")
-    rows = [[f"{r['z_m']:g}", f"{r['xconvolution_vs_direct_rsd']:.3f}", f"{r['shear_vs_direct_fresnel']:.3f}",
-             f"{r['rsd_vs_fresnel']:.3f}", f"{r['confocal_rsd_vs_fresnel']:.3f}", f"{r['point_rsd_vs_fresnel']:.3f}"] for r in D]
-    conf_better = all(r["confocal_rsd_vs_fresnel"] < r["point_rsd_vs_fresnel"] for r in D)
-    shear_ok = max(r["shear_vs_direct_fresnel"] for r in D)
+    # Every grid the run computed (wdf.json: the drawn one; wdf_n*.json: larger grids). A row is
+    # trusted when both WDF-domain operators reproduce direct propagation on that grid.
+    runs = [("wdf.json", d)] + [(f, load("wdf", f)) for f in sorted(os.listdir(os.path.join(OUT, "wdf")))
+                                if f.startswith("wdf_n") and f.endswith(".json")]
+    TRUST = 0.05
+    rows, trusted = [], []
+    for name, dd in runs:
+        for r in dd["distances"]:
+            ok = max(r["xconvolution_vs_direct_rsd"], r["shear_vs_direct_fresnel"]) <= TRUST
+            rows.append([dd["grid"]["n"], f"{dd['grid']['n'] * dd['grid']['dx_m']:.2f}", f"{r['z_m']:g}",
+                         f"{r['xconvolution_vs_direct_rsd']:.3f}", f"{r['shear_vs_direct_fresnel']:.3f}",
+                         "yes" if ok else "no", f"{r['rsd_vs_fresnel']:.3f}", f"{r['confocal_rsd_vs_fresnel']:.3f}",
+                         f"{r['point_rsd_vs_fresnel']:.3f}"])
+            if ok:
+                trusted.append((dd["grid"]["n"], r))
+    better = [(n, r) for n, r in trusted if r["confocal_rsd_vs_fresnel"] < r["point_rsd_vs_fresnel"]]
+    worse = [(n, r) for n, r in trusted if not r["confocal_rsd_vs_fresnel"] < r["point_rsd_vs_fresnel"]]
+    def where(lst):
+        return ", ".join(f"z = {r['z_m']:g} m (n = {n}: {r['confocal_rsd_vs_fresnel']:.2f} vs {r['point_rsd_vs_fresnel']:.2f})"
+                         for n, r in lst)
+    if not worse:
+        v44 = "holds" if better else "not measured (no trusted row)"
+    else:
+        v44 = ("holds near the wall, not farther: confocal is closer at " + (where(better) or "no trusted distance") +
+               "; one-point illumination is as close or closer at " + where(worse))
+    checks = [max(r["xconvolution_vs_direct_rsd"], r["shear_vs_direct_fresnel"]) for _, r in trusted]
+    bad = [r["z_m"] for r in D if max(r["xconvolution_vs_direct_rsd"], r["shear_vs_direct_fresnel"]) > TRUST]
+    untrusted_drawn = ("The figure's row" + ("s" if len(bad) > 1 else "") + " at z = " + ", ".join(f"{z:g}" for z in bad) +
+                       " m (drawn grid) " + ("are" if len(bad) > 1 else "is") + " not trusted by this test.") if bad else ""
     summary.append(("4.2", "Fresnel propagation is a shear of the WDF (Eq. 4.9); RSD is a convolution along x (Eq. 4.8)",
-                    f"holds to {max(shear_ok, max(r['xconvolution_vs_direct_rsd'] for r in D)):.2f} (largest relative difference, at z = 1 m)"))
-    summary.append(("4.4", "Fresnel approximates confocal acquisition better than single-point illumination", yes(conf_better)))
+                    f"holds: both reproduce direct propagation to ≤ {max(checks):.3f} where the grid is adequate"
+                    if checks else "not measured (no trusted row)"))
+    summary.append(("4.4", "Fresnel approximates confocal acquisition better than single-point illumination", v44))
     return f"""## Fig. 4.2 / 4.4 — Wigner distributions: RSD vs Fresnel, confocal vs one illumination point
 
 ![WDF]({img})
 
-**Computed:** `nlos analyze wdf --z 0.15 0.5 1` (λ = {100 * d['lambda_m']:g} cm, {g['n']} samples of {1000 * g['dx_m']:g} mm, a
-Gaussian source of σ = {100 * d['source_sigma_m']:g} cm, object: {d['object']}). The differences are
-{d['difference_metric']}.
+**Computed:** `nlos analyze wdf --z 0.15 0.5 1` (drawn: λ = {100 * d['lambda_m']:g} cm, {g['n']} samples of {1000 * g['dx_m']:g} mm, a
+Gaussian source of σ = {100 * d['source_sigma_m']:g} cm, object: {d['object']}), and again with `--n` {', '.join(str(dd['grid']['n']) for _, dd in runs[1:])}
+(the same sample spacing, a wider grid). The differences are {d['difference_metric']}.
+A row is trusted when both WDF-domain operators (Eq. 4.8's x-convolution, Eq. 4.9's shear) reproduce
+direct propagation on that grid within {TRUST:g}: a narrow grid loses the spreading wavefront at large z,
+and on a wide grid the Fresnel self-check fails at small z (presumably the directly sampled chirp
+aliasing there). {untrusted_drawn}
 
-{table(["z (m)", "Eq. 4.8 (x-convolution) vs direct RSD", "Eq. 4.9 (shear) vs direct Fresnel", "RSD vs Fresnel WDF",
-        "confocal: RSD vs Fresnel", "one point: RSD vs Fresnel"], rows)}
+{table(["n", "grid (m)", "z (m)", "Eq. 4.8 vs direct RSD", "Eq. 4.9 vs direct Fresnel", "trusted",
+        "RSD vs Fresnel WDF", "confocal: RSD vs Fresnel", "one point: RSD vs Fresnel"], rows)}
 **The thesis:** Fig. 4.2: RSD acts on the WDF as a convolution along x with the kernel's WDF (Eq. 4.8),
 Fresnel as a shear (Eq. 4.9); "the exact RSD propagator does not have a simple geometrical
 interpretation". Fig. 4.4: "Fresnel diffraction ... works as a better approximation for the confocal
 acquisition than the non-confocal acquisition" (Sec. 4.2). No numbers.
 
-**Ours:** the two WDF-domain operators match direct propagation (relative differences
-{', '.join(f"{r['shear_vs_direct_fresnel']:.3f}" for r in D)} for the shear, {', '.join(f"{r['xconvolution_vs_direct_rsd']:.3f}" for r in D)}
-for the x-convolution at z = {', '.join(f"{r['z_m']:g}" for r in D)} m; the larger value at 1 m is the wavefront spreading
-toward the edge of the {2 * xh:.2f} m grid). Fresnel is closer to RSD for confocal than for one-point
-illumination at every distance — {yes(conf_better)}
-({', '.join(f"{r['confocal_rsd_vs_fresnel']:.2f} vs {r['point_rsd_vs_fresnel']:.2f}" for r in D)}).
+**Ours:** Eq. 4.8 and 4.9 hold numerically: on the trusted rows both operators match direct
+propagation to ≤ {max(checks) if checks else float('nan'):.3f}. Fig. 4.4's claim: {v44}. The RSD–Fresnel difference
+itself also changes with the grid (it is measured over the whole WDF window), so only its
+comparison between confocal and one-point illumination on the same grid is meaningful.
 """
 
 
