@@ -370,7 +370,8 @@ def features_section():
     keep = {f: D[f]["predicted"]["fraction"][-1] / D[f]["predicted"]["fraction"][0] for f in F}
     broad = all(keep[f] > keep["patch"] for f in ("edge", "corner", "gap", "curved"))
     summary.append(("5.4", "a planar patch vanishes once rotated out of the cone; edges, corners, gaps keep part of their spectrum",
-                    yes(broad)))
+                    f"{yes(broad)} in degree: rotated 60°, each keeps this share of its ψ = 0 in-cone energy: " +
+                    ", ".join(f"{f} {100 * keep[f]:.0f} %" for f in F)))
     return f"""## Fig. 5.4 — local features and the cone
 
 ![features]({img})
@@ -389,8 +390,8 @@ overlaps with the measurement cone" (Sec. 5.5).
 {f1(D['patch']['cone_half_angle_x_deg'])}° cone), the patch keeps {last['patch']:.2g} of its in-band energy inside the cone,
 {keep['patch']:.2g} of what it kept facing the wall; the edge keeps {last['edge']:.2g} ({keep['edge']:.2g} of its ψ = 0 value),
 the corner {last['corner']:.2g} ({keep['corner']:.2g}), the gap {last['gap']:.2g} ({keep['gap']:.2g}), the curved feature
-{last['curved']:.2g} ({keep['curved']:.2g}). Every broader feature keeps a larger share than the patch, the corner most;
-the 0.1 m patch itself keeps a few per cent because its own borders are edges. No feature keeps
+{last['curved']:.2g} ({keep['curved']:.2g}). Every broader feature keeps {'a larger' if broad else 'not always a larger'} share than the patch, the {max(F, key=lambda f: keep[f])} most;
+the 0.1 m patch itself keeps a few per cent, presumably because its own borders are edges. No feature keeps
 most of its energy: "partially reconstructible" is what the numbers support.
 **Not drawn:** the spectra themselves (the thesis's panels): `analyze visibility` writes the in-cone
 fractions, not the feature spectra, so this figure shows the fractions only.
