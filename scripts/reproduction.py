@@ -406,12 +406,14 @@ def walls_section():
     W = d["walls"]
     fig, axs = plt.subplots(1, len(W), figsize=(2.1 * len(W), 2.6))
     for ax, w in zip(axs, W):
-        ax.imshow(png("walls", os.path.basename(w["png"])), aspect="auto", interpolation="nearest",
+        cnt = np.array(w["count"], dtype=float).reshape(len(d["sensors_x0_m"]), d["bins"])
+        ax.imshow(cnt, aspect="auto", interpolation="nearest", cmap="viridis", vmin=0, vmax=2,
                   extent=[0, d["bins"] * d["delta_t_m"], d["sensors_x0_m"][-1], d["sensors_x0_m"][0]])
         ax.set_title(f"θ = {w['theta_deg']:g}°", fontsize=8)
         ax.set_xlabel("round-trip path (m)", fontsize=7); ax.tick_params(labelsize=6)
     axs[0].set_ylabel("sensor x0 (m)", fontsize=7)
-    fig.suptitle("2D confocal data g(i) of a wall at angle θ, after the falloff correction", fontsize=8)
+    fig.suptitle("2D confocal data g(i) of a wall at angle θ: the number of solutions of Eq. 5.5 per time bin "
+                 "(dark 0, green 1, yellow 2)", fontsize=8)
     fig.tight_layout()
     img = save(fig, "repro_walls.png")
     rows = [[f"{c['theta_deg'][0]:g}° vs {c['theta_deg'][1]:g}°", "yes" if c["counts_identical"] else "no",
@@ -496,7 +498,8 @@ relay wall, "only the offset of patch c is captured" and c "is almost entirely i
 reconstruction (Sec. 5.5, Fig. 5.1, 5.8). No numbers.
 
 **Ours:** {yes(ok)}: a keeps {P['a']['fraction'][0]:.3f} of its in-band energy inside the cone, c {P['c']['fraction'][0]:.3f}
-(its normal is {f1(-P['c']['normal_margin_deg'][0])}° outside the cone); in the rendered reconstruction c's box is
+(its normal is {f1(-P['c']['normal_margin_deg'][0])}° outside the cone; the README's 0.997 and 0.001 are this
+measurement); in the rendered reconstruction c's box is
 {ec / ea:.2f} as bright as a's.
 """
 
