@@ -60,6 +60,9 @@ $NLOS analyze cone --layout laser --laser 0,0 --aperture 0.5,0.5 --point 0,0,0.5
 $NLOS analyze cone --layout laser --laser -0.2,0,0,0,0.2,0 --aperture 0.5,0.5 --point 0,0,0.5 --model elliptical "${MTF[@]}" --out $I/laser3 >/dev/null
 $NLOS analyze cone --layout exhaustive --laser-grid $EXH --aperture 0.5,0.5 --point 0,0,0.5 --model elliptical "${MTF[@]}" --out $I/exhaustive >/dev/null
 $NLOS analyze cone --layout confocal --aperture 0.5,0.5 --point 0,0,0.5 --model spherical "${MTF[@]}" --out $I/confocal >/dev/null
+for g in 3 5 8; do  # denser laser grids filling the aperture (analytic cones only)
+  $NLOS analyze cone --layout exhaustive --laser-grid $g,$g --aperture 0.5,0.5 --point 0,0,0.5 --analytic-only --out $I/grid$g >/dev/null
+done
 for x in -0.2 0.2; do  # each laser of the row alone: the rotation of the single-laser cone
   $NLOS analyze cone --layout laser --laser $x,0 --aperture 0.5,0.5 --point 0,0,0.5 --analytic-only --out $I/laser_at$x >/dev/null
 done

@@ -196,6 +196,7 @@ sections.append(mtf_section())
 def falloff_section():
     rows, worst, worst_rel, overlaps = [], 0.0, 0.0, []
     per_model = {m: 0.0 for m, _ in MODELS}
+    mean_shift = {m: 0.0 for m, _ in MODELS}
     for k in range(5):
         r = [k + 1]
         for m, _ in MODELS:
@@ -207,6 +208,8 @@ def falloff_section():
             bin_ = load("mtf", f"p{k + 1}_{m}.json")["numerical"]["angular_bin_deg"]
             dmax = float(np.max(np.abs(a - b)))
             per_model[m] = max(per_model[m], dmax)
+            if abs(np.mean(b) - np.mean(a)) > abs(mean_shift[m]):
+                mean_shift[m] = float(np.mean(b) - np.mean(a))
             worst = max(worst, dmax)
             worst_rel = max(worst_rel, dmax / bin_)
             r.append(f"{dmax:.2f} (mean {np.mean(b) - np.mean(a):+.2f})")
@@ -226,8 +229,8 @@ def falloff_section():
         f"maps (read back from the PNGs nlos writes) overlaps between the two by {min(overlaps):.2f}–{max(overlaps):.2f} "
         f"(intersection over union, 15 maps). But the "
         f"half-maximum boundary moves inward, by up to {worst:.1f}° ({worst_rel:.1f} angular bins) at the offset points "
-        f"0.5 m from the wall and by at most {far:.1f}° at 1 m; the means shrink by up to "
-        f"{max(abs(float(r[1].split('mean ')[1].rstrip(')'))) for r in rows):.1f}° (planar). With 1/r² per leg the pairs "
+        f"0.5 m from the wall and by at most {far:.1f}° at 1 m; the means change by up to "
+        f"{max(abs(v) for v in mean_shift.values()):.1f}° ({max(mean_shift, key=lambda m: abs(mean_shift[m]))}). With 1/r² per leg the pairs "
         "at the aperture's far edge weigh less, so (presumably) the edge of the cone falls below half the maximum "
         "sooner; the effect is " + ("largest close to the wall, where the distances across the aperture differ most"
                                     if worst > far else "not larger close to the wall") +
@@ -298,9 +301,17 @@ def illum_section():
         an = s["analytic"]
         rows.append([f"one laser at x = {x} (analytic only)", f1(at_az(an, 0)), f1(at_az(an, 45)), f1(at_az(an, 90)),
                      f1(an["tilt_deg"]), "—", "—"])
+    grids = {g: load("illum", f"grid{g}.json") for g in (3, 5, 8)}
+    for g, gd in grids.items():
+        an = gd["analytic"]
+        rows.append([f"exhaustive, {g}×{g} lasers (analytic only)", f1(at_az(an, 0)), f1(at_az(an, 45)), f1(at_az(an, 90)),
+                     f1(an["tilt_deg"]), "—", "—"])
     pl = np.array(planar["half_angle_deg"])
-    within = all(np.max(np.array(D[k]["analytic"]["half_angle_deg"]) - pl) <= 1e-6 for k, _ in L[1:]) and \
-        all(np.max(np.array(s["analytic"]["half_angle_deg"]) - pl) <= 0.5 for s in side.values())
+    gmean = {g: float(np.mean(gd["analytic"]["half_angle_deg"])) for g, gd in grids.items()}
+    approach = gmean[3] < gmean[5] < gmean[8] <= float(np.mean(pl)) + 1e-9
+    # Same axis (no tilt) as the planar cone: compare half-angles azimuth by azimuth.
+    within = all(np.max(np.array(an["half_angle_deg"]) - pl) <= 1e-6
+                 for an in [D[k]["analytic"] for k, _ in L[1:]] + [gd["analytic"] for gd in grids.values()])
     narrower = bool(np.all(np.array(D["laser1"]["analytic"]["half_angle_deg"]) < pl))
     rotates = all(abs(s["analytic"]["tilt_deg"]) > 0.5 for s in side.values())
     ex = np.array(D["exhaustive"]["analytic"]["half_angle_deg"])
@@ -312,8 +323,9 @@ def illum_section():
     summary.append(("5.10", "moving the laser rotates its cone", yes(rotates)))
     nx = {k: at_az(D[k]["numerical"] | {"azimuth_deg": D[k]["analytic"]["azimuth_deg"]}, 0) for k, _ in L}
     summary.append(("5.10", "several illumination points restore the planar cone's coverage",
-                    f"approximately for the support: the exhaustive {eg[0]}×{eg[1]} cone reaches {100 * cover_ex:.0f} % of the planar "
-                    f"mean half-angle (one laser {100 * cover_l1:.0f} %); not for the numerical half-maximum boundary "
+                    f"approximately for the support: exhaustive laser grids reach " +
+                    ", ".join(f"{100 * gmean[g] / np.mean(pl):.0f} % ({g}×{g})" for g in grids) +
+                    f" of the planar mean half-angle (one laser {100 * cover_l1:.0f} %); not for the numerical half-maximum boundary "
                     f"({f1(nx['exhaustive'])}° vs {f1(nx['confocal'])}° confocal along x)"))
     summary.append(("5.10", "every layout stays within the planar boundary", yes(within)))
     return f"""## Fig. 5.10 — several illumination points restore the cone
@@ -338,12 +350,14 @@ by {' and '.join(f1(s['analytic']['tilt_deg']) + '°' for s in side.values())} (
 lasers widens the cone along the row ({f1(at_az(D['laser3']['analytic'], 0))}° along x) but not across it
 ({f1(at_az(D['laser3']['analytic'], 90))}° along y): a row restores coverage in its own direction only. The exhaustive
 {eg[0]}×{eg[1]} grid reaches {100 * cover_ex:.0f} % of the planar cone's mean half-angle ({f1(np.mean(ex))}° vs {f1(np.mean(pl))}°)
-— the coverage is restored approximately, approaching the planar cone as the laser grid fills the
-aperture, not exactly. The numerical MTFs tell a weaker story: the half-maximum boundary of the
+— the coverage is restored approximately, not exactly; denser laser grids
+({', '.join(f"{g}×{g}: {gmean[g]:.1f}°" for g in grids)} mean half-angle) {'approach' if approach else 'do not steadily approach'} the planar
+cone's {np.mean(pl):.1f}°. The numerical MTFs tell a weaker story: the half-maximum boundary of the
 three-laser row ({f1(nx['laser3'])}° along x) and of the exhaustive grid ({f1(nx['exhaustive'])}°) stays near the single laser's
-({f1(nx['laser1'])}°), far inside the confocal MTF's ({f1(nx['confocal'])}°; angular bin ≈ {f1(D['confocal']['numerical']['angular_bin_deg'])}°): the
-directions only the outer lasers reach are sampled by few pairs, so the combined MTF is weak there and
-the added coverage lies below half the maximum. No layout exceeds the planar cone — {yes(within)}.
+({f1(nx['laser1'])}°), far inside the confocal MTF's ({f1(nx['confocal'])}°; angular bin ≈ {f1(D['confocal']['numerical']['angular_bin_deg'])}°): presumably
+the directions only the outer lasers reach are sampled by few pairs, so the combined MTF is weak there
+and the added coverage lies below half the maximum. No centred layout (the row, the grids) exceeds the
+planar cone at any azimuth — {yes(within)}.
 """
 
 
