@@ -641,14 +641,14 @@ aperture, the worse distortion, and the smaller region is covered in the frequen
 (Sec. 4.2, Fig. 4.3). No numbers for the PSF widths.
 
 **Ours:** the centre target's spectrum reaches [{ms[0]:g}, {ms[1]:g}] cycles/m, the maximum ±1/λ = ±{1 / lam:g} within one
-FFT bin ({bin_:g}) — {yes(max_bw)}; the measured support width at z = 0.5 m falls with the offset
+FFT bin ({bin_:g}) — {yes(max_bw)}; the measured support width at z = 0.5 m never grows with the offset and ends smaller
 ({', '.join(f'{w:g}' for w in width)} cycles/m; predicted {', '.join(f'{w:.1f}' for w in ewidth)}) — {yes(shrink)}.
 For the centred targets the first zero falls on the profile sample at λ/(2 sin θ) (largest
 deviation {100 * dev:.1f} %; the profile is sampled at 1/20 of λ/(2 sin θ), so this is agreement to ±5 %), and the
 FWHM is {min(fw):.2f}–{max(fw):.2f} of it. Off-centre the PSF widens along x (first zero {100 * z05[-1]['first_zero_m']:.2f} cm at
 x_t = {z05[-1]['target_m'][0]:g} m, z = 0.5 m). The measured spectral support is resolved only to the FFT bin of the
 {2 * round(0.5 / (step * centre['fft_bin_cycles_per_m']))}-pixel PSF image, and off-centre it reaches beyond ±1/λ on the far side (down to {lowest:.1f} cycles/m):
-the support is read from the spectrum of a truncated image, whose leakage counts.
+presumably leakage in the spectrum of the truncated image, from which the support is read.
 """
 
 
