@@ -550,6 +550,8 @@ rotated by ψ = 0…60°, 48 × 48 confocal on a 1 m wall, reconstruct, score E(
         rend = ", ".join(f"{r[2]}° with {r[0].upper()}" for r in rows) + f" vs {rows[0][1]}° predicted"
     else:
         rend = f"29.9° with FBP and 24.6° with LCT in the committed run vs {f1(pr['predicted']['psi_half_deg'])}° predicted"
+    summary.append(("5.7", "a rotating patch disappears once its normals point past the aperture",
+                    f"holds: E(ψ)/E(0) falls below one half at ψ½ {rend}"))
     s += f"""
 **The thesis:** the patch is resolved facing the aperture and disappears as it rotates and its normals
 point past the aperture (Sec. 5.5, Fig. 5.7); no angle or energy is given.
@@ -673,6 +675,9 @@ def fresnel_section():
     fig.tight_layout()
     img = save(fig, "repro_fresnel_error.png")
     grow = bool(np.all(E[:, -1] >= E[:, 0] - 1e-6))
+    summary.append(("4.5", "the Fresnel kernel makes a focusing error (no number given)",
+                    f"measured: relative error {E[0, 0]:.2f} at {Z[0]:g} m and {E[-1, 0]:.2f} at {Z[-1]:g} m on axis, "
+                    f"{E.min():.2f}–{E.max():.2f} over the map; nothing to compare with"))
     return f"""## Fig. 4.5 — the Fresnel focusing error
 
 ![Fresnel error]({img})
