@@ -774,7 +774,7 @@ def wdf_section():
 
 **Computed:** `nlos analyze wdf --z 0.15 0.5 1` (drawn: λ = {100 * d['lambda_m']:g} cm, {g['n']} samples of {1000 * g['dx_m']:g} mm, a
 Gaussian source of σ = {100 * d['source_sigma_m']:g} cm, object: {d['object']}), and again with `--n` {', '.join(str(dd['grid']['n']) for _, dd in runs[1:])}
-(the same sample spacing, a wider grid). The differences are {d['difference_metric']}.
+(the same sample spacing, a wider grid). The differences are `{d['difference_metric']}`.
 A row is trusted when both WDF-domain operators (Eq. 4.8's x-convolution, Eq. 4.9's shear) reproduce
 direct propagation on that grid within {TRUST:g}: a narrow grid loses the spreading wavefront at large z,
 and on a wide grid the Fresnel self-check fails at small z (presumably the directly sampled chirp
@@ -798,7 +798,7 @@ sections.append(wdf_section())
 
 # ---------------------------------------------------------------- the page
 FULL_NOTE = ("The full mode has not been run for this page, so its time is not measured: it runs the "
-             "same 34 MTFs at 64³ voxels (single 64³ runs took 25–32 s each on this machine under load; the "
+             "same 34 MTFs at 64³ voxels (single 64³ runs took 24–32 s each on this machine under load; the "
              "exhaustive 5×5 layout has 25 times a single laser's pairs) and renders and reconstructs the 7 "
              "angles of the rotating patch twice (LCT and FBP).")
 t_draw = time.time() - T_START
