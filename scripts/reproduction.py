@@ -13,6 +13,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.image as mpimg
+import h5py
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -37,6 +38,15 @@ def load(*parts):
 
 def png(*parts):
     return mpimg.imread(os.path.join(OUT, *parts))
+
+
+def mtf_xz(*parts):
+    """The fx-fz slice (fy = 0) of a numerical MTF that `analyze cone` writes as <prefix>_mtf3d.h5,
+    divided by the slice's maximum: the values its _mtf_xz.png maps, in float."""
+    with h5py.File(os.path.join(OUT, *parts), "r") as f:
+        v = f["volume"][()]
+    sl = v[:, v.shape[1] // 2, :].astype(np.float64)
+    return sl / sl.max() if sl.max() > 0 else sl
 
 
 def save(fig, name):
@@ -68,21 +78,6 @@ summary = []  # (figure, claim, verdict)
 POINTS = [(0, 0, 0.5), (0.15, 0, 0.5), (0.3, 0, 0.5), (0, 0, 1.0), (0.3, 0, 1.0)]
 MODELS = [("planar", "planar (PRT), confocal layout"), ("spherical", "spherical (SRT), confocal"),
           ("elliptical", "elliptical (ERT), one laser at the centre")]
-
-
-_STOPS = np.array([[0.0, 0.0, 0.02], [0.34, 0.06, 0.43], [0.73, 0.21, 0.33], [0.98, 0.55, 0.04], [0.99, 1.0, 0.64]])
-_T = np.linspace(0, 1, 1001)
-_LUT = np.array([_STOPS[min(3, int(t * 4))] * (1 - (t * 4 - min(3, int(t * 4)))) +
-                 _STOPS[min(3, int(t * 4)) + 1] * (t * 4 - min(3, int(t * 4))) for t in _T])
-
-
-def map_level(img, decades=3):
-    """Inverts the false-colour map nlos writes (analysis/figure.cpp): value / max per pixel, from
-    the 8-bit PNG (log over `decades`); 0 below the floor."""
-    colours, inv = np.unique(img[..., :3].reshape(-1, 3), axis=0, return_inverse=True)
-    t = _T[np.argmin(((colours[:, None, :] - _LUT[None, :, :]) ** 2).sum(axis=2), axis=1)]
-    v = np.where(t > 0, 10.0 ** (decades * (t - 1)), 0.0)
-    return v[inv.reshape(-1)].reshape(img.shape[:2])
 
 
 def mtf_extent(num):
@@ -200,8 +195,8 @@ def falloff_section():
     for k in range(5):
         r = [k + 1]
         for m, _ in MODELS:
-            va = map_level(png("mtf", f"p{k + 1}_{m}_mtf_xz.png")) >= 1e-2
-            vb = map_level(png("falloff", f"p{k + 1}_{m}_mtf_xz.png")) >= 1e-2
+            va = mtf_xz("mtf", f"p{k + 1}_{m}_mtf3d.h5") >= 1e-2
+            vb = mtf_xz("falloff", f"p{k + 1}_{m}_mtf3d.h5") >= 1e-2
             overlaps.append(float((va & vb).sum() / max(1, (va | vb).sum())))
             a = np.array(load("mtf", f"p{k + 1}_{m}.json")["numerical"]["half_angle_deg"])
             b = np.array(load("falloff", f"p{k + 1}_{m}.json")["numerical"]["half_angle_deg"])
@@ -226,7 +221,7 @@ def falloff_section():
     verdict = (f"holds: the largest change of any boundary is {worst:.2f}°, {worst_rel:.2f} of the angular bin "
                f"({f1(bin0)}° at point 1), within what the MTF grid can resolve.") if ok else (
         f"partly. The patterns keep their place and shape: the region above 1 % of the maximum in the fx–fz "
-        f"maps (read back from the PNGs nlos writes) overlaps between the two by {min(overlaps):.2f}–{max(overlaps):.2f} "
+        f"maps overlaps between the two by {min(overlaps):.2f}–{max(overlaps):.2f} "
         f"(intersection over union, 15 maps). But the "
         f"half-maximum boundary moves inward, by up to {worst:.1f}° ({worst_rel:.1f} angular bins) at the offset points "
         f"0.5 m from the wall and by at most {far:.1f}° at 1 m; the means change by up to "
