@@ -1,23 +1,19 @@
-// Running the nlos executable (NLOS_EXE) from a test: a scratch folder per test process and a
-// runner that returns the exit code with what the command printed.
+// Running the nlos executable (NLOS_EXE) from a test: a runner that returns the exit code with what
+// the command printed, and the check of a refused input (scratch folders for its files: test_files.h).
 #pragma once
+#include <catch2/catch.hpp>
 #include <sys/wait.h>
-#include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
-#include <filesystem>
+#include <initializer_list>
 #include <fstream>
 #include <sstream>
 #include <string>
 
-namespace nlos::test {
+#include "test_files.h"
 
-// <tmp>/nlos_<tag>_<pid>, created on first use.
-inline std::string scratch_dir(const std::string& tag) {
-    auto p = std::filesystem::temp_directory_path() / ("nlos_" + tag + "_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(p);
-    return p.string();
-}
+namespace nlos::test {
 
 inline std::string slurp(const std::string& path) {
     std::ifstream f(path);
@@ -38,6 +34,16 @@ inline CliRun run_cli(const std::string& args, const std::string& dir) {
     std::string cmd = std::string(NLOS_EXE) + " " + args + " > " + o + " 2> " + e;
     int st = std::system(cmd.c_str());
     return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+}
+
+// Bad input as the commands report it: exit code 2 and one line on stderr, "error: ...", holding
+// every one of `needles`.
+inline void check_input_error(const CliRun& r, std::initializer_list<std::string> needles) {
+    INFO("stderr: " << r.err);
+    CHECK(r.code == 2);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK(r.err.rfind("error: ", 0) == 0);
+    for (const std::string& n : needles) CHECK(r.err.find(n) != std::string::npos);
 }
 
 }  // namespace nlos::test

@@ -1,5 +1,5 @@
-// Helpers of the tests that hold a fast transform against its direct sum: random complex fields
-// and the relative l2 difference of two arrays.
+// Helpers of the tests that hold a fast transform against its direct sum: random complex fields,
+// the relative l2 difference of two arrays, and a plane geometry that exercises the windows.
 #pragma once
 #include <cmath>
 #include <complex>
@@ -7,7 +7,19 @@
 #include <random>
 #include <vector>
 
+#include "recon/rsd_kernel.h"
+
 namespace nlos::test {
+
+// A 12 x 10 wall lattice of 1 cm x 1.2 cm and a 9 x 11 output window shifted by (2, -3) lattice
+// steps against it.
+inline recon::PlaneGeometry shifted_window_geometry() {
+    recon::PlaneGeometry g;
+    g.nx_in = 12; g.ny_in = 10; g.nx_out = 9; g.ny_out = 11;
+    g.ox = 2; g.oy = -3;
+    g.dx = 0.01; g.dy = 0.012;
+    return g;
+}
 
 inline std::vector<std::complex<float>> random_field(std::size_t n, unsigned seed) {
     std::mt19937 rng(seed);

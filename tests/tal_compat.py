@@ -18,6 +18,8 @@ import h5py
 import numpy as np
 import yaml
 
+from zaragoza_file import wall_grid, write_zaragoza
+
 NLOS = sys.argv[1]
 TAL_KEYS = ["H", "H_format", "sensor_xyz", "sensor_grid_xyz", "sensor_grid_normals", "sensor_grid_format",
             "laser_xyz", "laser_grid_xyz", "laser_grid_normals", "laser_grid_format", "volume_format",
@@ -127,22 +129,8 @@ nb = 3  # bounce axis
 Z = np.zeros((1, nt, nb, nx, nx), dtype=np.float32)
 Z[0, 5, 1, 2, 3] = 2.0   # bounce 1 at sx=2, sy=3 -> H[5, 3, 2] after tal's axis swap (sx<->sy)
 Z[0, 5, 2, 2, 3] = 1.0
-gridz = np.stack(np.meshgrid(np.linspace(-1, 1, nx), np.linspace(-1, 1, nx), indexing="ij") +
-                 [np.zeros((nx, nx))], axis=-1)
-with h5py.File(zfile, "w") as f:
-    f["data"] = Z
-    f["cameraGridPositions"] = gridz.T.astype(np.float32)   # (3, Y, X) as MATLAB-written files hold it
-    f["cameraGridNormals"] = np.tile(np.array([0, 0, 1.0]), (nx, nx, 1)).T
-    f["laserGridPositions"] = gridz.T.astype(np.float32)
-    f["laserGridNormals"] = np.tile(np.array([0, 0, 1.0]), (nx, nx, 1)).T
-    f["cameraPosition"] = np.array([[0.0], [0.0], [1.0]])
-    f["laserPosition"] = np.array([[0.0], [0.0], [1.0]])
-    f["deltaT"] = 0.001
-    f["t0"] = 0.5
-    f["isConfocal"] = 1
-    f["hiddenVolumePosition"] = np.array([0, 0, 0.5])
-    f["hiddenVolumeRotation"] = np.array([0, 0, 0.0])
-    f["hiddenVolumeSize"] = 0.5
+gridz = wall_grid(nx)
+write_zaragoza(zfile, Z, gridz)
 zout = os.path.join(tmp, "z_converted.h5")
 rc, out, err = run("convert", zfile, "-o", zout)
 check(rc == 0, f"nlos convert of a Zaragoza file failed: {err.strip()}")

@@ -5,21 +5,16 @@
 #include <filesystem>
 #include <fstream>
 
-#include <unistd.h>
 
 #include "analysis/report.h"
 #include "core/error.h"
+#include "test_files.h"
 
 using namespace nlos;
 using namespace nlos::analysis;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path temp_dir() {
-    fs::path d = fs::temp_directory_path() / ("nlos_analysis_report_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
 nlohmann::json load(const fs::path& p) {
     std::ifstream f(p);
     return nlohmann::json::parse(f);
@@ -27,9 +22,9 @@ nlohmann::json load(const fs::path& p) {
 }  // namespace
 
 TEST_CASE("cone report: bad layouts, points and windows are input errors with no output", "[report]") {
-    fs::path d = temp_dir();
+    const test::ScratchDir scratch("analysis_report");
     ConeReportOptions o;
-    o.out = (d / "bad").string();
+    o.out = scratch / "bad";
     o.layout.grid = {0, 4};
     CHECK_THROWS_AS(run_cone_report(o), InputError);  // no points
     o.layout.grid = {8, 8};
@@ -44,16 +39,16 @@ TEST_CASE("cone report: bad layouts, points and windows are input errors with no
     CHECK_THROWS_AS(run_cone_report(o), InputError);  // window larger than the half-space in front of the wall
     o.layout.type = "spiral";
     CHECK_THROWS_AS(run_cone_report(o), InputError);
-    o.out = (d / "missing_dir" / "x").string();
+    o.out = scratch / "missing_dir/x";
     o.layout.type = "confocal";
     o.mtf.window = 0.25;
     CHECK_THROWS_AS(run_cone_report(o), InputError);  // unwritable output
-    for (auto& e : fs::directory_iterator(d)) CHECK(e.path().filename().string().rfind("bad", 0) != 0);
-    fs::remove_all(d);
+    for (auto& e : fs::directory_iterator(scratch.path())) CHECK(e.path().filename().string().rfind("bad", 0) != 0);
 }
 
 TEST_CASE("cone, walls, psf and wdf reports write their figures", "[report]") {
-    fs::path d = temp_dir();
+    const test::ScratchDir scratch("analysis_report");
+    const fs::path d = scratch.path();
     ConeReportOptions c;
     c.out = (d / "cone").string();
     c.layout.grid = {11, 11};
@@ -108,7 +103,6 @@ TEST_CASE("cone, walls, psf and wdf reports write their figures", "[report]") {
     CHECK(jf["distances"].size() == 1);
     f.dx = 0.01;  // coarser than lambda / 4
     CHECK_THROWS_AS(run_wdf_report(f), InputError);
-    fs::remove_all(d);
 }
 
 TEST_CASE("metrics report: missing inputs are input errors", "[report]") {

@@ -9,11 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string>
+#include <vector>
 
 #include "core/capture_io.h"
 #include "core/error.h"
 #include "core/hdf5_file.h"
 #include "core/units.h"
+#include "mat_capture.h"
 #include "test_files.h"
 
 using namespace nlos;
@@ -35,17 +38,36 @@ static Capture small_confocal(std::size_t nt, std::size_t nx, std::size_t ny) {
     return c;
 }
 
+// Replaces dataset `name` of the HDF5 file at `path` by a `type` dataset of shape `dims`, made with
+// creation properties `dcpl` and holding `data` (nullptr: never written), as a damaged file can.
+static void replace_dataset(const std::string& path, const char* name, hid_t type, const std::vector<hsize_t>& dims,
+                            hid_t dcpl, const void* data) {
+    hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(f >= 0);
+    REQUIRE(H5Ldelete(f, name, H5P_DEFAULT) >= 0);
+    hid_t sp = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+    hid_t d = H5Dcreate2(f, name, type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    REQUIRE(d >= 0);
+    if (data) H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+    H5Dclose(d);
+    H5Sclose(sp);
+    H5Fclose(f);
+}
+
 static std::string tmp(const std::string& name) {
-    auto d = fs::temp_directory_path() / "nlos_tests";
-    fs::create_directories(d);
-    return (d / name).string();
+    static const test::ScratchDir dir("test_capture_io");
+    return dir / name;
+}
+
+// c written to tmp(name) and read back.
+static Capture round_trip(const Capture& c, const std::string& name) {
+    write_capture(tmp(name), c);
+    return read_capture(tmp(name));
 }
 
 TEST_CASE("tal capture round trip keeps every field", "[io]") {
     Capture c = small_confocal(16, 4, 3);
-    std::string p = tmp("roundtrip.h5");
-    write_capture(p, c);
-    Capture r = read_capture(p);
+    Capture r = round_trip(c, "roundtrip.h5");
     CHECK(r.h_format == HFormat::T_Sx_Sy);
     CHECK(r.shape == c.shape);
     CHECK(r.H == c.H);
@@ -82,9 +104,7 @@ TEST_CASE("Fourier-domain captures round trip as complex64", "[io]") {
     for (std::size_t i = 0; i < c.Hf.size(); ++i) c.Hf[i] = {float(i), -float(i) * 0.5f};
     c.H.clear();
     c.frequencies = {1.0, 2.0, 3.5};
-    std::string p = tmp("fourier.h5");
-    write_capture(p, c);
-    Capture r = read_capture(p);
+    Capture r = round_trip(c, "fourier.h5");
     CHECK(r.h_format == HFormat::F_Sx_Sy);
     CHECK(r.Hf == c.Hf);
     CHECK(r.frequencies == c.frequencies);
@@ -186,19 +206,11 @@ TEST_CASE("an H that claims more points than its grids hold fails before it is r
     {
         // Replace H by a chunked, never-written 8 x 4096 x 4096 float dataset (512 MiB claimed,
         // a few KiB on disk), as a damaged or hostile file can.
-        hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-        REQUIRE(f >= 0);
-        REQUIRE(H5Ldelete(f, "H", H5P_DEFAULT) >= 0);
-        hsize_t dims[3] = {8, 4096, 4096}, chunk[3] = {1, 64, 64};
-        hid_t sp = H5Screate_simple(3, dims, nullptr);
+        hsize_t chunk[3] = {1, 64, 64};
         hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
         H5Pset_chunk(pl, 3, chunk);
-        hid_t d = H5Dcreate2(f, "H", H5T_NATIVE_FLOAT, sp, H5P_DEFAULT, pl, H5P_DEFAULT);
-        REQUIRE(d >= 0);
-        H5Dclose(d);
+        replace_dataset(p, "H", H5T_NATIVE_FLOAT, {8, 4096, 4096}, pl, nullptr);
         H5Pclose(pl);
-        H5Sclose(sp);
-        H5Fclose(f);
     }
     auto t0 = std::chrono::steady_clock::now();
     std::string e = input_error(p);
@@ -213,19 +225,8 @@ TEST_CASE("an H that claims more points than its grids hold fails before it is r
 TEST_CASE("an H_format outside tal's enum is named as such", "[io][errors]") {
     std::string p = tmp("format57.h5");
     write_capture(p, small_confocal(8, 4, 4));
-    {
-        hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-        REQUIRE(f >= 0);
-        REQUIRE(H5Ldelete(f, "H_format", H5P_DEFAULT) >= 0);
-        int v = 57;
-        hsize_t one = 1;
-        hid_t sp = H5Screate_simple(1, &one, nullptr);
-        hid_t d = H5Dcreate2(f, "H_format", H5T_NATIVE_INT, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        H5Dwrite(d, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v);
-        H5Dclose(d);
-        H5Sclose(sp);
-        H5Fclose(f);
-    }
+    const int v = 57;
+    replace_dataset(p, "H_format", H5T_NATIVE_INT, {1}, H5P_DEFAULT, &v);
     std::string e = input_error(p);
     CHECK(e.find("format57.h5: H_format") != std::string::npos);
     CHECK(e.find("value 57 is not a known H format") != std::string::npos);

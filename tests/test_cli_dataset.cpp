@@ -15,32 +15,20 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/cli_run.h"
+#include "tests/test_captures.h"
 
 namespace fs = std::filesystem;
 using nlos::test::run_cli;
-using nlos::test::scratch_dir;
+using nlos::test::ScratchDir;
 using nlos::test::slurp;
 
 namespace {
 
 // Four tiny items of two families with drawn poses, sample counts and photon budgets.
 nlohmann::json tiny_config() {
-    return nlohmann::json::parse(R"({
-      "name": "tiny", "seed": 11, "items": 4, "output_dir": "out",
-      "families": [
-        {"family": "letters", "strings": ["4", "L"], "height": 0.3, "stroke_width": 0.05,
-         "depth": [0.6, 0.9], "x": [-0.1, 0.1], "yaw_deg": [-20, 20], "albedo": [0.5, 0.9]},
-        {"family": "patches", "count": [1, 2], "width": [0.1, 0.3], "height": [0.1, 0.3],
-         "depth": [0.5, 1.0], "pitch_deg": [-30, 30], "metallic": {"choice": [0, 0.5]}, "roughness": [0.3, 1]}
-      ],
-      "capture": {
-        "relay_wall": {"size": [1, 1]},
-        "scan": {"type": "confocal", "sensor_grid": [8, 8]},
-        "time": {"bins": 64, "bin_width_ps": 128, "start_ps": 0},
-        "render": {"samples_per_point": {"choice": [32, 64]}, "ground_truth_resolution": 16},
-        "sensor": {"photons_per_point": {"range": [0, 1000]}}
-      }
-    })");
+    nlohmann::json j = nlos::test::tiny_dataset_config("tiny", 4);
+    j["capture"]["sensor"]["photons_per_point"]["range"] = {0, 1000};
+    return j;
 }
 
 std::string write_config(const std::string& dir, const std::string& name, const nlohmann::json& j) {
@@ -71,7 +59,8 @@ nlohmann::json read_json(const std::string& p) { return nlohmann::json::parse(sl
 }  // namespace
 
 TEST_CASE("bad dataset configs fail with exit 2 before anything is rendered", "[cli][dataset]") {
-    std::string dir = scratch_dir("dataset_bad");
+    const ScratchDir scratch("dataset_bad");
+    const std::string& dir = scratch.path();
     fs::create_directories(dir + "/empty_models");
     struct Case {
         std::string name, patch, field;
@@ -108,11 +97,11 @@ TEST_CASE("bad dataset configs fail with exit 2 before anything is rendered", "[
     auto r = run_cli("dataset " + write_config(dir, "shard.json", tiny_config()) + " --shard 2/2", dir);
     CHECK(r.code == 2);
     CHECK(r.err.find("--shard") != std::string::npos);
-    fs::remove_all(dir);
 }
 
 TEST_CASE("dataset runs are deterministic: shards, regeneration, resume, MPI", "[cli][dataset]") {
-    std::string dir = scratch_dir("dataset_runs");
+    const ScratchDir scratch("dataset_runs");
+    const std::string& dir = scratch.path();
     std::string cfg = write_config(dir, "tiny.json", tiny_config());
     const std::string A = dir + "/A";
 
@@ -262,5 +251,4 @@ TEST_CASE("dataset runs are deterministic: shards, regeneration, resume, MPI", "
         require_identical(A, F);
     }
 #endif
-    fs::remove_all(dir);  // after each section: the next one starts from a fresh reference run
 }

@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string dir() {
-    static const std::string d = nlos::test::scratch_dir("test_cli_e2e");
-    return d;
+    static const nlos::test::ScratchDir d("test_cli_e2e");
+    return d.path();
 }
 
 nlos::test::CliRun run_nlos(const std::string& args) { return nlos::test::run_cli(args, dir()); }

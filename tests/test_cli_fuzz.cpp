@@ -55,6 +55,8 @@
 #include "dataset/spec.h"
 #include "render/config.h"
 #include "render/scene.h"
+#include "mat_capture.h"
+#include "test_captures.h"
 #include "test_files.h"
 
 using namespace nlos;
@@ -262,17 +264,7 @@ std::vector<Seed> make_seeds(const std::string& dir) {
         "sensor": {"jitter_fwhm_ps": 30, "photons_per_point": 100, "ambient_per_bin": 0.1},
         "output": "out.h5"})").dump(1));
     add("render.json", Kind::RenderJson);
-    spit(dir + "/dataset.json", nlohmann::json::parse(R"({
-      "name": "fuzz", "seed": 11, "items": 3, "output_dir": "out",
-      "families": [
-        {"family": "letters", "strings": ["4", "L"], "height": 0.3, "stroke_width": 0.05,
-         "depth": [0.6, 0.9], "x": [-0.1, 0.1], "yaw_deg": [-20, 20], "albedo": [0.5, 0.9]},
-        {"family": "patches", "count": [1, 2], "width": [0.1, 0.3], "height": [0.1, 0.3],
-         "depth": [0.5, 1.0], "pitch_deg": [-30, 30], "metallic": {"choice": [0, 0.5]}, "roughness": [0.3, 1]}
-      ],
-      "capture": {"relay_wall": {"size": [1, 1]}, "scan": {"type": "confocal", "sensor_grid": [8, 8]},
-        "time": {"bins": 64, "bin_width_ps": 128, "start_ps": 0},
-        "render": {"samples_per_point": {"choice": [32, 64]}, "ground_truth_resolution": 16}}})").dump(1));
+    spit(dir + "/dataset.json", test::tiny_dataset_config("fuzz", 3).dump(1));
     add("dataset.json", Kind::DatasetJson);
     {
         nlohmann::json depth = nlohmann::json::array(), albedo = nlohmann::json::array();
@@ -927,7 +919,8 @@ TEST_CASE("mutants of every input kind load correctly or are refused as bad inpu
 
 TEST_CASE("minimised mutants that once failed are refused as bad input", "[fuzz][errors]") {
     const std::string reg = std::string(NLOS_SOURCE_DIR) + "/tests/fuzz_regressions";
-    const std::string dir = test::scratch_dir("fuzz_regressions");
+    const test::ScratchDir scratch("fuzz_regressions");
+    const std::string& dir = scratch.path();
     std::size_t n = 0;
     for (auto& e : fs::directory_iterator(reg)) {
         std::string name = e.path().filename().string();
@@ -952,7 +945,6 @@ TEST_CASE("minimised mutants that once failed are refused as bad input", "[fuzz]
         ++n;
     }
     CHECK(n >= 4);
-    fs::remove_all(dir);
 }
 
 // Replays one mutant in process, for minimising: NLOS_FUZZ_REPLAY=<mutant> NLOS_FUZZ_KIND=<seed file name,
@@ -962,7 +954,8 @@ TEST_CASE("replay one mutant", "[.replay]") {
     const char* kind = std::getenv("NLOS_FUZZ_KIND");
     REQUIRE(path);
     REQUIRE(kind);
-    const std::string dir = test::scratch_dir("fuzz_replay");
+    const test::ScratchDir scratch("fuzz_replay");
+    const std::string& dir = scratch.path();
     auto seeds = make_seeds(dir);
     for (std::size_t i = 0; i < seeds.size(); ++i) {
         if (seeds[i].name != kind) continue;
@@ -978,5 +971,4 @@ TEST_CASE("replay one mutant", "[.replay]") {
             WARN("other exception: " << e.what());
         }
     }
-    fs::remove_all(dir);
 }

@@ -18,6 +18,7 @@
 #include "core/volume.h"
 #include "core/yaml_json.h"
 #include "recon/synthetic.h"
+#include "test_captures.h"
 
 using namespace nlos;
 namespace fs = std::filesystem;
@@ -25,20 +26,14 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string dir() {
-    static const std::string d = nlos::test::scratch_dir("test_cli_recon");
-    return d;
+    static const nlos::test::ScratchDir d("test_cli_recon");
+    return d.path();
 }
 std::string path(const std::string& name) { return dir() + "/" + name; }
 
 using Run = nlos::test::CliRun;
 
 Run run_nlos(const std::string& args) { return nlos::test::run_cli("recon " + args + " --threads 2", dir()); }
-
-int lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
-}
 
 // A capture file written field by field without validation (write_capture refuses bad data).
 void write_raw(const std::string& p, const Capture& c) {
@@ -71,22 +66,13 @@ void write_raw(const std::string& p, const Capture& c) {
     f.write_string("scene_info", to_yaml_flow(c.scene_info));
 }
 
-recon::SynthOptions opts(std::size_t bins = 128) {
-    recon::SynthOptions o;
-    o.bins = bins;
-    o.delta_t = 0.01;
-    return o;
-}
+recon::SynthOptions opts(std::size_t bins = 128) { return test::synth_options(bins, 0.01); }
 
 Capture good(std::size_t bins = 128) { return recon::synth_confocal({{Vec3(0.02, -0.03, 0.4), 1.0}}, 12, 12, 0.4, opts(bins)); }
 
 // One error line naming `needle`, exit code 2, no output file.
 void expect_input_error(const Run& r, const std::string& needle, const std::string& out) {
-    INFO("stderr: " << r.err);
-    CHECK(r.code == 2);
-    CHECK(lines(r.err) == 1);
-    CHECK(r.err.rfind("error: ", 0) == 0);
-    CHECK(r.err.find(needle) != std::string::npos);
+    nlos::test::check_input_error(r, {needle});
     CHECK_FALSE(fs::exists(out));
 }
 
@@ -153,5 +139,4 @@ TEST_CASE("nlos recon refuses bad arguments and impossible work", "[cli]") {
     Run rp = run_nlos(path("good.h5") + " --method lct -o " + out);
     ::unsetenv("NLOS_FFT_PLANNER");
     expect_input_error(rp, "NLOS_FFT_PLANNER", out);
-    fs::remove_all(dir());
 }

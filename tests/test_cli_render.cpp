@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string dir() {
-    static const std::string d = nlos::test::scratch_dir("test_cli_render");
-    return d;
+    static const nlos::test::ScratchDir d("test_cli_render");
+    return d.path();
 }
 
 // A 0.2 m quad at z = 0.8 facing the wall, buffer in an external .bin.
@@ -51,20 +51,9 @@ std::string config(const std::string& extra_scan = "", const std::string& time =
 
 void write(const std::string& name, const std::string& text) { std::ofstream(dir() + "/" + name) << text; }
 
-int lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
-}
-
 // The closing line is the last on stderr; error runs print exactly one line.
 void expect_input_error(const Run& r, const std::string& file, const std::string& field) {
-    INFO("stderr: " << r.err);
-    CHECK(r.code == 2);
-    CHECK(lines(r.err) == 1);
-    CHECK(r.err.rfind("error: ", 0) == 0);
-    CHECK(r.err.find(file) != std::string::npos);
-    CHECK(r.err.find(field) != std::string::npos);
+    nlos::test::check_input_error(r, {file, field});
 }
 
 }  // namespace

@@ -32,7 +32,8 @@ std::vector<std::string> listing(const std::string& dir) {
 }  // namespace
 
 TEST_CASE("a signal removes the live temporaries and ends the process by that signal", "[signals]") {
-    std::string dir = test::scratch_dir("signals_unit");
+    const test::ScratchDir scratch("signals_unit");
+    const std::string& dir = scratch.path();
     for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
         std::string a = dir + "/a.h5", kept = dir + "/kept.h5";
         pid_t pid = fork();
@@ -57,11 +58,11 @@ TEST_CASE("a signal removes the live temporaries and ends the process by that si
         CHECK(listing(dir) == std::vector<std::string>{"kept.h5"});
         fs::remove(kept);
     }
-    fs::remove_all(dir);
 }
 
 TEST_CASE("interrupted nlos commands leave no output behind", "[signals][cli]") {
-    std::string dir = test::scratch_dir("signals_cli");
+    const test::ScratchDir scratch("signals_cli"), info_dir("signals_cli_info");
+    const std::string& dir = scratch.path();
     // A render that takes several seconds (64 x 64 points, 16384 paths each).
     std::string cfg = dir + "/slow.json";
     std::ofstream(cfg) << R"({"scene": ")" << NLOS_SOURCE_DIR << R"(/scenes/stock/letter4.gltf",
@@ -78,7 +79,7 @@ TEST_CASE("interrupted nlos commands leave no output behind", "[signals][cli]") 
             std::vector<std::string> copy = args;
             for (auto& s : copy) argv.push_back(s.data());
             argv.push_back(nullptr);
-            std::freopen((test::scratch_dir("signals_cli_info") + "/stderr.txt").c_str(), "w", stderr);
+            std::freopen((info_dir / "stderr.txt").c_str(), "w", stderr);
             ::execv(exe.c_str(), argv.data());
             ::_exit(127);
         }
@@ -111,11 +112,9 @@ TEST_CASE("interrupted nlos commands leave no output behind", "[signals][cli]") 
             } else {
                 CHECK(WEXITSTATUS(st) == 0);  // finished first: the whole file is there
                 CHECK(files == std::vector<std::string>{"out.h5", "slow.json", "small.json"});
-                CHECK(test::run_cli("info " + dir + "/out.h5", test::scratch_dir("signals_cli_info")).code == 0);
+                CHECK(test::run_cli("info " + dir + "/out.h5", info_dir.path()).code == 0);
                 fs::remove(dir + "/out.h5");
             }
         }
     }
-    fs::remove_all(dir);
-    fs::remove_all(test::scratch_dir("signals_cli_info"));
 }

@@ -6,13 +6,13 @@
 
 #include "core/config.h"
 #include "core/error.h"
+#include "test_files.h"
 
 using namespace nlos;
 
 static std::string write_tmp(const std::string& name, const std::string& text) {
-    auto d = std::filesystem::temp_directory_path() / "nlos_tests";
-    std::filesystem::create_directories(d);
-    auto p = (d / name).string();
+    static const test::ScratchDir dir("test_config");
+    std::string p = dir / name;
     std::ofstream(p) << text;
     return p;
 }

@@ -5,13 +5,13 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <unistd.h>
 
 #include "core/error.h"
 #include "dataset/item.h"
 #include "dataset/spec.h"
 #include "scenes/generators.h"
 #include "scenes/gltf_writer.h"
+#include "test_files.h"
 
 using namespace nlos;
 using namespace nlos::dataset;
@@ -83,7 +83,8 @@ TEST_CASE("configs whose objects cannot fit fail and name the field", "[dataset]
 }
 
 TEST_CASE("the models family places user models at the drawn pose and scale", "[dataset]") {
-    std::string dir = (fs::temp_directory_path() / ("nlos_dataset_models_" + std::to_string(::getpid()))).string();
+    const test::ScratchDir scratch("dataset_models");
+    const std::string& dir = scratch.path();
     fs::create_directories(dir + "/models");
     CHECK(error_of(R"([{"family": "models", "folder": "models"}])", dir).find("no .gltf or .glb") != std::string::npos);
     // A 2 x 1 x 0.5 box far from the origin: normalised to its centre and largest extent.
@@ -111,7 +112,6 @@ TEST_CASE("the models family places user models at the drawn pose and scale", "[
         CHECK(m.metallic == obj["material"]["metallic"].get<double>());
         CHECK(m.roughness == obj["material"]["roughness"].get<double>());
     }
-    fs::remove_all(dir);
 }
 
 TEST_CASE("compositions are depth-ordered and overlap laterally", "[dataset]") {

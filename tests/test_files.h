@@ -1,17 +1,43 @@
-// Files the input tests write by hand: whole-file bytes, and LCT / f-k captures through matio
-// (test_capture_io, test_cli_fuzz; both link matio).
+// Files tests write: a scratch folder removed when it goes out of scope, and whole-file bytes.
 #pragma once
-#include <catch2/catch.hpp>
-#include <matio.h>
+#include <unistd.h>
 
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace nlos::test {
+
+// <tmp>/nlos_<tag>_<pid>, created on first use and left in place (for a folder kept to inspect
+// after a failure; otherwise use ScratchDir). The pid keeps test processes run in parallel apart.
+inline std::string scratch_dir(const std::string& tag) {
+    auto p = std::filesystem::temp_directory_path() / ("nlos_" + tag + "_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(p);
+    return p.string();
+}
+
+// The folder scratch_dir(tag), removed with all it holds on destruction, also when a failed
+// REQUIRE ends the test case early. A process holds one ScratchDir per tag at a time.
+class ScratchDir {
+public:
+    explicit ScratchDir(const std::string& tag) : path_(scratch_dir(tag)) {}
+    ~ScratchDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path_, ec);
+    }
+    ScratchDir(const ScratchDir&) = delete;
+    ScratchDir& operator=(const ScratchDir&) = delete;
+    const std::string& path() const { return path_; }
+    // The path of `name` inside the folder.
+    std::string operator/(const std::string& name) const { return path_ + "/" + name; }
+
+private:
+    std::string path_;
+};
 
 inline std::vector<char> slurp_bytes(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -20,35 +46,6 @@ inline std::vector<char> slurp_bytes(const std::string& path) {
 
 inline void spit_bytes(const std::string& path, const std::vector<char>& b) {
     std::ofstream(path, std::ios::binary | std::ios::trunc).write(b.data(), static_cast<std::streamsize>(b.size()));
-}
-
-// A confocal capture as the authors' MATLAB code saves it: `var` (`rect_data` for LCT, `meas` for
-// f-k), an (n, n, nt) cube of doubles, then `width` = 0.5, and for f-k optionally `tofgrid`
-// (64 ps, two 32 ps bins, per pixel). `compress`: zlib, MATLAB's default for level-5 files.
-inline void write_mat_capture(const std::string& path, const char* var, std::size_t n, std::size_t nt, bool compress,
-                              bool tofgrid) {
-    std::filesystem::remove(path);
-    mat_t* m = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
-    REQUIRE(m);
-    auto z = compress ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE;
-    auto put = [&](const char* name, std::size_t rank, std::size_t* dims, void* data) {
-        matvar_t* x = Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, static_cast<int>(rank), dims, data, 0);
-        REQUIRE(Mat_VarWrite(m, x, z) == 0);
-        Mat_VarFree(x);
-    };
-    std::vector<double> v(n * n * nt);
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<double>((i * 7919) % 13);
-    std::size_t dims[3] = {n, n, nt};
-    put(var, 3, dims, v.data());
-    double w = 0.5;
-    std::size_t d1[2] = {1, 1};
-    put("width", 2, d1, &w);
-    if (tofgrid) {
-        std::vector<double> t(n * n, 64.0);
-        std::size_t d2[2] = {n, n};
-        put("tofgrid", 2, d2, t.data());
-    }
-    Mat_Close(m);
 }
 
 }  // namespace nlos::test

@@ -11,6 +11,7 @@
 #include "recon/background.h"
 #include "recon/method.h"
 #include "recon/synthetic.h"
+#include "test_captures.h"
 
 using namespace nlos;
 using namespace nlos::recon;
@@ -19,13 +20,7 @@ namespace {
 
 const Vec3 kTarget(0.04, -0.03, 0.5);
 
-Capture noiseless() {
-    SynthOptions o;
-    o.bins = 400;
-    o.delta_t = 0.006;
-    o.pulse_fwhm = 0.02;
-    return synth_confocal({{kTarget, 1.0}}, 24, 24, 0.6, o);
-}
+Capture noiseless() { return synth_confocal({{kTarget, 1.0}}, 24, 24, 0.6, test::synth_options(400, 0.006, 0.02)); }
 
 // Poisson counts with mean `photons` signal per scan point plus `floor` per bin.
 Capture counts(double photons, double floor, unsigned seed = 5) {

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "recon/method.h"
 #include "recon/synthetic.h"
+#include "test_captures.h"
 
 using namespace nlos;
 using namespace nlos::recon;
@@ -19,12 +20,7 @@ namespace {
 // voxels of 5 mm), a point at a position on none of the grids.
 const Vec3 kTarget(0.1, -0.05, 0.5);
 
-SynthOptions synth_options() {
-    SynthOptions o;
-    o.bins = 256;
-    o.delta_t = 0.01;
-    return o;
-}
+SynthOptions synth_options() { return test::synth_options(256, 0.01); }
 
 struct Peak {
     double x, y, z;

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "recon/resample.h"
 #include "recon/synthetic.h"
+#include "test_captures.h"
 
 using namespace nlos;
 using namespace nlos::recon;
@@ -68,9 +69,7 @@ TEST_CASE("t^2 resampling maps a delta to the bins covering [m^2, (m+1)^2)", "[r
 }
 
 TEST_CASE("the confocal cube realigns time zero to the wall", "[recon][lct]") {
-    SynthOptions o;
-    o.bins = 64;
-    o.delta_t = 0.01;
+    const SynthOptions o = test::synth_options(64, 0.01);
     Capture c = synth_confocal({{Vec3(0, 0, 0.2), 1.0}}, 4, 4, 0.4, o);
     ConfocalCube a = confocal_cube(c, "test");
     REQUIRE(a.nt == 64);

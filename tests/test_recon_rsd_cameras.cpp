@@ -13,6 +13,7 @@
 #include "core/units.h"
 #include "recon/method.h"
 #include "recon/synthetic.h"
+#include "test_captures.h"
 
 using namespace nlos;
 using namespace nlos::recon;
@@ -47,12 +48,7 @@ long diff(std::size_t a, std::size_t b) { return std::labs(static_cast<long>(a) 
 
 const Vec3 kTarget(0.05, -0.07, 0.45);
 
-SynthOptions synth_opts() {
-    SynthOptions o;
-    o.bins = 200;
-    o.delta_t = 0.006;
-    return o;
-}
+SynthOptions synth_opts() { return test::synth_options(200, 0.006); }
 
 Params params(const char* method) {
     Params p;
@@ -104,9 +100,7 @@ TEST_CASE("rsd-fresnel finds a point target in confocal data", "[rsd]") {
     // The auto volume reaches down to the wall, where the paraxial kernel's samples alias over a
     // large wall (here 96 x 96 points over 2 m, a target at 0.92 m): without the kernel's band
     // limit the 1/z amplitude of the aliased sum puts the maximum on the nearest plane (checked).
-    SynthOptions so;
-    so.bins = 256;
-    so.delta_t = 0.0096;
+    const SynthOptions so = test::synth_options(256, 0.0096);
     const Vec3 far(0.0, 0.0, 0.92);
     Capture wide = synth_confocal({{far, 1.0}}, 96, 96, 2.0, so);
     Params p;

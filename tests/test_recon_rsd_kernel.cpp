@@ -30,10 +30,7 @@ double tolerance(double n_total) { return 50 * 6e-8 * std::log2(n_total); }
 
 TEST_CASE("RSD FFT convolution equals the direct sum of Eq. 3.5 (2.14)", "[rsd]") {
     for (KernelKind kind : {KernelKind::Rsd, KernelKind::Fresnel}) {
-        PlaneGeometry g;
-        g.nx_in = 12; g.ny_in = 10; g.nx_out = 9; g.ny_out = 11;
-        g.ox = 2; g.oy = -3;  // an output window shifted against the wall lattice
-        g.dx = 0.01; g.dy = 0.012;
+        const PlaneGeometry g = test::shifted_window_geometry();
         RsdPropagator p(g, kind, 1);
         auto u1 = random_field(g.nx_in * g.ny_in, 7);
         for (double z : {0.05, 0.4}) {

@@ -30,6 +30,7 @@
 #include "recon/rsd_spectral.h"
 #include "recon/rsd_synthesis.h"
 #include "recon/synthetic.h"
+#include "test_captures.h"
 
 using namespace nlos;
 using namespace nlos::recon;
@@ -115,10 +116,7 @@ TEST_CASE("vector band-limit decisions equal the scalar rule", "[spectral]") {
 
 TEST_CASE("per-frequency fields equal the double-precision band-limited sum", "[spectral]") {
     for (KernelKind kind : {KernelKind::Rsd, KernelKind::Fresnel}) {
-        PlaneGeometry g;
-        g.nx_in = 12; g.ny_in = 10; g.nx_out = 9; g.ny_out = 11;
-        g.ox = 2; g.oy = -3;  // an output window shifted against the wall lattice
-        g.dx = 0.01; g.dy = 0.012;
+        const PlaneGeometry g = test::shifted_window_geometry();
         SpectralPlane sp = SpectralPlane::equal(g, kind);
         auto out = make_equal_output(sp, g);
         // Three frequencies, k up to twice the lattice's Nyquist (confocal data doubles k).
@@ -269,9 +267,7 @@ TEST_CASE("the band-limited transfer function converges to the direct sum of Eq.
 // The volume's z range keeps the whole capture in the driver's time window, so both sides use the
 // same wavefronts. Float32 tolerance as above, with the sum over the band's frequencies.
 TEST_CASE("rsd cameras equal their equations evaluated directly", "[spectral]") {
-    SynthOptions so;
-    so.bins = 200;
-    so.delta_t = 0.006;
+    const SynthOptions so = test::synth_options(200, 0.006);
     const Vec3 target(0.03, -0.04, 0.45), laser(0.06, 0.0, 0.0);
     Capture conf = synth_confocal({{target, 1.0}}, 12, 12, 0.5, so);
     Capture single = synth_single_laser({{target, 1.0}}, laser, 12, 12, 0.5, so);

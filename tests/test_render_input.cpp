@@ -9,7 +9,6 @@
 #include <fstream>
 #include <limits>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "core/atomic_file.h"
@@ -17,17 +16,12 @@
 #include "render/config.h"
 #include "render/render.h"
 #include "render/scene.h"
+#include "test_files.h"
 
 using namespace nlos;
 using namespace nlos::render;
 
 namespace {
-
-std::string tmpdir() {
-    auto d = std::filesystem::temp_directory_path() / ("nlos_test_render_input_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d.string();
-}
 
 // A glTF whose buffer is an external .bin file: a quad of side 1 in the local xy plane facing -z.
 // `nodes` is the JSON of the nodes array (mesh 0 is the quad); `vertex_override` replaces the first
@@ -100,7 +94,8 @@ nlohmann::json good_config() {
 }  // namespace
 
 TEST_CASE("glTF scenes load with node transforms, materials and GLB", "[render][scene]") {
-    std::string d = tmpdir();
+    const test::ScratchDir scratch("test_render_input");
+    const std::string& d = scratch.path();
     WallSpec wall;
     // Parent matrix (translation 0.5 in y, column-major) with a TRS child (scale 0.2, z = 1).
     write_gltf(d + "/h.gltf",
@@ -140,11 +135,11 @@ TEST_CASE("glTF scenes load with node transforms, materials and GLB", "[render][
     CHECK(w2.size_u == Approx(3.0));
     CHECK(w2.size_v == Approx(1.5));
     CHECK(std::abs(w2.normal.z) == Approx(1.0));
-    std::filesystem::remove_all(d);
 }
 
 TEST_CASE("bad scenes are InputErrors naming the file", "[render][scene][errors]") {
-    std::string d = tmpdir();
+    const test::ScratchDir scratch("test_render_input");
+    const std::string& d = scratch.path();
     WallSpec wall;
     std::string e = input_error([&] { Scene::load_gltf(d + "/missing.gltf", wall, false); });
     CHECK(contains(e, "missing.gltf"));
@@ -192,7 +187,6 @@ TEST_CASE("bad scenes are InputErrors naming the file", "[render][scene][errors]
     CHECK(contains(e, "rgb.gltf"));
     CHECK(contains(e, "must be 4"));  // tinygltf's words
     CHECK(with_material("ok.gltf", "[0.2, 0.4, 0.6, 1]", "[1, 1, 1, 1]").empty());  // the bound itself is valid
-    std::filesystem::remove_all(d);
 }
 
 TEST_CASE("config errors name the file and the field", "[render][config][errors]") {
@@ -203,71 +197,49 @@ TEST_CASE("config errors name the file and the field", "[render][config][errors]
     CHECK(ok.output == "/base/out.h5");
     CHECK(ok.bins == 64);
 
-    auto j = good_config();
-    j["sceen"] = "x";
-    CHECK(contains(err(j), "cap.json: sceen"));
-    j = good_config();
-    j["render"]["sampels_per_point"] = 4;
-    CHECK(contains(err(j), "render.sampels_per_point"));
-    j = good_config();
-    j["time"]["bins"] = "many";
-    CHECK(contains(err(j), "time.bins"));
-    j = good_config();
-    j["time"]["bins"] = 0;
-    CHECK(contains(err(j), "cap.json: time.bins"));
-    j = good_config();
-    j["time"]["bins"] = -5;
-    CHECK(contains(err(j), "time.bins"));
-    j = good_config();
-    j["scan"]["sensor_grid"] = {0, 4};
-    CHECK(contains(err(j), "scan.sensor_grid"));
-    j = good_config();
-    j["scan"]["sensor_grid"] = {-2, 4};
-    CHECK(contains(err(j), "scan.sensor_grid"));
-    j = good_config();
-    j["scan"]["sensor_grid"] = {5000, 5000};
-    CHECK(contains(err(j), "scan.sensor_grid"));
-    j = good_config();
-    j["scan"]["type"] = "exhaustive";
-    j["scan"]["laser_grid"] = {3, 0};
-    CHECK(contains(err(j), "scan.laser_grid"));
-    j = good_config();
-    j["scan"]["type"] = "sideways";
-    CHECK(contains(err(j), "scan.type"));
-    j = good_config();
-    j["render"]["samples_per_point"] = 0;
-    CHECK(contains(err(j), "render.samples_per_point"));
-    j = good_config();
-    j["render"]["max_bounces"] = 2;
-    CHECK(contains(err(j), "render.max_bounces"));
-    j = good_config();
-    j["time"]["bin_width_ps"] = -1;
-    CHECK(contains(err(j), "time.bin_width_ps"));
-    j = good_config();
-    j["relay_wall"] = {{"normal", {0, 0, 0}}};
-    CHECK(contains(err(j), "relay_wall.normal"));
-    j = good_config();
-    j["sensor"] = {{"photons", 5}};
-    CHECK(contains(err(j), "sensor.photons"));
+    // Merge patches of good_config(), each with what its error must name.
+    const nlohmann::json bad = nlohmann::json::parse(R"([
+        [{"sceen": "x"}, "cap.json: sceen"],
+        [{"render": {"sampels_per_point": 4}}, "render.sampels_per_point"],
+        [{"time": {"bins": "many"}}, "time.bins"],
+        [{"time": {"bins": 0}}, "cap.json: time.bins"],
+        [{"time": {"bins": -5}}, "time.bins"],
+        [{"scan": {"sensor_grid": [0, 4]}}, "scan.sensor_grid"],
+        [{"scan": {"sensor_grid": [-2, 4]}}, "scan.sensor_grid"],
+        [{"scan": {"sensor_grid": [5000, 5000]}}, "scan.sensor_grid"],
+        [{"scan": {"type": "exhaustive", "laser_grid": [3, 0]}}, "scan.laser_grid"],
+        [{"scan": {"type": "sideways"}}, "scan.type"],
+        [{"render": {"samples_per_point": 0}}, "render.samples_per_point"],
+        [{"render": {"max_bounces": 2}}, "render.max_bounces"],
+        [{"time": {"bin_width_ps": -1}}, "time.bin_width_ps"],
+        [{"relay_wall": {"normal": [0, 0, 0]}}, "relay_wall.normal"],
+        [{"sensor": {"photons": 5}}, "sensor.photons"]
+    ])");
+    for (const auto& b : bad) {
+        nlohmann::json j = good_config();
+        j.merge_patch(b[0]);
+        INFO(b[0].dump());
+        CHECK(contains(err(j), b[1].get<std::string>()));
+    }
 
     // More H entries than 2^34 (4096^2 points x 2048 bins), or than memory holds, is refused.
-    j = good_config();
+    nlohmann::json j = good_config();
     j["scan"]["sensor_grid"] = {4096, 4096};
     j["time"]["bins"] = 2048;
     CHECK(contains(err(j), "cap.json: time.bins"));
     j["time"]["bins"] = 512;  // 2^33 entries: under the cap, but 96 GiB of H and accumulators
     CHECK(contains(err(j), "cap.json: time.bins"));
-    std::string d = tmpdir();
+    const test::ScratchDir scratch("test_render_input");
+    const std::string& d = scratch.path();
     // A config file that does not exist or is not JSON.
     CHECK(contains(input_error([&] { load_render_config(d + "/nope.json"); }), "nope.json"));
     std::ofstream(d + "/broken.json") << "{\"scene\": ";
     CHECK(contains(input_error([&] { load_render_config(d + "/broken.json"); }), "broken.json"));
-    std::filesystem::remove_all(d);
 }
 
 TEST_CASE("an unwritable output path is an InputError", "[render][errors]") {
     CHECK(contains(input_error([] { check_output_path("/nonexistent_dir_nlos/x.h5"); }), "/nonexistent_dir_nlos/x.h5"));
-    std::string d = tmpdir();
+    const test::ScratchDir scratch("test_render_input");
+    const std::string& d = scratch.path();
     CHECK_FALSE(input_error([&] { check_output_path(d); }).empty());  // a directory in the way
-    std::filesystem::remove_all(d);
 }

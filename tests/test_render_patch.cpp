@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
-#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -18,6 +17,7 @@
 #include "render/config.h"
 #include "render/render.h"
 #include "render/scene.h"
+#include "test_files.h"
 
 using namespace nlos;
 using namespace nlos::render;
@@ -89,12 +89,6 @@ Patch write_patch_gltf(const std::string& path, const Vec3& c, double a, const s
     return p;
 }
 
-std::string tmpdir() {
-    auto d = std::filesystem::temp_directory_path() / ("nlos_test_render_patch_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d.string();
-}
-
 // DESIGN.md's measurement equation integrated over the patch by an M x M midpoint rule, binned
 // like the capture (bin b holds t in [t0 + b dt, t0 + (b+1) dt)). Wall albedo rho_w, wall normal +z.
 // f(n, w_l, w_s): the patch's BRDF for light from the laser spot towards the sensor spot; the
@@ -129,9 +123,34 @@ RenderConfig base_config(const std::string& scene) {
     return c;
 }
 
+// base_config with a scan of nx x ny sensor points over a size x size square of the wall.
+RenderConfig scan_config(const std::string& scene, ScanType type, std::size_t nx, std::size_t ny, double size) {
+    RenderConfig c = base_config(scene);
+    c.scan_type = type;
+    c.sensor_nx = nx;
+    c.sensor_ny = ny;
+    c.scan_size_u = c.scan_size_v = size;
+    return c;
+}
+
 struct Stats {
     std::vector<double> mean, se;
 };
+
+// Per value i, the mean over K >= 2 seeds of runs[k][i] and its standard error
+// sqrt(sum_k (runs[k][i] - mean)^2 / (K - 1) / K) (runs of equal length).
+template <class Runs>
+Stats seed_stats(const Runs& runs) {
+    const double K = static_cast<double>(runs.size());
+    const std::size_t n = runs[0].size();
+    Stats s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
+    for (auto& r : runs)
+        for (std::size_t i = 0; i < n; ++i) s.mean[i] += r[i] / K;
+    for (auto& r : runs)
+        for (std::size_t i = 0; i < n; ++i) s.se[i] += (r[i] - s.mean[i]) * (r[i] - s.mean[i]) / (K - 1);
+    for (auto& v : s.se) v = std::sqrt(v / K);
+    return s;
+}
 
 // Compares rendered H (nb bins x columns) with the quadrature per bin. Tolerance: 5 combined
 // standard errors (the seed-to-seed SE of the renderer over K = 16 seeds, where |t_15| > 5 has
@@ -167,15 +186,13 @@ void compare(const Stats& s, const std::vector<std::vector<double>>& q, const st
 // Per-column totals: seed-to-seed SE of the sum over bins.
 void compare_totals(const std::vector<std::vector<float>>& runs, const std::vector<std::vector<double>>& q,
                     std::size_t nb, std::size_t cols) {
-    int K = static_cast<int>(runs.size());
+    std::vector<std::vector<double>> tot(runs.size(), std::vector<double>(cols, 0.0));
+    for (std::size_t k = 0; k < runs.size(); ++k)
+        for (std::size_t col = 0; col < cols; ++col)
+            for (std::size_t b = 0; b < nb; ++b) tot[k][col] += runs[k][b * cols + col];
+    Stats st = seed_stats(tot);
     for (std::size_t col = 0; col < cols; ++col) {
-        std::vector<double> tot(K, 0.0);
-        for (int k = 0; k < K; ++k)
-            for (std::size_t b = 0; b < nb; ++b) tot[k] += runs[k][b * cols + col];
-        double m = 0, v = 0, qs = 0;
-        for (double t : tot) m += t / K;
-        for (double t : tot) v += (t - m) * (t - m) / (K - 1);
-        double se = std::sqrt(v / K);
+        double m = st.mean[col], se = st.se[col], qs = 0;
         for (double x : q[col]) qs += x;
         INFO("column " << col << ": render total " << m << " +- " << se << ", quadrature " << qs);
         // 5 SE (see compare), plus the midpoint rule's relative error (O(h^2), < 1e-5 here) and float slack.
@@ -186,8 +203,8 @@ void compare_totals(const std::vector<std::vector<float>>& runs, const std::vect
 }  // namespace
 
 TEST_CASE("third-bounce H of a rotated Lambertian patch matches quadrature", "[render][patch]") {
-    std::string dir = tmpdir();
-    std::string path = dir + "/patch.gltf";
+    const test::ScratchDir dir("test_render_patch");
+    std::string path = dir / "patch.gltf";
     // 0.2 m x 0.2 m at 0.9 m, rotated 25 degrees about a tilted axis: still facing the wall.
     auto q = quat(normalize(Vec3(1, 2, 0)), 25.0);
     Patch P = write_patch_gltf(path, Vec3(0.1, -0.05, 0.9), 0.2, q, 0.7);
@@ -210,12 +227,7 @@ TEST_CASE("third-bounce H of a rotated Lambertian patch matches quadrature", "[r
             cfg.seed = 1000 + k;
             runs.push_back(render_scene(scene, cfg, {}).capture.H);
         }
-        Stats s{std::vector<double>(runs[0].size(), 0.0), std::vector<double>(runs[0].size(), 0.0)};
-        for (auto& r : runs)
-            for (std::size_t i = 0; i < r.size(); ++i) s.mean[i] += r[i] / double(K);
-        for (auto& r : runs)
-            for (std::size_t i = 0; i < r.size(); ++i) s.se[i] += (r[i] - s.mean[i]) * (r[i] - s.mean[i]) / (K - 1.0);
-        for (auto& v : s.se) v = std::sqrt(v / K);
+        Stats s = seed_stats(runs);
         std::vector<std::vector<double>> qq(cols), qh(cols);
         std::size_t nl = c0.laser_grid.size(), ns = c0.sensor_grid.size();
         for (std::size_t col = 0; col < cols; ++col) {
@@ -230,48 +242,29 @@ TEST_CASE("third-bounce H of a rotated Lambertian patch matches quadrature", "[r
         compare_totals(runs, qq, nb, cols);
     };
 
-    SECTION("confocal") {
-        RenderConfig cfg = base_config(path);
-        cfg.scan_type = ScanType::Confocal;
-        cfg.sensor_nx = 3;
-        cfg.sensor_ny = 2;
-        cfg.scan_size_u = cfg.scan_size_v = 1.0;
-        run(cfg, 6);
-    }
+    SECTION("confocal") { run(scan_config(path, ScanType::Confocal, 3, 2, 1.0), 6); }
     SECTION("single") {
-        RenderConfig cfg = base_config(path);
-        cfg.scan_type = ScanType::Single;
+        RenderConfig cfg = scan_config(path, ScanType::Single, 3, 2, 1.2);
         cfg.laser_points = {Vec3(0.3, -0.2, 0)};
-        cfg.sensor_nx = 3;
-        cfg.sensor_ny = 2;
-        cfg.scan_size_u = cfg.scan_size_v = 1.2;
         run(cfg, 6);
     }
     SECTION("exhaustive") {
-        RenderConfig cfg = base_config(path);
-        cfg.scan_type = ScanType::Exhaustive;
+        RenderConfig cfg = scan_config(path, ScanType::Exhaustive, 2, 2, 1.0);
         cfg.laser_nx = 2;
         cfg.laser_ny = 1;
-        cfg.sensor_nx = 2;
-        cfg.sensor_ny = 2;
-        cfg.scan_size_u = cfg.scan_size_v = 1.0;
         run(cfg, 8);
     }
-    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("area sampling alone and direction sampling alone agree", "[render][mis]") {
-    std::string dir = tmpdir();
-    std::string path = dir + "/big.gltf";
+    const test::ScratchDir dir("test_render_patch");
+    std::string path = dir / "big.gltf";
     // A large close patch, where direction sampling is efficient enough to compare.
     auto q = quat(normalize(Vec3(0, 1, 1)), 20.0);
     write_patch_gltf(path, Vec3(-0.1, 0.1, 0.5), 0.5, q, 0.9);
     WallSpec wall;
     Scene scene = Scene::load_gltf(path, wall, false);
-    RenderConfig cfg = base_config(path);
-    cfg.sensor_nx = 2;
-    cfg.sensor_ny = 2;
-    cfg.scan_size_u = cfg.scan_size_v = 1.0;
+    RenderConfig cfg = scan_config(path, ScanType::Confocal, 2, 2, 1.0);
     cfg.samples_per_point = 4096;
     const int K = 16;
     auto totals = [&](FirstVertex fv, std::vector<double>& mean, std::vector<double>& se) {
@@ -283,13 +276,9 @@ TEST_CASE("area sampling alone and direction sampling alone agree", "[render][mi
             for (std::size_t b = 0; b < c.nt(); ++b)
                 for (int p = 0; p < 4; ++p) t[k][p] += c.H[b * 4 + p];
         }
-        mean.assign(4, 0.0);
-        se.assign(4, 0.0);
-        for (int p = 0; p < 4; ++p) {
-            for (int k = 0; k < K; ++k) mean[p] += t[k][p] / K;
-            for (int k = 0; k < K; ++k) se[p] += (t[k][p] - mean[p]) * (t[k][p] - mean[p]) / (K - 1);
-            se[p] = std::sqrt(se[p] / K);
-        }
+        Stats s = seed_stats(t);
+        mean = s.mean;
+        se = s.se;
     };
     std::vector<double> ma, sa, md, sd, mm, sm;
     totals(FirstVertex::Area, ma, sa);
@@ -304,19 +293,16 @@ TEST_CASE("area sampling alone and direction sampling alone agree", "[render][mi
         CHECK(std::abs(ma[p] - md[p]) <= 5 * std::sqrt(sa[p] * sa[p] + sd[p] * sd[p]));
         CHECK(std::abs(mm[p] - md[p]) <= 5 * std::sqrt(sm[p] * sm[p] + sd[p] * sd[p]));
     }
-    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("the direct arrival lands in the bin of its path length", "[render][time]") {
-    std::string dir = tmpdir();
-    std::string path = dir + "/tiny.gltf";
+    const test::ScratchDir dir("test_render_patch");
+    std::string path = dir / "tiny.gltf";
     // A 1 cm patch 0.75 m in front of the single scan point: all paths are 1.5 m (+ < 0.1 mm).
     write_patch_gltf(path, Vec3(0, 0, 0.75), 0.01, {0, 0, 0, 1}, 0.5);
     WallSpec wall;
     Scene scene = Scene::load_gltf(path, wall, false);
-    RenderConfig cfg = base_config(path);
-    cfg.sensor_nx = cfg.sensor_ny = 1;
-    cfg.scan_size_u = cfg.scan_size_v = 1e-3;
+    RenderConfig cfg = scan_config(path, ScanType::Confocal, 1, 1, 1e-3);
     cfg.samples_per_point = 256;
     cfg.start_given = true;
     cfg.t_start = 0;
@@ -342,20 +328,17 @@ TEST_CASE("the direct arrival lands in the bin of its path length", "[render][ti
     CHECK(d.t_accounts_first_and_last_bounces);
     CHECK(argmax(d) == static_cast<std::size_t>(std::floor((1.5 + 2 * std::sqrt(2.0)) / d.delta_t)));
     // The default window starts at the first bin the scene can reach.
-    RenderConfig e = base_config(path);
-    e.sensor_nx = e.sensor_ny = 1;
-    e.scan_size_u = e.scan_size_v = 1e-3;
+    RenderConfig e = scan_config(path, ScanType::Confocal, 1, 1, 1e-3);
     e.samples_per_point = 64;
     Capture w = render_scene(scene, e, {}).capture;
     CHECK(w.t_start <= 1.5);
     CHECK(w.t_start > 1.5 - w.delta_t);
     CHECK(w.t_start + w.nt() * w.delta_t >= 1.5);
-    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("output is bit-identical for any thread count", "[render][determinism]") {
-    std::string dir = tmpdir();
-    std::string path = dir + "/p.gltf";
+    const test::ScratchDir dir("test_render_patch");
+    std::string path = dir / "p.gltf";
     write_patch_gltf(path, Vec3(0, 0.1, 0.7), 0.3, quat(Vec3(0, 1, 0), 15), 0.6, true);
     WallSpec wall;
     Scene scene = Scene::load_gltf(path, wall, false);
@@ -376,19 +359,15 @@ TEST_CASE("output is bit-identical for any thread count", "[render][determinism]
         Capture d = render_scene(scene, cfg, {2, true}).capture;
         CHECK(std::memcmp(a.H.data(), d.H.data(), a.H.size() * sizeof(float)) != 0);
     }
-    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("multibounce light arrives only after the shortest third-bounce path", "[render][multibounce]") {
-    std::string dir = tmpdir();
-    std::string path = dir + "/m.gltf";
+    const test::ScratchDir dir("test_render_patch");
+    std::string path = dir / "m.gltf";
     write_patch_gltf(path, Vec3(0, 0, 0.6), 0.4, quat(Vec3(1, 0, 0), 10), 0.9);
     WallSpec wall;
     Scene scene = Scene::load_gltf(path, wall, false);
-    RenderConfig cfg = base_config(path);
-    cfg.sensor_nx = 2;
-    cfg.sensor_ny = 2;
-    cfg.scan_size_u = cfg.scan_size_v = 0.8;
+    RenderConfig cfg = scan_config(path, ScanType::Confocal, 2, 2, 0.8);
     cfg.samples_per_point = 20000;
     cfg.max_bounces = 5;
     cfg.per_bounce = true;
@@ -419,7 +398,6 @@ TEST_CASE("multibounce light arrives only after the shortest third-bounce path",
             CHECK(out.capture.H[b * S + p] == Approx(sum).epsilon(1e-5).margin(1e-12));
         }
     }
-    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("a rigidly moved wall and scene give the same H", "[render][wall]") {
@@ -427,9 +405,9 @@ TEST_CASE("a rigidly moved wall and scene give the same H", "[render][wall]") {
     // change H. Same seed, same samples: path lengths agree to rounding, so totals agree to 1e-5
     // and bins to 1e-4 of the peak (a sample whose length sits within rounding of a bin edge may
     // change bins).
-    std::string dir = tmpdir();
+    const test::ScratchDir dir("test_render_patch");
     auto q = quat(normalize(Vec3(1, 1, 0)), 20.0);
-    write_patch_gltf(dir + "/a.gltf", Vec3(0.05, 0.1, 0.8), 0.25, q, 0.6);
+    write_patch_gltf(dir / "a.gltf", Vec3(0.05, 0.1, 0.8), 0.25, q, 0.6);
     auto R = quat(normalize(Vec3(0.3, -1, 0.5)), 70.0);
     Vec3 shift(1.0, -2.0, 0.5);
     // Compose: world' = R(world) + shift; the patch's rotation becomes R*q.
@@ -438,8 +416,8 @@ TEST_CASE("a rigidly moved wall and scene give the same H", "[render][wall]") {
         Vec3 v = vb * a[3] + va * b[3] + cross(va, vb);
         return std::vector<double>{v.x, v.y, v.z, a[3] * b[3] - dot(va, vb)};
     };
-    write_patch_gltf(dir + "/b.gltf", rotate(R, Vec3(0.05, 0.1, 0.8)) + shift, 0.25, qmul(R, q), 0.6);
-    RenderConfig a = base_config(dir + "/a.gltf");
+    write_patch_gltf(dir / "b.gltf", rotate(R, Vec3(0.05, 0.1, 0.8)) + shift, 0.25, qmul(R, q), 0.6);
+    RenderConfig a = base_config(dir / "a.gltf");
     a.sensor_nx = 3;
     a.sensor_ny = 3;
     a.samples_per_point = 512;
@@ -452,7 +430,7 @@ TEST_CASE("a rigidly moved wall and scene give the same H", "[render][wall]") {
     a.t_start = 1.2;
     a.bins = 200;
     RenderConfig b = a;
-    b.scene_path = dir + "/b.gltf";
+    b.scene_path = dir / "b.gltf";
     b.wall.center = shift;
     b.wall.normal = rotate(R, Vec3(0, 0, 1));
     b.wall.up = rotate(R, Vec3(0, 1, 0));
@@ -472,15 +450,14 @@ TEST_CASE("a rigidly moved wall and scene give the same H", "[render][wall]") {
         CHECK(ta == Approx(tb).epsilon(1e-5));
         CHECK(length(cb.sensor_grid.xyz[p] - (rotate(R, ca.sensor_grid.xyz[p]) + shift)) < 1e-9);
     }
-    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("ground truth maps see the patch from the wall", "[render][ground_truth]") {
-    std::string dir = tmpdir();
+    const test::ScratchDir dir("test_render_patch");
     // Unrotated 0.5 m patch at z = 0.75 (facing the wall), albedo 0.3.
-    write_patch_gltf(dir + "/g.gltf", Vec3(0.25, 0, 0.75), 0.5, {0, 0, 0, 1}, 0.3);
+    write_patch_gltf(dir / "g.gltf", Vec3(0.25, 0, 0.75), 0.5, {0, 0, 0, 1}, 0.3);
     WallSpec wall;
-    Scene scene = Scene::load_gltf(dir + "/g.gltf", wall, false);
+    Scene scene = Scene::load_gltf(dir / "g.gltf", wall, false);
     nlohmann::json gt = ground_truth(scene, 64);
     REQUIRE(gt["depth"].size() == 64);
     REQUIRE(gt["depth"][0].size() == 64);
@@ -503,12 +480,11 @@ TEST_CASE("ground truth maps see the patch from the wall", "[render][ground_trut
             }
         }
     CHECK(hits == 16 * 16);
-    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("third-bounce H of a glossy (GGX) patch matches quadrature", "[render][glossy]") {
-    std::string dir = tmpdir();
-    std::string path = dir + "/gloss.gltf";
+    const test::ScratchDir dir("test_render_patch");
+    std::string path = dir / "gloss.gltf";
     // A rough metal patch (metallic 1, roughness 0.4), tilted so the scan sees its lobe's flank.
     auto q = quat(Vec3(0, 1, 0), 12.0);
     Patch P = write_patch_gltf(path, Vec3(0.0, 0.05, 0.7), 0.3, q, 0.9, false, 1.0, 0.4);
@@ -527,30 +503,24 @@ TEST_CASE("third-bounce H of a glossy (GGX) patch matches quadrature", "[render]
         double F = F0 + (1 - F0) * std::pow(1 - lh, 5);
         return F * D * G1(nl) * G1(nv) / (4 * nl * nv);
     };
-    RenderConfig cfg = base_config(path);
-    cfg.scan_type = ScanType::Single;
+    RenderConfig cfg = scan_config(path, ScanType::Single, 3, 3, 0.9);
     cfg.laser_points = {Vec3(-0.2, 0.1, 0)};
-    cfg.sensor_nx = 3;
-    cfg.sensor_ny = 3;
-    cfg.scan_size_u = cfg.scan_size_v = 0.9;
     cfg.samples_per_point = 1 << 15;
     const int K = 16;
-    std::vector<double> mean, sq;
+    std::vector<std::vector<double>> tot(K, std::vector<double>(9, 0.0));
     std::size_t nb = 0;
     Capture c0;
     for (int k = 0; k < K; ++k) {
         cfg.seed = 500 + k;
         Capture c = render_scene(scene, cfg, {}).capture;
-        if (k == 0) { c0 = c; nb = c.nt(); mean.assign(9, 0.0); sq.assign(9, 0.0); }
-        for (std::size_t s = 0; s < 9; ++s) {
-            double tot = 0;
-            for (std::size_t b = 0; b < nb; ++b) tot += c.H[b * 9 + s];
-            mean[s] += tot / K;
-            sq[s] += tot * tot / K;
-        }
+        if (k == 0) { c0 = c; nb = c.nt(); }
+        for (std::size_t s = 0; s < 9; ++s)
+            for (std::size_t b = 0; b < nb; ++b) tot[k][s] += c.H[b * 9 + s];
     }
+    const Stats st = seed_stats(tot);
+    const std::vector<double>& mean = st.mean;
     for (std::size_t s = 0; s < 9; ++s) {
-        double se = std::sqrt(std::max(0.0, sq[s] - mean[s] * mean[s]) / (K - 1));
+        double se = st.se[s];
         auto qq = quadrature(P, c0.laser_grid.xyz[0], c0.sensor_grid.xyz[s], 0.8, c0.t_start, c0.delta_t, nb, 600, ggx);
         auto qh = quadrature(P, c0.laser_grid.xyz[0], c0.sensor_grid.xyz[s], 0.8, c0.t_start, c0.delta_t, nb, 300, ggx);
         double qs = 0, qhs = 0;
@@ -560,5 +530,4 @@ TEST_CASE("third-bounce H of a glossy (GGX) patch matches quadrature", "[render]
         // 5 seed-to-seed standard errors plus the quadrature's error estimate (see compare()).
         CHECK(std::abs(mean[s] - qs) <= 5 * se + 2 * std::abs(qs - qhs) + 1e-6 * qs);
     }
-    std::filesystem::remove_all(dir);
 }

@@ -6,7 +6,6 @@
 #include <complex>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "core/capture_io.h"
 #include "core/units.h"
@@ -14,6 +13,7 @@
 #include "render/render.h"
 #include "render/sampling.h"
 #include "render/sensor.h"
+#include "test_files.h"
 
 using namespace nlos;
 using namespace nlos::render;
@@ -78,8 +78,7 @@ TEST_CASE("photon counts are Poisson around the scaled expected H plus backgroun
 }
 
 TEST_CASE("Fourier-domain output equals the transform of the same paths' arrival times", "[render][fourier]") {
-    auto dir = std::filesystem::temp_directory_path() / ("nlos_test_render_sensor_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
+    const test::ScratchDir dir("test_render_sensor");
     std::vector<Triangle> tris = {make_triangle(Vec3(-0.1, -0.1, 0.7), Vec3(-0.1, 0.1, 0.7), Vec3(0.1, 0.1, 0.7), 0, false),
                                   make_triangle(Vec3(-0.1, -0.1, 0.7), Vec3(0.1, 0.1, 0.7), Vec3(0.1, -0.1, 0.7), 0, false)};
     Material mat;
@@ -113,13 +112,11 @@ TEST_CASE("Fourier-domain output equals the transform of the same paths' arrival
         }
         CHECK(F.Hf[p].real() == Approx(total).epsilon(1e-5));
     }
-    std::string out = (dir / "f.h5").string();
-    write_capture(out, F);
-    Capture R = read_capture(out);
+    write_capture(dir / "f.h5", F);
+    Capture R = read_capture(dir / "f.h5");
     CHECK(R.h_format == HFormat::F_Sx_Sy);
     CHECK(R.frequencies == cfg.fourier_frequencies);
     CHECK(R.Hf == F.Hf);
-    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("BSDF sampling weights integrate to the BSDF's albedo", "[render][bsdf]") {

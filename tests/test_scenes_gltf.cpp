@@ -1,7 +1,6 @@
 // The glTF writer: files parse with tinygltf (the renderer's parser), every field the renderer
 // reads round-trips, and the geometry read back has the area, normals and bounds it was built with.
 #include <tiny_gltf.h>
-#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include "core/error.h"
 #include "scenes/generators.h"
 #include "scenes/gltf_writer.h"
+#include "test_files.h"
 
 using namespace nlos;
 using namespace nlos::scenes;
@@ -26,12 +26,6 @@ struct ReadMesh {
     const tinygltf::Material* mat = nullptr;
     std::vector<double> acc_min, acc_max;
 };
-
-std::string temp_dir() {
-    fs::path d = fs::temp_directory_path() / ("nlos_test_scenes_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d.string();
-}
 
 template <class T>
 std::vector<T> read_accessor(const tinygltf::Model& m, int i, int ncomp) {
@@ -110,7 +104,8 @@ void check_consistent(const ReadMesh& m) {
 }  // namespace
 
 TEST_CASE("patch round-trips through glTF with area w*h, rotated -z normal and tight bounds", "[scenes][gltf]") {
-    std::string dir = temp_dir();
+    const test::ScratchDir scratch("test_scenes");
+    const std::string& dir = scratch.path();
     PatchParams p;
     p.width = 0.3;
     p.height = 0.2;
@@ -156,7 +151,6 @@ TEST_CASE("patch round-trips through glTF with area w*h, rotated -z normal and t
     CHECK(pbr.metallicFactor == 0.0);
     CHECK(pbr.roughnessFactor == 1.0);
     CHECK(m.mat->doubleSided);
-    fs::remove_all(dir);
 }
 
 TEST_CASE("known rotations move the front normal where Rotation documents", "[scenes][gltf]") {
@@ -179,7 +173,8 @@ TEST_CASE("known rotations move the front normal where Rotation documents", "[sc
 }
 
 TEST_CASE("every stock kind writes a file tinygltf reads back unchanged", "[scenes][gltf]") {
-    std::string dir = temp_dir();
+    const test::ScratchDir scratch("test_scenes");
+    const std::string& dir = scratch.path();
     std::vector<SceneModel> scenes;
     TextParams t;
     t.text = "NLOS";
@@ -210,7 +205,6 @@ TEST_CASE("every stock kind writes a file tinygltf reads back unchanged", "[scen
             CHECK(meshes[i].mat->pbrMetallicRoughness.roughnessFactor == Approx(src.material.roughness));
         }
     }
-    fs::remove_all(dir);
 }
 
 TEST_CASE("base64 matches RFC 4648's test vectors", "[scenes][gltf]") {
@@ -225,7 +219,8 @@ TEST_CASE("base64 matches RFC 4648's test vectors", "[scenes][gltf]") {
 }
 
 TEST_CASE("an unwritable output is an InputError and leaves no file", "[scenes][gltf]") {
-    std::string dir = temp_dir();
+    const test::ScratchDir scratch("test_scenes");
+    const std::string& dir = scratch.path();
     SceneModel s = patch_scene(PatchParams{});
     CHECK_THROWS_AS(write_gltf(s, dir + "/no_such_dir/x.gltf"), InputError);
     CHECK_THROWS_AS(write_gltf(s, dir), InputError);  // a directory in the way
@@ -238,5 +233,4 @@ TEST_CASE("an unwritable output is an InputError and leaves no file", "[scenes][
     sb.meshes.push_back(bad);
     CHECK_THROWS_AS(write_gltf(sb, dir + "/b.gltf"), InputError);
     CHECK(fs::is_empty(dir));
-    fs::remove_all(dir);
 }

@@ -9,6 +9,7 @@ two planners' rounding, not the binding; with `estimate` every process plans ali
 import json
 import os
 import subprocess
+import sys
 from concurrent.futures import ThreadPoolExecutor
 
 import pytest
@@ -17,6 +18,8 @@ import nlos
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE_DIR = os.environ.get("NLOS_SOURCE_DIR", os.path.abspath(os.path.join(HERE, "..", "..")))
+# The C++ tests' folder holds the writers these tests share with tests/tal_compat.py.
+sys.path.insert(0, os.path.join(SOURCE_DIR, "tests"))
 
 
 def _find_exe():

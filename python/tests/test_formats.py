@@ -15,6 +15,7 @@ import yaml
 import nlos
 from conftest import run_cli
 from test_cli_parity import assert_same_file
+from zaragoza_file import wall_grid, write_zaragoza  # tests/, on the path through conftest
 
 C = 299792458.0  # m/s, metres of path per second
 
@@ -109,23 +110,9 @@ def test_zaragoza_hdf5(tmp_path):
     Z[0, 5, 1, 2, 3] = 2.0  # (colour, t, bounce, sx, sy)
     Z[0, 5, 2, 2, 3] = 1.0
     Z[0, 9, 1, 0, 1] = 0.5
-    grid = np.stack(np.meshgrid(np.linspace(-1, 1, nx), np.linspace(-1, 1, nx), indexing="ij") +
-                    [np.zeros((nx, nx))], axis=-1)
+    grid = wall_grid(nx)
     src = str(tmp_path / "zaragoza.hdf5")
-    with h5py.File(src, "w") as f:
-        f["data"] = Z
-        f["cameraGridPositions"] = grid.T.astype(np.float32)  # (3, Y, X) as MATLAB writes it
-        f["cameraGridNormals"] = np.tile(np.array([0, 0, 1.0]), (nx, nx, 1)).T
-        f["laserGridPositions"] = grid.T.astype(np.float32)
-        f["laserGridNormals"] = np.tile(np.array([0, 0, 1.0]), (nx, nx, 1)).T
-        f["cameraPosition"] = np.array([[0.0], [0.0], [1.0]])
-        f["laserPosition"] = np.array([[0.0], [0.0], [1.0]])
-        f["deltaT"] = 0.001
-        f["t0"] = 0.5
-        f["isConfocal"] = 1
-        f["hiddenVolumePosition"] = np.array([0, 0, 0.5])
-        f["hiddenVolumeRotation"] = np.array([0, 0, 0.0])
-        f["hiddenVolumeSize"] = 0.5
+    write_zaragoza(src, Z, grid)
     cap = nlos.read_capture(src)
     # tal's conversion: axes (colour, t, bounce, sx, sy) -> (colour, bounce, t, sy, sx), summed over colour and bounce
     ref = np.sum(np.moveaxis(Z, list(range(5)), (0, 2, 1, 4, 3)), axis=(0, 1))
