@@ -59,6 +59,110 @@ inline void deposit(const Setup& S, std::vector<Deposit>* list, std::complex<dou
     }
 }
 
+// The leg between a device at `device` and the wall point p (normal n): its length when t includes
+// the wall legs (else `leg` is left as is) and, with device_falloff, its cos/d^2 (else `fall` is).
+inline void device_leg(const IntegratorOptions& opt, const Vec3& device, const Vec3& p, const Vec3& n, double& leg,
+                       double& fall) {
+    if (!opt.include_wall_legs && !opt.device_falloff) return;
+    Vec3 d = device - p;
+    double dl = length(d);
+    if (opt.include_wall_legs) leg = dl;
+    if (opt.device_falloff) fall = std::max(0.0, dot(n, d / dl)) / (dl * dl);
+}
+
+// The surface a ray along `w` meets on triangle `prim`: its material and the normal on the side
+// the ray arrives from. False at the back of a one-sided surface, which absorbs.
+struct Surface {
+    const Triangle* tri;
+    const Material* mat;
+    Vec3 ns;     // the normal facing the arriving ray
+    double cos;  // |cos| between the ray and the surface normal
+};
+
+inline bool surface_at(const Scene& scene, std::uint32_t prim, const Vec3& w, Surface& s) {
+    s.tri = &scene.triangles()[prim];
+    s.mat = &scene.materials()[s.tri->material];
+    double c = -dot(s.tri->n, w);
+    if (c <= 0 && !s.mat->two_sided) return false;
+    s.ns = c > 0 ? s.tri->n : -s.tri->n;
+    s.cos = std::abs(c);
+    return true;
+}
+
+// The first hidden vertex y of a path from the laser point xp (wall normal np): the unit
+// direction w and distance r from xp to it, and its triangle.
+struct FirstVertexSample {
+    Vec3 y, w;
+    double r = 0;
+    std::uint32_t prim = 0;
+};
+
+// Samples the first vertex of sample `i`, whose area-sampling index is `ia`: by area (point ia of
+// the area sequence, rotated by rot[0..1], then a shadow ray) or by a cosine direction (point
+// i - ia of the direction sequence, rotated by rot[2..3], then a ray). False when the sample
+// reaches no visible point.
+inline bool sample_first_vertex(const Setup& S, const Vec3& xp, const Vec3& np, std::uint64_t i, std::uint64_t ia,
+                                bool by_area, const double rot[4], Counters& cnt, FirstVertexSample& v) {
+    const Scene& scene = S.scene;
+    double u0, u1;
+    if (by_area) {
+        r2_point(ia, rot[0], rot[1], u0, u1);
+        v.y = scene.sample_hidden(u0, u1, v.prim);
+        Vec3 d = v.y - xp;
+        v.r = length(d);
+        if (!(v.r > 0)) return false;
+        v.w = d / v.r;
+        if (dot(np, v.w) <= 0) return false;
+        ++cnt.rays;
+        return !scene.occluded(xp + np * kSpawn, v.w, 0.0, v.r * (1 - kShadowShrink));
+    }
+    r2_point(i - ia, rot[2], rot[3], u0, u1);
+    v.w = cosine_direction(np, u0, u1);
+    Hit h;
+    ++cnt.rays;
+    if (!scene.intersect(xp + np * kSpawn, v.w, 0.0, 1e30, h)) return false;
+    v.y = h.p;
+    v.prim = h.prim;
+    v.r = length(v.y - xp);
+    return v.r > 0;
+}
+
+// Connects the vertex y (surface s, arriving direction wi, throughput beta, path length so far)
+// to every sensor point of laser point `l`, depositing the unoccluded contributions in `slot`.
+inline void connect_sensors(const Setup& S, std::size_t l, const Vec3& y, const Surface& s, const Vec3& wi,
+                            double beta, double path, std::size_t slot, std::vector<Deposit>* acc,
+                            std::complex<double>* facc, Counters& cnt) {
+    const IntegratorOptions& opt = S.opt;
+    const std::size_t j0 = S.scan.type == ScanType::Confocal ? l : 0;
+    const auto& sxyz = S.scan.sensor_grid.xyz;
+    const auto& snrm = S.scan.sensor_grid.normals;
+    double base = beta * S.rho_w * kInvPi;
+    for (std::size_t jj = 0; jj < S.sensors_per_laser; ++jj) {
+        std::size_t js = j0 + jj;
+        Vec3 v = sxyz[js] - y;
+        double r2 = length_sq(v);
+        double rs = std::sqrt(r2);
+        Vec3 wo = v / rs;
+        double co = dot(s.ns, wo);
+        if (co <= 0) continue;
+        double cc = -dot(snrm[js], wo);
+        if (cc <= 0) continue;
+        double t = path + rs + S.sensor_leg[js];
+        std::size_t bin = 0;
+        if (!S.fourier) {
+            double b = std::floor((t - opt.t_start) / opt.delta_t);
+            if (!(b >= 0 && b < static_cast<double>(S.bins))) continue;
+            bin = static_cast<std::size_t>(b);
+        }
+        double f = bsdf_eval(*s.mat, s.ns, wi, wo);
+        double contrib = base * f * co * cc / r2 * S.sensor_fall[js];
+        if (!(contrib > 0)) continue;
+        ++cnt.rays;
+        if (S.scene.occluded(y + s.ns * kSpawn, wo, 0.0, rs * (1 - kShadowShrink))) continue;
+        deposit(S, acc, facc, slot, jj, bin, t, contrib);
+    }
+}
+
 // One path from laser point `l`, sample index `i`; adds to the block accumulators.
 void trace_path(const Setup& S, std::size_t l, std::uint64_t i, double rot[4], std::vector<Deposit>* acc,
                 std::complex<double>* facc, Counters& cnt) {
@@ -75,93 +179,34 @@ void trace_path(const Setup& S, std::size_t l, std::uint64_t i, double rot[4], s
     bool by_area = ib > ia;
 
     double laser_leg = 0, laser_fall = 1;
-    if (opt.include_wall_legs || opt.device_falloff) {
-        Vec3 d = opt.laser_position - xp;
-        double dl = length(d);
-        laser_leg = opt.include_wall_legs ? dl : 0;
-        if (opt.device_falloff) laser_fall = std::max(0.0, dot(np, d / dl)) / (dl * dl);
-    }
+    device_leg(opt, opt.laser_position, xp, np, laser_leg, laser_fall);
 
-    Vec3 y, w;
-    double r = 0;
-    std::uint32_t prim = 0;
-    if (by_area) {
-        double u0, u1;
-        r2_point(ia, rot[0], rot[1], u0, u1);
-        y = scene.sample_hidden(u0, u1, prim);
-        Vec3 d = y - xp;
-        r = length(d);
-        if (!(r > 0)) return;
-        w = d / r;
-        if (dot(np, w) <= 0) return;
-        ++cnt.rays;
-        if (scene.occluded(xp + np * kSpawn, w, 0.0, r * (1 - kShadowShrink))) return;
-    } else {
-        double u0, u1;
-        r2_point(i - ia, rot[2], rot[3], u0, u1);
-        w = cosine_direction(np, u0, u1);
-        Hit h;
-        ++cnt.rays;
-        if (!scene.intersect(xp + np * kSpawn, w, 0.0, 1e30, h)) return;
-        y = h.p;
-        prim = h.prim;
-        r = length(y - xp);
-        if (!(r > 0)) return;
-    }
-    const Triangle* tri = &scene.triangles()[prim];
-    const Material* mat = &scene.materials()[tri->material];
-    double cos_p = dot(np, w);
-    double cos_y = -dot(tri->n, w);
-    if (cos_y <= 0 && !mat->two_sided) return;  // the back of a one-sided surface absorbs
-    Vec3 ns = cos_y > 0 ? tri->n : -tri->n;
-    cos_y = std::abs(cos_y);
+    FirstVertexSample v;
+    if (!sample_first_vertex(S, xp, np, i, ia, by_area, rot, cnt, v)) return;
+    Surface s;
+    if (!surface_at(scene, v.prim, v.w, s)) return;
+    double cos_p = dot(np, v.w);
+    double cos_y = s.cos;
     if (!(cos_p > 0) || !(cos_y > 0)) return;
-    double inv_r2 = 1.0 / (r * r);
-    double pdf_area = tri->wall ? 0.0 : 1.0 / scene.hidden_area();
+    // Both techniques' densities of y per unit area, combined by the balance heuristic.
+    double inv_r2 = 1.0 / (v.r * v.r);
+    double pdf_area = s.tri->wall ? 0.0 : 1.0 / scene.hidden_area();
     double pdf_dir = cos_p * kInvPi * cos_y * inv_r2;
     double p_mix = S.c_area * pdf_area + (1 - S.c_area) * pdf_dir;
     if (!(p_mix > 0)) return;
     double beta = S.rho_w * kInvPi * cos_p * cos_y * inv_r2 / p_mix * laser_fall;
-    double path = laser_leg + r;
-    Vec3 wi = -w;
+    double path = laser_leg + v.r;
+    Vec3 y = v.y, wi = -v.w;
 
     const int max_k = opt.max_bounces - 2;  // vertices y_1..y_K: the connection from y_k is order k + 2
-    const std::size_t j0 = S.scan.type == ScanType::Confocal ? l : 0;
-    const std::size_t nj = S.sensors_per_laser;
-    const auto& sxyz = S.scan.sensor_grid.xyz;
-    const auto& snrm = S.scan.sensor_grid.normals;
     for (int k = 1; k <= max_k; ++k) {
         std::size_t slot = opt.per_bounce ? static_cast<std::size_t>(k - 1) : 0;
-        double base = beta * S.rho_w * kInvPi;
-        for (std::size_t jj = 0; jj < nj; ++jj) {
-            std::size_t js = j0 + jj;
-            Vec3 v = sxyz[js] - y;
-            double r2 = length_sq(v);
-            double rs = std::sqrt(r2);
-            Vec3 wo = v / rs;
-            double co = dot(ns, wo);
-            if (co <= 0) continue;
-            double cc = -dot(snrm[js], wo);
-            if (cc <= 0) continue;
-            double t = path + rs + S.sensor_leg[js];
-            std::size_t bin = 0;
-            if (!S.fourier) {
-                double b = std::floor((t - opt.t_start) / opt.delta_t);
-                if (!(b >= 0 && b < static_cast<double>(S.bins))) continue;
-                bin = static_cast<std::size_t>(b);
-            }
-            double f = bsdf_eval(*mat, ns, wi, wo);
-            double contrib = base * f * co * cc / r2 * S.sensor_fall[js];
-            if (!(contrib > 0)) continue;
-            ++cnt.rays;
-            if (scene.occluded(y + ns * kSpawn, wo, 0.0, rs * (1 - kShadowShrink))) continue;
-            deposit(S, acc, facc, slot, jj, bin, t, contrib);
-        }
+        connect_sensors(S, l, y, s, wi, beta, path, slot, acc, facc, cnt);
         if (k == max_k) break;
         // Continue by sampling the BSDF.
         double u0 = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
         Vec3 wo;
-        double wgt = bsdf_sample(*mat, ns, wi, u0, u1, u2, wo);
+        double wgt = bsdf_sample(*s.mat, s.ns, wi, u0, u1, u2, wo);
         if (!(wgt > 0)) return;
         beta *= wgt;
         if (k + 3 > opt.exact_bounces) {
@@ -171,12 +216,8 @@ void trace_path(const Setup& S, std::size_t l, std::uint64_t i, double rot[4], s
         }
         Hit h;
         ++cnt.rays;
-        if (!scene.intersect(y + ns * kSpawn, wo, 0.0, 1e30, h)) return;
-        tri = &scene.triangles()[h.prim];
-        mat = &scene.materials()[tri->material];
-        double c = -dot(tri->n, wo);
-        if (c <= 0 && !mat->two_sided) return;
-        ns = c > 0 ? tri->n : -tri->n;
+        if (!scene.intersect(y + s.ns * kSpawn, wo, 0.0, 1e30, h)) return;
+        if (!surface_at(scene, h.prim, wo, s)) return;
         path += length(h.p - y);
         y = h.p;
         wi = -wo;
@@ -199,12 +240,9 @@ IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const I
     const std::size_t ns_all = scan.sensor_grid.size();
     S.sensor_leg.assign(ns_all, 0.0);
     S.sensor_fall.assign(ns_all, 1.0);
-    for (std::size_t j = 0; j < ns_all; ++j) {
-        Vec3 d = opt.sensor_position - scan.sensor_grid.xyz[j];
-        double dl = length(d);
-        if (opt.include_wall_legs) S.sensor_leg[j] = dl;
-        if (opt.device_falloff) S.sensor_fall[j] = std::max(0.0, dot(scan.sensor_grid.normals[j], d / dl)) / (dl * dl);
-    }
+    for (std::size_t j = 0; j < ns_all; ++j)
+        device_leg(opt, opt.sensor_position, scan.sensor_grid.xyz[j], scan.sensor_grid.normals[j], S.sensor_leg[j],
+                   S.sensor_fall[j]);
     const std::uint64_t N = opt.samples_per_point;
     if (scene.hidden_area() <= 0 || opt.first_vertex == FirstVertex::Direction) S.n_area = 0;
     else if (opt.first_vertex == FirstVertex::Area) S.n_area = N;
