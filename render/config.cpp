@@ -40,35 +40,42 @@ void grid2(ConfigNode& n, const std::string& key, std::size_t& nx, std::size_t& 
     ny = static_cast<std::size_t>(g[1]);
 }
 
-}  // namespace
+// One parser per section of the config, each reading and checking its own keys; the top level is
+// read by parse_render_config.
 
-RenderConfig parse_render_config(const nlohmann::json& j, const std::string& file, const std::string& base_dir) {
-    RenderConfig c;
-    c.file = file;
-    c.json = j;
-    ConfigNode root = ConfigNode::from_json(j, file);
-    if (!j.is_object()) throw InputError(file, "config must be a JSON object");
-    c.scene_path = resolve(root.require_string("scene"), base_dir);
+void parse_relay_wall(ConfigNode w, WallSpec& wall) {
+    wall.center = vec3(w, "center", wall.center);
+    wall.normal = vec3(w, "normal", wall.normal);
+    wall.up = vec3(w, "up", wall.up);
+    auto sz = w.get_numbers("size", {wall.size_u, wall.size_v}, 2);
+    wall.size_u = sz[0];
+    wall.size_v = sz[1];
+    wall.albedo = w.get_number("albedo", wall.albedo);
+    if (!(length(wall.normal) > 0)) throw InputError(w.where("normal"), "must be a non-zero vector");
+    wall.normal = normalize(wall.normal);
+    if (!(length(cross(wall.up, wall.normal)) > 1e-9 * length(wall.up)))
+        throw InputError(w.where("up"), "must not be parallel to the normal");
+    if (!(sz[0] > 0 && sz[1] > 0)) throw InputError(w.where("size"), "must be positive");
+    if (!(wall.albedo >= 0 && wall.albedo <= 1)) throw InputError(w.where("albedo"), "must be in [0, 1]");
+}
 
-    if (root.has("relay_wall")) {
-        c.wall_given = true;
-        ConfigNode w = root.child("relay_wall");
-        c.wall.center = vec3(w, "center", c.wall.center);
-        c.wall.normal = vec3(w, "normal", c.wall.normal);
-        c.wall.up = vec3(w, "up", c.wall.up);
-        auto sz = w.get_numbers("size", {c.wall.size_u, c.wall.size_v}, 2);
-        c.wall.size_u = sz[0];
-        c.wall.size_v = sz[1];
-        c.wall.albedo = w.get_number("albedo", c.wall.albedo);
-        if (!(length(c.wall.normal) > 0)) throw InputError(w.where("normal"), "must be a non-zero vector");
-        c.wall.normal = normalize(c.wall.normal);
-        if (!(length(cross(c.wall.up, c.wall.normal)) > 1e-9 * length(c.wall.up)))
-            throw InputError(w.where("up"), "must not be parallel to the normal");
-        if (!(sz[0] > 0 && sz[1] > 0)) throw InputError(w.where("size"), "must be positive");
-        if (!(c.wall.albedo >= 0 && c.wall.albedo <= 1)) throw InputError(w.where("albedo"), "must be in [0, 1]");
+// scan.laser_points: a non-empty list of at most 4096 finite [x, y, z].
+std::vector<Vec3> parse_laser_points(ConfigNode& scan) {
+    std::vector<Vec3> points;
+    const auto& lp = scan.raw("laser_points");
+    if (!lp.is_array() || lp.empty()) throw InputError(scan.where("laser_points"), "must be a non-empty list of [x, y, z]");
+    for (auto& p : lp) {
+        if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
+            throw InputError(scan.where("laser_points"), "each point must be [x, y, z]");
+        Vec3 v(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+        if (!is_finite(v)) throw InputError(scan.where("laser_points"), "must be finite");
+        points.push_back(v);
     }
+    if (points.size() > 4096) throw InputError(scan.where("laser_points"), "at most 4096 laser points");
+    return points;
+}
 
-    ConfigNode scan = root.child("scan");
+void parse_scan(ConfigNode scan, RenderConfig& c) {
     std::string type = scan.get_string("type", "confocal");
     if (type == "confocal") c.scan_type = ScanType::Confocal;
     else if (type == "single") c.scan_type = ScanType::Single;
@@ -78,18 +85,7 @@ RenderConfig parse_render_config(const nlohmann::json& j, const std::string& fil
     if (c.scan_type == ScanType::Exhaustive) grid2(scan, "laser_grid", c.laser_nx, c.laser_ny, 16);
     else if (scan.has("laser_grid")) throw InputError(scan.where("laser_grid"), "only an exhaustive scan has a laser grid");
     if (c.scan_type == ScanType::Single) {
-        if (scan.has("laser_points")) {
-            const auto& lp = scan.raw("laser_points");
-            if (!lp.is_array() || lp.empty()) throw InputError(scan.where("laser_points"), "must be a non-empty list of [x, y, z]");
-            for (auto& p : lp) {
-                if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
-                    throw InputError(scan.where("laser_points"), "each point must be [x, y, z]");
-                Vec3 v(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
-                if (!is_finite(v)) throw InputError(scan.where("laser_points"), "must be finite");
-                c.laser_points.push_back(v);
-            }
-            if (c.laser_points.size() > 4096) throw InputError(scan.where("laser_points"), "at most 4096 laser points");
-        }
+        if (scan.has("laser_points")) c.laser_points = parse_laser_points(scan);
     } else if (scan.has("laser_points")) {
         throw InputError(scan.where("laser_points"), "only a single scan takes laser points");
     }
@@ -102,8 +98,9 @@ RenderConfig parse_render_config(const nlohmann::json& j, const std::string& fil
     if (scan.has("laser_position") || scan.has("sensor_position")) c.devices_given = true;
     c.laser_position = vec3(scan, "laser_position", c.laser_position);
     c.sensor_position = vec3(scan, "sensor_position", c.sensor_position);
+}
 
-    ConfigNode time = root.child("time");
+void parse_time(ConfigNode time, RenderConfig& c) {
     if (time.has("bins")) c.bins = positive_count(time, "bins", 1, 1LL << 24);
     c.bin_width = ps_to_m(time.get_number("bin_width_ps", 32.0));
     if (!(c.bin_width > 0)) throw InputError(time.where("bin_width_ps"), "must be positive");
@@ -112,8 +109,9 @@ RenderConfig parse_render_config(const nlohmann::json& j, const std::string& fil
         c.t_start = ps_to_m(time.get_number("start_ps", 0));
     }
     c.include_wall_legs = time.get_bool("include_wall_legs", false);
+}
 
-    ConfigNode r = root.child("render");
+void parse_render(ConfigNode r, RenderConfig& c) {
     c.samples_per_point = positive_count(r, "samples_per_point", 1024, 1LL << 40);
     c.max_bounces = static_cast<int>(r.get_int("max_bounces", 3));
     if (c.max_bounces < 3 || c.max_bounces > 64)
@@ -134,8 +132,9 @@ RenderConfig parse_render_config(const nlohmann::json& j, const std::string& fil
     if (!(c.area_fraction > 0 && c.area_fraction < 1)) throw InputError(r.where("area_fraction"), "must be in (0, 1)");
     c.device_falloff = r.get_bool("device_falloff", false);
     c.gt_resolution = positive_count(r, "ground_truth_resolution", 128, 4096);
+}
 
-    ConfigNode s = root.child("sensor");
+void parse_sensor(ConfigNode s, RenderConfig& c) {
     auto nonneg = [&](const std::string& key) {
         double v = s.get_number(key, 0);
         if (v < 0) throw InputError(s.where(key), "must be non-negative");
@@ -152,7 +151,25 @@ RenderConfig parse_render_config(const nlohmann::json& j, const std::string& fil
         throw InputError(s.where("fourier_frequencies"), "the Fourier-domain output takes no photon-count or jitter model");
     if ((c.dark_counts_per_bin > 0 || c.ambient_per_bin > 0) && c.photons_per_point <= 0)
         throw InputError(s.where("photons_per_point"), "dark counts and ambient light need a photon budget");
+}
 
+}  // namespace
+
+RenderConfig parse_render_config(const nlohmann::json& j, const std::string& file, const std::string& base_dir) {
+    RenderConfig c;
+    c.file = file;
+    c.json = j;
+    ConfigNode root = ConfigNode::from_json(j, file);
+    if (!j.is_object()) throw InputError(file, "config must be a JSON object");
+    c.scene_path = resolve(root.require_string("scene"), base_dir);
+    if (root.has("relay_wall")) {
+        c.wall_given = true;
+        parse_relay_wall(root.child("relay_wall"), c.wall);
+    }
+    parse_scan(root.child("scan"), c);
+    parse_time(root.child("time"), c);
+    parse_render(root.child("render"), c);
+    parse_sensor(root.child("sensor"), c);
     c.output = resolve(root.get_string("output", ""), base_dir);
     root.check_unused();
     if (c.bins > 0) check_h_size(c);
