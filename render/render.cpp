@@ -133,15 +133,10 @@ IntegratorResult integrate_range(const Scene& scene, const RenderPlan& plan, std
     return integrate(scene, plan.scan, opt);
 }
 
-RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const IntegratorResult& R) {
-    auto gc = limit_threads(plan.threads);
-    const RenderConfig& cfg = plan.cfg;
-    const ScanGeometry& scan = plan.scan;
-    const WallSpec& w = cfg.wall;
-    if (R.laser_begin != 0 || R.lasers != scan.laser_grid.size()) throw Error("finish_render: needs every laser point");
-
+// The capture's layout for the scan (tal's H_format and shape), geometry and time axis; H empty.
+static Capture capture_layout(const RenderConfig& cfg, const ScanGeometry& scan, const IntegratorResult& R) {
     const bool fourier = !cfg.fourier_frequencies.empty();
-    const std::size_t L = scan.laser_grid.size(), P = R.sensors_per_laser, nb = R.bins;
+    const std::size_t L = scan.laser_grid.size(), nb = R.bins;
     Capture base;
     if (scan.type == ScanType::Confocal || (scan.type == ScanType::Single && L == 1)) {
         base.h_format = fourier ? HFormat::F_Sx_Sy : HFormat::T_Sx_Sy;
@@ -161,7 +156,17 @@ RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const Int
     base.t_start = cfg.t_start;
     base.t_accounts_first_and_last_bounces = cfg.include_wall_legs;
     if (fourier) base.frequencies = cfg.fourier_frequencies;
+    return base;
+}
 
+static const char* first_vertex_name(FirstVertex f) {
+    return f == FirstVertex::Mis ? "mis" : f == FirstVertex::Area ? "area" : "direction";
+}
+
+// The scene_info shared by every capture of a render: the config, the scene, the units, the
+// render's statistics and the ground truth.
+static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, const IntegratorResult& R) {
+    const WallSpec& w = cfg.wall;
     nlohmann::json info;
     info["tool"] = "nlos render";
     info["version"] = NLOS_VERSION;
@@ -182,70 +187,100 @@ RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const Int
                       {"seed", cfg.seed},
                       {"max_bounces", cfg.max_bounces},
                       {"exact_bounces", cfg.exact_bounces},
-                      {"first_vertex", cfg.first_vertex == FirstVertex::Mis ? "mis" : cfg.first_vertex == FirstVertex::Area ? "area" : "direction"},
+                      {"first_vertex", first_vertex_name(cfg.first_vertex)},
                       {"area_fraction", cfg.area_fraction},
                       {"binning", "box"},
                       {"bins", cfg.bins},
                       {"paths", R.paths},
                       {"rays", R.rays},
                       {"seconds", R.seconds}};
-    if (fourier)
+    if (!cfg.fourier_frequencies.empty())
         info["fourier"] = {{"convention", "F(f) = sum over bins of H(t) exp(-i 2 pi f t), t absolute path length (m)"},
                            {"frequencies_per_m", cfg.fourier_frequencies}};
     info["ground_truth"] = ground_truth(scene, cfg.gt_resolution);
+    return info;
+}
 
+static SensorModel sensor_model(const RenderConfig& cfg) {
     SensorModel sm;
     sm.jitter_fwhm = ps_to_m(cfg.jitter_fwhm_ps);
     sm.photons_per_point = cfg.photons_per_point;
     sm.dark_counts_per_bin = cfg.dark_counts_per_bin;
     sm.ambient_per_bin = cfg.ambient_per_bin;
     sm.seed = cfg.seed;
+    return sm;
+}
 
-    // One capture per slot (per bounce order), plus the total.
-    auto build = [&](int slot_lo, int slot_hi, int order) {
-        Capture c = base;
-        std::size_t spatial = L * P;
-        if (fourier) c.Hf.assign(nb * spatial, {0.f, 0.f});
-        else c.H.assign(nb * spatial, 0.f);
-        for (std::size_t l = 0; l < L; ++l)
-            for (std::size_t s = 0; s < P; ++s) {
-                std::size_t col = scan.type == ScanType::Confocal ? l : l * P + s;
-                for (std::size_t b = 0; b < nb; ++b) {
-                    if (fourier) {
-                        std::complex<double> v = 0;
-                        for (int sl = slot_lo; sl <= slot_hi; ++sl)
-                            v += R.F[R.index(static_cast<std::size_t>(sl), l, s, b)];
-                        c.Hf[b * spatial + col] = std::complex<float>(static_cast<float>(v.real()), static_cast<float>(v.imag()));
-                    } else {
-                        double v = 0;
-                        for (int sl = slot_lo; sl <= slot_hi; ++sl) v += R.at(sl, l, s, b);
-                        c.H[b * spatial + col] = static_cast<float>(v);
-                    }
+// c.H (c.Hf when `fourier`) as the sum of R's slots [slot_lo, slot_hi], in the capture's column
+// order (confocal: one column per laser point; else laser-major, sensor-minor).
+static void fill_h(Capture& c, bool fourier, const ScanGeometry& scan, const IntegratorResult& R, int slot_lo,
+                   int slot_hi) {
+    const std::size_t L = scan.laser_grid.size(), P = R.sensors_per_laser, nb = R.bins;
+    const std::size_t spatial = L * P;
+    if (fourier) c.Hf.assign(nb * spatial, {0.f, 0.f});
+    else c.H.assign(nb * spatial, 0.f);
+    for (std::size_t l = 0; l < L; ++l)
+        for (std::size_t s = 0; s < P; ++s) {
+            std::size_t col = scan.type == ScanType::Confocal ? l : l * P + s;
+            for (std::size_t b = 0; b < nb; ++b) {
+                if (fourier) {
+                    std::complex<double> v = 0;
+                    for (int sl = slot_lo; sl <= slot_hi; ++sl)
+                        v += R.F[R.index(static_cast<std::size_t>(sl), l, s, b)];
+                    c.Hf[b * spatial + col] = std::complex<float>(static_cast<float>(v.real()), static_cast<float>(v.imag()));
+                } else {
+                    double v = 0;
+                    for (int sl = slot_lo; sl <= slot_hi; ++sl) v += R.at(sl, l, s, b);
+                    c.H[b * spatial + col] = static_cast<float>(v);
                 }
             }
-        nlohmann::json inf = info;
-        if (order > 0) inf["bounce_order"] = order;
-        else inf["bounce_orders"] = {3, cfg.max_bounces};
-        if (!fourier) {
-            SensorResult sr = apply_sensor_model(c.H, nb, spatial, cfg.bin_width, sm);
-            if (order == 0) sm.counts_per_unit_H = sr.counts_per_unit_H;  // shared by the per-bounce captures
-            inf["sensor_model"] = {{"jitter_fwhm_ps", cfg.jitter_fwhm_ps},
-                                   {"photons_per_point", cfg.photons_per_point},
-                                   {"dark_counts_per_bin", cfg.dark_counts_per_bin},
-                                   {"ambient_per_bin", cfg.ambient_per_bin},
-                                   {"counts_per_unit_H", sr.counts_per_unit_H},
-                                   {"H_holds", cfg.photons_per_point > 0 ? "photon counts" : "expected H"}};
         }
-        c.scene_info = std::move(inf);
-        return c;
-    };
+}
+
+// One capture of the render: slots [slot_lo, slot_hi] of R, `order` the bounce order it holds
+// alone (0: the total over all orders). A time-domain capture goes through the sensor model; the
+// total, built first, sets the counts_per_unit_H that its per-bounce captures share.
+static Capture slot_capture(const Capture& base, const nlohmann::json& info, const RenderPlan& plan,
+                            const IntegratorResult& R, SensorModel& sm, int slot_lo, int slot_hi, int order) {
+    const RenderConfig& cfg = plan.cfg;
+    const bool fourier = !cfg.fourier_frequencies.empty();
+    Capture c = base;
+    fill_h(c, fourier, plan.scan, R, slot_lo, slot_hi);
+    nlohmann::json inf = info;
+    if (order > 0) inf["bounce_order"] = order;
+    else inf["bounce_orders"] = {3, cfg.max_bounces};
+    if (!fourier) {
+        std::size_t spatial = plan.scan.laser_grid.size() * R.sensors_per_laser;
+        SensorResult sr = apply_sensor_model(c.H, R.bins, spatial, cfg.bin_width, sm);
+        if (order == 0) sm.counts_per_unit_H = sr.counts_per_unit_H;  // shared by the per-bounce captures
+        inf["sensor_model"] = {{"jitter_fwhm_ps", cfg.jitter_fwhm_ps},
+                               {"photons_per_point", cfg.photons_per_point},
+                               {"dark_counts_per_bin", cfg.dark_counts_per_bin},
+                               {"ambient_per_bin", cfg.ambient_per_bin},
+                               {"counts_per_unit_H", sr.counts_per_unit_H},
+                               {"H_holds", cfg.photons_per_point > 0 ? "photon counts" : "expected H"}};
+    }
+    c.scene_info = std::move(inf);
+    return c;
+}
+
+RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const IntegratorResult& R) {
+    auto gc = limit_threads(plan.threads);
+    const RenderConfig& cfg = plan.cfg;
+    const ScanGeometry& scan = plan.scan;
+    if (R.laser_begin != 0 || R.lasers != scan.laser_grid.size()) throw Error("finish_render: needs every laser point");
+
+    const Capture base = capture_layout(cfg, scan, R);
+    const nlohmann::json info = render_info(scene, cfg, R);
+    SensorModel sm = sensor_model(cfg);
+    // One capture per slot (per bounce order), plus the total.
     RenderOutput out;
     int last = static_cast<int>(R.slots) - 1;
-    out.capture = build(0, last, 0);
+    out.capture = slot_capture(base, info, plan, R, sm, 0, last, 0);
     if (cfg.per_bounce)
         for (int sl = 0; sl <= last; ++sl) {
             out.bounce_orders.push_back(sl + 3);
-            out.per_bounce.push_back(build(sl, sl, sl + 3));
+            out.per_bounce.push_back(slot_capture(base, info, plan, R, sm, sl, sl, sl + 3));
         }
     out.paths = R.paths;
     out.rays = R.rays;
