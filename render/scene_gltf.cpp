@@ -240,9 +240,13 @@ void check_material_types(const std::string& path, bool glb) {
     }
 }
 
-}  // namespace
+bool is_glb(const std::string& path) {
+    return path.size() >= 4 &&
+           (path.compare(path.size() - 4, 4, ".glb") == 0 || path.compare(path.size() - 4, 4, ".GLB") == 0);
+}
 
-Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given) {
+// The parsed file; InputError for a file that cannot be opened or that tinygltf reports malformed.
+tinygltf::Model read_model(const std::string& path, bool glb) {
     {
         std::ifstream f(path, std::ios::binary);
         if (!f) throw InputError(path, "cannot open the glTF scene file");
@@ -252,7 +256,6 @@ Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given)
     tinygltf::Model model;
     std::string err, warn;
     bool ok;
-    bool glb = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 || path.compare(path.size() - 4, 4, ".GLB") == 0);
     try {
         ok = glb ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
     } catch (const std::exception& e) {
@@ -266,54 +269,99 @@ Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given)
         while (!e.empty() && e.back() == ' ') e.pop_back();
         throw InputError(path, "malformed glTF" + (e.empty() ? std::string() : ": " + e));
     }
-    check_material_types(path, glb);
-    Loader L{model, path, {}, {}, {}, {}};
-    std::vector<int> roots;
+    return model;
+}
+
+// The nodes to start from: the default scene's (the first scene's when none is default), or,
+// without scenes, every node that is no other node's child.
+std::vector<int> root_nodes(const tinygltf::Model& model) {
     if (!model.scenes.empty()) {
         int si = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size()) ? model.defaultScene : 0;
-        roots = model.scenes[si].nodes;
-    } else {
-        std::vector<bool> child(model.nodes.size(), false);
-        for (auto& n : model.nodes)
-            for (int c : n.children)
-                if (c >= 0 && c < static_cast<int>(child.size())) child[c] = true;
-        for (std::size_t i = 0; i < model.nodes.size(); ++i)
-            if (!child[i]) roots.push_back(static_cast<int>(i));
+        return model.scenes[si].nodes;
     }
-    for (int r : roots) L.visit(r, identity(), false, 0);
+    std::vector<int> roots;
+    std::vector<bool> child(model.nodes.size(), false);
+    for (auto& n : model.nodes)
+        for (int c : n.children)
+            if (c >= 0 && c < static_cast<int>(child.size())) child[c] = true;
+    for (std::size_t i = 0; i < model.nodes.size(); ++i)
+        if (!child[i]) roots.push_back(static_cast<int>(i));
+    return roots;
+}
+
+// glTF material `mi`. glTF 2.0 bounds every factor to [0, 1] (baseColorFactor: 4 values): a value
+// outside is an InputError naming the material and the factor, never clamped (an albedo above 1
+// creates energy).
+Material convert_material(const tinygltf::Material& gm, std::size_t mi, const std::string& path) {
+    Material m;
+    m.name = gm.name;
+    const auto& pbr = gm.pbrMetallicRoughness;
+    const std::string where = path + ": materials[" + std::to_string(mi) + "]" +
+                              (gm.name.empty() ? "" : " \"" + gm.name + "\"");
+    auto unit = [&](double v, const std::string& factor) {
+        if (!(v >= 0.0 && v <= 1.0))
+            throw InputError(where + "." + factor, "value " + std::to_string(v) + " is outside [0, 1] (glTF 2.0)");
+        return v;
+    };
+    if (pbr.baseColorFactor.size() != 4)
+        throw InputError(where + ".pbrMetallicRoughness.baseColorFactor",
+                         "needs 4 values (RGBA), found " + std::to_string(pbr.baseColorFactor.size()));
+    for (std::size_t k = 0; k < 4; ++k)
+        unit(pbr.baseColorFactor[k], "pbrMetallicRoughness.baseColorFactor[" + std::to_string(k) + "]");
+    for (std::size_t k = 0; k < gm.emissiveFactor.size(); ++k)
+        unit(gm.emissiveFactor[k], "emissiveFactor[" + std::to_string(k) + "]");
+    m.albedo = (pbr.baseColorFactor[0] + pbr.baseColorFactor[1] + pbr.baseColorFactor[2]) / 3.0;
+    m.metallic = unit(pbr.metallicFactor, "pbrMetallicRoughness.metallicFactor");
+    double rough = unit(pbr.roughnessFactor, "pbrMetallicRoughness.roughnessFactor");
+    m.alpha = std::max(rough * rough, 1e-3);
+    m.two_sided = gm.doubleSided;
+    return m;
+}
+
+// The wall's frame from the relay_wall node's triangles: area-weighted centre and normal, up the
+// y axis (z when the normal is near y), and the extent of the vertices along u and v.
+void derive_wall_frame(const std::vector<Triangle>& tris, const std::string& path, WallSpec& wall) {
+    Vec3 c, n;
+    double A = 0;
+    for (auto& t : tris) {
+        c += (t.p0 + (t.e1 + t.e2) / 3.0) * t.area;
+        n += t.n * t.area;
+        A += t.area;
+    }
+    c = c / A;
+    n = normalize(n);
+    if (!(length(n) > 0.5)) throw InputError(path + ": relay_wall", "wall geometry has no consistent normal");
+    Vec3 up(0, 1, 0);
+    if (std::abs(dot(up, n)) > 0.9) up = Vec3(0, 0, 1);
+    wall.center = c;
+    wall.normal = n;
+    wall.up = up;
+    Vec3 u = wall.u(), v = wall.v();
+    double mu = 0, mv = 0;
+    for (auto& t : tris)
+        for (const Vec3& p : {t.p0, t.p0 + t.e1, t.p0 + t.e2}) {
+            mu = std::max(mu, std::abs(dot(p - c, u)));
+            mv = std::max(mv, std::abs(dot(p - c, v)));
+        }
+    wall.size_u = 2 * mu;
+    wall.size_v = 2 * mv;
+}
+
+}  // namespace
+
+Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given) {
+    const bool glb = is_glb(path);
+    tinygltf::Model model = read_model(path, glb);
+    check_material_types(path, glb);
+    Loader L{model, path, {}, {}, {}, {}};
+    for (int r : root_nodes(model)) L.visit(r, identity(), false, 0);
     if (L.hidden.empty()) throw InputError(path, "the scene has no hidden triangles (meshes with area)");
 
     Scene s;
     s.source_ = path;
     // Materials: glTF's, then a default (glTF's default material), then the wall's.
-    // glTF 2.0 bounds every factor to [0, 1] (baseColorFactor: 4 values): a value outside is an
-    // InputError naming the material and the factor, never clamped (an albedo above 1 creates energy).
-    for (std::size_t mi = 0; mi < model.materials.size(); ++mi) {
-        const auto& gm = model.materials[mi];
-        Material m;
-        m.name = gm.name;
-        const auto& pbr = gm.pbrMetallicRoughness;
-        const std::string where = path + ": materials[" + std::to_string(mi) + "]" +
-                                  (gm.name.empty() ? "" : " \"" + gm.name + "\"");
-        auto unit = [&](double v, const std::string& factor) {
-            if (!(v >= 0.0 && v <= 1.0))
-                throw InputError(where + "." + factor, "value " + std::to_string(v) + " is outside [0, 1] (glTF 2.0)");
-            return v;
-        };
-        if (pbr.baseColorFactor.size() != 4)
-            throw InputError(where + ".pbrMetallicRoughness.baseColorFactor",
-                             "needs 4 values (RGBA), found " + std::to_string(pbr.baseColorFactor.size()));
-        for (std::size_t k = 0; k < 4; ++k)
-            unit(pbr.baseColorFactor[k], "pbrMetallicRoughness.baseColorFactor[" + std::to_string(k) + "]");
-        for (std::size_t k = 0; k < gm.emissiveFactor.size(); ++k)
-            unit(gm.emissiveFactor[k], "emissiveFactor[" + std::to_string(k) + "]");
-        m.albedo = (pbr.baseColorFactor[0] + pbr.baseColorFactor[1] + pbr.baseColorFactor[2]) / 3.0;
-        m.metallic = unit(pbr.metallicFactor, "pbrMetallicRoughness.metallicFactor");
-        double rough = unit(pbr.roughnessFactor, "pbrMetallicRoughness.roughnessFactor");
-        m.alpha = std::max(rough * rough, 1e-3);
-        m.two_sided = gm.doubleSided;
-        s.materials_.push_back(m);
-    }
+    for (std::size_t mi = 0; mi < model.materials.size(); ++mi)
+        s.materials_.push_back(convert_material(model.materials[mi], mi, path));
     int default_mat = static_cast<int>(s.materials_.size());
     Material def;
     def.name = "default";
@@ -322,33 +370,7 @@ Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given)
     def.alpha = 1.0;
     s.materials_.push_back(def);
 
-    if (!L.wall.empty() && !wall_given) {
-        // Derive the wall's frame from its geometry: area-weighted centre and normal.
-        Vec3 c, n;
-        double A = 0;
-        for (auto& t : L.wall) {
-            c += (t.p0 + (t.e1 + t.e2) / 3.0) * t.area;
-            n += t.n * t.area;
-            A += t.area;
-        }
-        c = c / A;
-        n = normalize(n);
-        if (!(length(n) > 0.5)) throw InputError(path + ": relay_wall", "wall geometry has no consistent normal");
-        Vec3 up(0, 1, 0);
-        if (std::abs(dot(up, n)) > 0.9) up = Vec3(0, 0, 1);
-        wall.center = c;
-        wall.normal = n;
-        wall.up = up;
-        Vec3 u = wall.u(), v = wall.v();
-        double mu = 0, mv = 0;
-        for (auto& t : L.wall)
-            for (const Vec3& p : {t.p0, t.p0 + t.e1, t.p0 + t.e2}) {
-                mu = std::max(mu, std::abs(dot(p - c, u)));
-                mv = std::max(mv, std::abs(dot(p - c, v)));
-            }
-        wall.size_u = 2 * mu;
-        wall.size_v = 2 * mv;
-    }
+    if (!L.wall.empty() && !wall_given) derive_wall_frame(L.wall, path, wall);
     Material wm;
     wm.name = "relay_wall";
     wm.albedo = wall.albedo;
