@@ -89,31 +89,45 @@ std::string capture_repr(const CaptureObj& o) {
     return s + ">";
 }
 
+// Getter of the read-only view of one array (xyz or normals) of the capture's sensor or laser grid.
+auto grid_array(WallGrid Capture::*grid, std::vector<Vec3> WallGrid::*array) {
+    return [grid, array](py::object self) {
+        const WallGrid& g = (*self.cast<const CaptureObj&>().c).*grid;
+        return vec3_view(g.*array, g.dims, self);
+    };
+}
+
+// Runs f, a library call reading or writing `path`, through run_call under the HDF5 lock; its
+// InputErrors are raised as Python exceptions naming `path`.
+template <class F>
+auto hdf5_call(const std::string& path, F&& f) -> decltype(f()) {
+    return guarded({path}, [&] {
+        return run_call(
+            [&] {
+                std::lock_guard<std::mutex> io(hdf5_mutex());
+                return f();
+            },
+            py::none());
+    });
+}
+
 }  // namespace
 
 py::object read_capture_impl(const std::string& path, const MatReadOptions& mat) {
     auto o = std::make_shared<CaptureObj>();
     o->path = path;
     o->mat = mat;
-    auto c = guarded({path}, [&] {
-        return run_call(
-            [&] {
-                std::lock_guard<std::mutex> io(hdf5_mutex());
-                return read_capture(path, mat);
-            },
-            py::none());
-    });
-    *o->c = std::move(c);
+    *o->c = hdf5_call(path, [&] { return read_capture(path, mat); });
     return py::cast(o);
 }
 
-void bind_objects(py::module_& m) {
-    py::class_<CaptureObj, std::shared_ptr<CaptureObj>> cap(m, "Capture", R"doc(
-A transient capture: the impulse response H(x_l -> x_s, t) on the relay wall, in tal's data model.
+namespace {
 
-Obtained from nlos.render() or nlos.read_capture(). ``H`` is a numpy view of the C++ capture's
-own buffer (no copy): writing to it changes what recon() and write() see.
-)doc");
+using CaptureClass = py::class_<CaptureObj, std::shared_ptr<CaptureObj>>;
+using VolumeClass = py::class_<VolumeObj, std::shared_ptr<VolumeObj>>;
+
+// H and its axis: format, shape, time bins or frequencies.
+void capture_data(CaptureClass& cap) {
     cap.def_property_readonly(
            "H",
            [](py::object self) -> py::array {
@@ -160,35 +174,20 @@ own buffer (no copy): writing to it changes what recon() and write() see.
                 if (!is_fourier(o.c->h_format)) return py::none();
                 return vector_view(o.c->frequencies, self);
             },
-            "F_ captures: the temporal frequency of each row of H, cycles per metre of path; None otherwise.")
-        .def_property_readonly(
-            "sensor_grid_xyz",
-            [](py::object self) {
-                const CaptureObj& o = self.cast<const CaptureObj&>();
-                return vec3_view(o.c->sensor_grid.xyz, o.c->sensor_grid.dims, self);
-            },
-            "Sensor points on the wall, metres: (X, Y, 3) for a grid (X_Y_3), (N, 3) for a list (N_3). Read-only view.")
-        .def_property_readonly(
-            "sensor_grid_normals",
-            [](py::object self) {
-                const CaptureObj& o = self.cast<const CaptureObj&>();
-                return vec3_view(o.c->sensor_grid.normals, o.c->sensor_grid.dims, self);
-            },
-            "Wall normals at the sensor points, shaped as sensor_grid_xyz. Read-only view.")
-        .def_property_readonly(
-            "laser_grid_xyz",
-            [](py::object self) {
-                const CaptureObj& o = self.cast<const CaptureObj&>();
-                return vec3_view(o.c->laser_grid.xyz, o.c->laser_grid.dims, self);
-            },
-            "Laser points on the wall, metres: (X, Y, 3) or (N, 3). Read-only view.")
-        .def_property_readonly(
-            "laser_grid_normals",
-            [](py::object self) {
-                const CaptureObj& o = self.cast<const CaptureObj&>();
-                return vec3_view(o.c->laser_grid.normals, o.c->laser_grid.dims, self);
-            },
-            "Wall normals at the laser points, shaped as laser_grid_xyz. Read-only view.")
+            "F_ captures: the temporal frequency of each row of H, cycles per metre of path; None otherwise.");
+}
+
+// Where the laser and sensor points and devices are.
+void capture_geometry(CaptureClass& cap) {
+    cap.def_property_readonly("sensor_grid_xyz", grid_array(&Capture::sensor_grid, &WallGrid::xyz),
+                              "Sensor points on the wall, metres: (X, Y, 3) for a grid (X_Y_3), (N, 3) for a list "
+                              "(N_3). Read-only view.")
+        .def_property_readonly("sensor_grid_normals", grid_array(&Capture::sensor_grid, &WallGrid::normals),
+                               "Wall normals at the sensor points, shaped as sensor_grid_xyz. Read-only view.")
+        .def_property_readonly("laser_grid_xyz", grid_array(&Capture::laser_grid, &WallGrid::xyz),
+                               "Laser points on the wall, metres: (X, Y, 3) or (N, 3). Read-only view.")
+        .def_property_readonly("laser_grid_normals", grid_array(&Capture::laser_grid, &WallGrid::normals),
+                               "Wall normals at the laser points, shaped as laser_grid_xyz. Read-only view.")
         .def_property_readonly(
             "sensor_grid_format", [](const CaptureObj& o) { return std::string(grid_format_name(o.c->sensor_grid.format)); },
             "'X_Y_3' (a grid) or 'N_3' (a list).")
@@ -207,8 +206,12 @@ own buffer (no copy): writing to it changes what recon() and write() see.
         .def_property_readonly("is_confocal", [](const CaptureObj& o) { return o.c->is_confocal(); },
                                "Laser points equal sensor points (T_Sx_Sy with equal grids).")
         .def_property_readonly("is_exhaustive", [](const CaptureObj& o) { return o.c->is_exhaustive(); },
-                               "H holds every laser x sensor pair (T_Lx_Ly_Sx_Sy / T_Li_Si).")
-        .def_property(
+                               "H holds every laser x sensor pair (T_Lx_Ly_Sx_Sy / T_Li_Si).");
+}
+
+// What the capture records about itself: scene_info, ground truth, per-bounce captures, statistics, file.
+void capture_metadata(CaptureClass& cap) {
+    cap.def_property(
             "scene_info", [](const CaptureObj& o) { return to_python(o.c->scene_info); },
             [](CaptureObj& o, py::handle d) {
                 if (!py::isinstance<py::dict>(d)) throw py::type_error("scene_info must be a dict");
@@ -231,19 +234,17 @@ own buffer (no copy): writing to it changes what recon() and write() see.
         .def_property_readonly("path", [](const CaptureObj& o) -> py::object {
                 if (o.path.empty()) return py::none();
                 return py::str(o.path);
-            }, "The file this capture was read from or last written to, or None.")
-        .def(
+            }, "The file this capture was read from or last written to, or None.");
+}
+
+// write, copy and the representation.
+void capture_methods(CaptureClass& cap) {
+    cap.def(
             "write",
             [](CaptureObj& o, py::handle path) {
                 std::string p = fspath(path, "Capture.write: path");
-                guarded({p}, [&] {
-                    run_call(
-                        [&] {
-                            std::lock_guard<std::mutex> io(hdf5_mutex());
-                            write_capture(p, *o.c);
-                            return 0;
-                        },
-                        py::none());
+                hdf5_call(p, [&] {
+                    write_capture(p, *o.c);
                     return 0;
                 });
                 o.path = p;
@@ -269,6 +270,20 @@ own buffer (no copy): writing to it changes what recon() and write() see.
              },
              "Address of the C++ capture's H buffer (for tests of the no-copy views).")
         .def("__repr__", &capture_repr);
+}
+
+// nlos.Capture and nlos.read_capture.
+void bind_capture(py::module_& m) {
+    CaptureClass cap(m, "Capture", R"doc(
+A transient capture: the impulse response H(x_l -> x_s, t) on the relay wall, in tal's data model.
+
+Obtained from nlos.render() or nlos.read_capture(). ``H`` is a numpy view of the C++ capture's
+own buffer (no copy): writing to it changes what recon() and write() see.
+)doc");
+    capture_data(cap);
+    capture_geometry(cap);
+    capture_metadata(cap);
+    capture_methods(cap);
 
     m.def(
         "read_capture",
@@ -291,13 +306,10 @@ The keywords are `nlos recon`'s / `nlos convert`'s options for .mat captures: bi
 authors' 4 ps / 32 ps), half_width (metres; 0: the file's width, f-k 1 m), downsample_t (sum this
 many bins), max_bins (0: all). Raises FileNotFoundError for a missing file and ValueError (the CLI's
 message, naming the file and field) for a malformed one.)doc");
+}
 
-    py::class_<VolumeObj, std::shared_ptr<VolumeObj>> vol(m, "Volume", R"doc(
-A reconstructed volume in the wall's frame (x, y along the wall, z away from it).
-
-``data`` is a numpy view of the C++ volume's buffer (no copy): (nx, ny, nz) float32, or
-(nt, nx, ny, nz) for a transient (rsd-transient) reconstruction with its ``t`` axis.
-)doc");
+// The volume and its axes, and its info.
+void volume_properties(VolumeClass& vol) {
     vol.def_property_readonly(
            "data",
            [](py::object self) {
@@ -335,19 +347,18 @@ A reconstructed volume in the wall's frame (x, y along the wall, z away from it)
                 o.v->info = from_python(d, "info");
             },
             "What the volume's file records in `info`, as a dict (a copy: assign to change it): the method, "
-            "every parameter used, the input, the run time.")
-        .def(
+            "every parameter used, the input, the run time.");
+}
+
+// write, write_views and the representation.
+void volume_methods(VolumeClass& vol) {
+    vol.def(
             "write",
             [](const VolumeObj& o, py::handle path) {
                 std::string p = fspath(path, "Volume.write: path");
-                guarded({p}, [&] {
-                    return run_call(
-                        [&] {
-                            std::lock_guard<std::mutex> io(hdf5_mutex());
-                            write_volume(p, *o.v);
-                            return 0;
-                        },
-                        py::none());
+                hdf5_call(p, [&] {
+                    write_volume(p, *o.v);
+                    return 0;
                 });
             },
             py::arg("path"),
@@ -383,22 +394,36 @@ A reconstructed volume in the wall's frame (x, y along the wall, z away from it)
             return s + ">";
         });
 
+}
+
+// nlos.Volume and nlos.read_volume.
+void bind_volume(py::module_& m) {
+    VolumeClass vol(m, "Volume", R"doc(
+A reconstructed volume in the wall's frame (x, y along the wall, z away from it).
+
+``data`` is a numpy view of the C++ volume's buffer (no copy): (nx, ny, nz) float32, or
+(nt, nx, ny, nz) for a transient (rsd-transient) reconstruction with its ``t`` axis.
+)doc");
+    volume_properties(vol);
+    volume_methods(vol);
+
     m.def(
         "read_volume",
         [](py::handle path) {
             std::string p = fspath(path, "read_volume: path");
             auto o = std::make_shared<VolumeObj>();
-            *o->v = guarded({p}, [&] {
-                return run_call(
-                    [&] {
-                        std::lock_guard<std::mutex> io(hdf5_mutex());
-                        return read_volume(p);
-                    },
-                    py::none());
-            });
+            *o->v = hdf5_call(p, [&] { return read_volume(p); });
             return o;
         },
         py::arg("path"), "Reads a volume written by `nlos recon -o` or Volume.write().");
 }
+
+}  // namespace
+
+void bind_objects(py::module_& m) {
+    bind_capture(m);
+    bind_volume(m);
+}
+
 
 }  // namespace nlos::pyglue
