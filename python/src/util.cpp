@@ -114,6 +114,27 @@ bool is_number(py::handle h) {
     if (is_integer(h) || py::isinstance<py::float_>(h)) return true;
     return py::hasattr(h, "__float__") && !py::isinstance<py::str>(h);
 }
+
+// A value that is one scalar or a sequence of scalars, each passing `is` ("a number" / "numbers"
+// in messages: `one` / `many`) and converted by `cast`; `len` > 0 asks for exactly that many.
+template <class T, class Is, class Cast>
+std::vector<T> scalars(const py::object& v, Is is, Cast cast, const char* one, const char* many,
+                       const std::string& fn, const std::string& name, std::size_t len) {
+    std::vector<T> out;
+    if (is(v)) {
+        out.push_back(cast(v));
+    } else if (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v)) {
+        for (auto x : v.cast<py::sequence>()) {
+            if (!is(x)) throw py::type_error(fn + ": " + name + " must be " + many + ", got a " + type_name(x));
+            out.push_back(cast(x));
+        }
+    } else {
+        throw py::type_error(fn + ": " + name + " must be " + one + " or a sequence of " + many + ", got " + type_name(v));
+    }
+    if (len && out.size() != len)
+        throw InputError(Kwargs::flag(name), "expects " + std::to_string(len) + " values, got " + std::to_string(out.size()));
+    return out;
+}
 }  // namespace
 
 double Kwargs::number(const std::string& name, double def, bool allow_auto) {
@@ -152,39 +173,15 @@ std::string Kwargs::string(const std::string& name, const std::string& def) {
 std::vector<double> Kwargs::numbers(const std::string& name, const std::vector<double>& def, std::size_t len) {
     py::object v = get(name);
     if (v.is_none()) return def;
-    std::vector<double> out;
-    if (is_number(v)) {
-        out.push_back(py::float_(v).cast<double>());
-    } else if (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v)) {
-        for (auto x : v.cast<py::sequence>()) {
-            if (!is_number(x)) throw py::type_error(fn_ + ": " + name + " must be numbers, got a " + type_name(x));
-            out.push_back(py::float_(x).cast<double>());
-        }
-    } else {
-        throw py::type_error(fn_ + ": " + name + " must be a number or a sequence of numbers, got " + type_name(v));
-    }
-    if (len && out.size() != len)
-        throw InputError(flag(name), "expects " + std::to_string(len) + " values, got " + std::to_string(out.size()));
-    return out;
+    auto cast = [](const py::object& x) { return py::float_(x).cast<double>(); };
+    return scalars<double>(v, is_number, cast, "a number", "numbers", fn_, name, len);
 }
 
 std::vector<int> Kwargs::integers(const std::string& name, const std::vector<int>& def, std::size_t len) {
     py::object v = get(name);
     if (v.is_none()) return def;
-    std::vector<int> out;
-    if (is_integer(v)) {
-        out.push_back(py::int_(v).cast<int>());
-    } else if (py::isinstance<py::sequence>(v) && !py::isinstance<py::str>(v)) {
-        for (auto x : v.cast<py::sequence>()) {
-            if (!is_integer(x)) throw py::type_error(fn_ + ": " + name + " must be integers, got a " + type_name(x));
-            out.push_back(py::int_(x).cast<int>());
-        }
-    } else {
-        throw py::type_error(fn_ + ": " + name + " must be an integer or a sequence of integers, got " + type_name(v));
-    }
-    if (len && out.size() != len)
-        throw InputError(flag(name), "expects " + std::to_string(len) + " values, got " + std::to_string(out.size()));
-    return out;
+    auto cast = [](const py::object& x) { return py::int_(x).cast<int>(); };
+    return scalars<int>(v, is_integer, cast, "an integer", "integers", fn_, name, len);
 }
 
 std::vector<std::string> Kwargs::strings(const std::string& name, const std::vector<std::string>& def) {
