@@ -62,15 +62,23 @@ def earlier_defaults(labels):
     return [(f"{lab} earlier defaults", cl.spec(lab, background="none")) for lab in labels]
 
 
+def score(sweep, x, cap, specs, name=None, ssim=True):
+    """Runs `specs` on the capture `cap`: its rows, tagged with sweep and x, each printed as it comes
+    (under `name`, the sweep's name unless given)."""
+    rows = cl.sweep(opt, cap, specs, budget=BUDGET)
+    for r in rows:
+        r.update(sweep=sweep, x=x)
+        quality = f"ssim {cl.fmt(r.get('ssim'))} " if ssim else ""
+        print(f"[{opt.elapsed():5.0f} s] {name or sweep} {x} {r['method']}: {r['status']} "
+              f"rmse {cl.fmt(r.get('depth_rmse_cm'))} {quality}{r.get('error', '')}", flush=True)
+    return rows
+
+
 def run_point(sweep, x, cfg, labels=ALL, keys=None, tag=None, extra=()):
     cap = os.path.join(opt.work, f"{sweep}_{tag or x}.h5")
     cl.render(opt, cfg, cap)
     specs = [(lab, cl.spec(lab, **(keys(lab) if keys else {}))) for lab in labels] + list(extra)
-    rows = cl.sweep(opt, cap, specs, budget=BUDGET)
-    for r in rows:
-        r.update(sweep=sweep, x=x)
-        print(f"[{opt.elapsed():5.0f} s] {sweep} {x} {r['method']}: {r['status']} rmse {cl.fmt(r.get('depth_rmse_cm'))} "
-              f"ssim {cl.fmt(r.get('ssim'))} {r.get('error', '')}", flush=True)
+    rows = score(sweep, x, cap, specs)
     os.remove(cap)
     return rows
 
@@ -218,11 +226,7 @@ def lam():
     cl.render(opt, letter4(GRID), cap)
     for rt in ratios:
         specs = [(f"{lab} fixed wall", cl.spec(lab, wavelength=2 * d * rt, allow_aliasing=1)) for lab in sorted(phasor)]
-        for r in cl.sweep(opt, cap, specs, budget=BUDGET):
-            r.update(sweep="lambda", x=rt)
-            rows.append(r)
-            print(f"[{opt.elapsed():5.0f} s] lambda fixed {rt} {r['method']}: {r['status']} "
-                  f"rmse {cl.fmt(r.get('depth_rmse_cm'))} {r.get('error', '')}", flush=True)
+        rows += score("lambda", rt, cap, specs, name="lambda fixed", ssim=False)
     os.remove(cap)
     chart("lambda", rows, "lambda_c / (2 x wall spacing)",
           "Wall sampling against the phasor wavelength (letter 4, 1 m wall)", logx=True, vline=1.0,
@@ -242,16 +246,8 @@ def midpoint():
     for off in offsets:
         cfg = json.loads(json.dumps(base))
         cfg["scan"]["laser_points"] = [[off, 0.0, 0.0]]
-        cap = os.path.join(opt.work, f"midpoint_{off}.h5")
-        cl.render(opt, cfg, cap)
-        specs = [(lab, cl.spec(lab)) for lab in labels] + \
-                [(f"{lab} midpoint", cl.spec(lab, midpoint=1)) for lab in ["lct", "fk", "pf-lct"]]
-        for r in cl.sweep(opt, cap, specs, budget=BUDGET):
-            r.update(sweep="midpoint", x=off)
-            rows.append(r)
-            print(f"[{opt.elapsed():5.0f} s] midpoint {off} {r['method']}: {r['status']} "
-                  f"rmse {cl.fmt(r.get('depth_rmse_cm'))} ssim {cl.fmt(r.get('ssim'))} {r.get('error', '')}", flush=True)
-        os.remove(cap)
+        rows += run_point("midpoint", off, cfg, labels=labels,
+                          extra=[(f"{lab} midpoint", cl.spec(lab, midpoint=1)) for lab in ["lct", "fk", "pf-lct"]])
     chart("midpoint", rows, "laser offset from the wall centre (m)",
           f"Non-confocal letter 4 (one laser, {GRID} x {GRID} sensors): midpoint approximation vs native geometry",
           note="dashed: confocal methods through --midpoint")
