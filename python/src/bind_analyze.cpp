@@ -174,12 +174,7 @@ nlohmann::json analyze(const std::string& what, py::dict kw, std::vector<std::st
     Report run = a->read(k, kw, out, paths);
     k.finish();
     // The analyses read captures and volumes and write some (visibility): all under the HDF5 lock.
-    return run_call(
-        [&] {
-            std::lock_guard<std::mutex> io(hdf5_mutex());
-            return run();
-        },
-        py::none());
+    return locked_call(run);
 }
 
 }  // namespace

@@ -97,18 +97,26 @@ auto grid_array(WallGrid Capture::*grid, std::vector<Vec3> WallGrid::*array) {
     };
 }
 
-// Runs f, a library call reading or writing `path`, through run_call under the HDF5 lock; its
-// InputErrors are raised as Python exceptions naming `path`.
+// Getter of the name of the format of the capture's sensor or laser grid.
+auto grid_format(WallGrid Capture::*grid) {
+    return [grid](const CaptureObj& o) { return std::string(grid_format_name(((*o.c).*grid).format)); };
+}
+
+// Getter of the read-only view of the capture's sensor or laser device position.
+auto device_point(Vec3 Capture::*device) {
+    return [device](py::object self) { return point_view((*self.cast<const CaptureObj&>().c).*device, self); };
+}
+
+// Getter of the read-only view of one axis of the volume.
+auto volume_axis(std::vector<double> Volume::*axis) {
+    return [axis](py::object self) { return vector_view((*self.cast<const VolumeObj&>().v).*axis, self); };
+}
+
+// Runs f, a library call reading or writing `path`, through locked_call; its InputErrors are
+// raised as Python exceptions naming `path`.
 template <class F>
 auto hdf5_call(const std::string& path, F&& f) -> decltype(f()) {
-    return guarded({path}, [&] {
-        return run_call(
-            [&] {
-                std::lock_guard<std::mutex> io(hdf5_mutex());
-                return f();
-            },
-            py::none());
-    });
+    return guarded({path}, [&] { return locked_call(f); });
 }
 
 }  // namespace
@@ -188,18 +196,12 @@ void capture_geometry(CaptureClass& cap) {
                                "Laser points on the wall, metres: (X, Y, 3) or (N, 3). Read-only view.")
         .def_property_readonly("laser_grid_normals", grid_array(&Capture::laser_grid, &WallGrid::normals),
                                "Wall normals at the laser points, shaped as laser_grid_xyz. Read-only view.")
-        .def_property_readonly(
-            "sensor_grid_format", [](const CaptureObj& o) { return std::string(grid_format_name(o.c->sensor_grid.format)); },
-            "'X_Y_3' (a grid) or 'N_3' (a list).")
-        .def_property_readonly(
-            "laser_grid_format", [](const CaptureObj& o) { return std::string(grid_format_name(o.c->laser_grid.format)); },
-            "'X_Y_3' (a grid) or 'N_3' (a list).")
-        .def_property_readonly(
-            "sensor_xyz", [](py::object self) { return point_view(self.cast<const CaptureObj&>().c->sensor_xyz, self); },
-            "Position of the sensor device, metres.")
-        .def_property_readonly(
-            "laser_xyz", [](py::object self) { return point_view(self.cast<const CaptureObj&>().c->laser_xyz, self); },
-            "Position of the laser device, metres.")
+        .def_property_readonly("sensor_grid_format", grid_format(&Capture::sensor_grid),
+                               "'X_Y_3' (a grid) or 'N_3' (a list).")
+        .def_property_readonly("laser_grid_format", grid_format(&Capture::laser_grid),
+                               "'X_Y_3' (a grid) or 'N_3' (a list).")
+        .def_property_readonly("sensor_xyz", device_point(&Capture::sensor_xyz), "Position of the sensor device, metres.")
+        .def_property_readonly("laser_xyz", device_point(&Capture::laser_xyz), "Position of the laser device, metres.")
         .def_property_readonly("t_accounts_first_and_last_bounces",
                                [](const CaptureObj& o) { return o.c->t_accounts_first_and_last_bounces; },
                                "Whether t includes the device-to-wall legs.")
@@ -321,15 +323,9 @@ void volume_properties(VolumeClass& vol) {
            },
            "The volume, float32, C order (nx, ny, nz) or (nt, nx, ny, nz): a view of the volume's memory "
            "(no copy; writable).")
-        .def_property_readonly(
-            "x", [](py::object self) { return vector_view(self.cast<const VolumeObj&>().v->x, self); },
-            "x axis (metres, wall frame). Read-only view.")
-        .def_property_readonly(
-            "y", [](py::object self) { return vector_view(self.cast<const VolumeObj&>().v->y, self); },
-            "y axis (metres, wall frame). Read-only view.")
-        .def_property_readonly(
-            "z", [](py::object self) { return vector_view(self.cast<const VolumeObj&>().v->z, self); },
-            "z axis: distance from the wall (metres). Read-only view.")
+        .def_property_readonly("x", volume_axis(&Volume::x), "x axis (metres, wall frame). Read-only view.")
+        .def_property_readonly("y", volume_axis(&Volume::y), "y axis (metres, wall frame). Read-only view.")
+        .def_property_readonly("z", volume_axis(&Volume::z), "z axis: distance from the wall (metres). Read-only view.")
         .def_property_readonly(
             "t",
             [](py::object self) -> py::object {

@@ -20,6 +20,7 @@
 #include <pybind11/pybind11.h>
 
 #include "core/progress.h"
+#include "python/src/util.h"
 
 namespace nlos::pyglue {
 
@@ -134,6 +135,18 @@ auto run_call(F&& f, const pybind11::object& progress) -> decltype(f()) {
     if (err) std::rethrow_exception(err);
     if (!report()) throw py::error_already_set();
     return std::move(*result);
+}
+
+// run_call without a progress callback, holding the HDF5 lock (util.h) on the worker thread: for
+// the calls that read or write HDF5 files.
+template <class F>
+auto locked_call(F&& f) -> decltype(f()) {
+    return run_call(
+        [&] {
+            std::lock_guard<std::mutex> io(hdf5_mutex());
+            return f();
+        },
+        pybind11::none());
 }
 
 }  // namespace nlos::pyglue
