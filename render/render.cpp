@@ -133,6 +133,37 @@ IntegratorResult integrate_range(const Scene& scene, const RenderPlan& plan, std
     return integrate(scene, plan.scan, opt);
 }
 
+// The parts of finish_render (defined below it).
+static Capture capture_layout(const RenderConfig& cfg, const ScanGeometry& scan, const IntegratorResult& R);
+static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, const IntegratorResult& R);
+static SensorModel sensor_model(const RenderConfig& cfg);
+static Capture slot_capture(const Capture& base, const nlohmann::json& info, const RenderPlan& plan,
+                            const IntegratorResult& R, SensorModel& sm, int slot_lo, int slot_hi, int order);
+
+RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const IntegratorResult& R) {
+    auto gc = limit_threads(plan.threads);
+    const RenderConfig& cfg = plan.cfg;
+    const ScanGeometry& scan = plan.scan;
+    if (R.laser_begin != 0 || R.lasers != scan.laser_grid.size()) throw Error("finish_render: needs every laser point");
+
+    const Capture base = capture_layout(cfg, scan, R);
+    const nlohmann::json info = render_info(scene, cfg, R);
+    SensorModel sm = sensor_model(cfg);
+    // One capture per slot (per bounce order), plus the total.
+    RenderOutput out;
+    int last = static_cast<int>(R.slots) - 1;
+    out.capture = slot_capture(base, info, plan, R, sm, 0, last, 0);
+    if (cfg.per_bounce)
+        for (int sl = 0; sl <= last; ++sl) {
+            out.bounce_orders.push_back(sl + 3);
+            out.per_bounce.push_back(slot_capture(base, info, plan, R, sm, sl, sl, sl + 3));
+        }
+    out.paths = R.paths;
+    out.rays = R.rays;
+    out.seconds = R.seconds;
+    return out;
+}
+
 // The capture's layout for the scan (tal's H_format and shape), geometry and time axis; H empty.
 static Capture capture_layout(const RenderConfig& cfg, const ScanGeometry& scan, const IntegratorResult& R) {
     const bool fourier = !cfg.fourier_frequencies.empty();
@@ -262,30 +293,6 @@ static Capture slot_capture(const Capture& base, const nlohmann::json& info, con
     }
     c.scene_info = std::move(inf);
     return c;
-}
-
-RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const IntegratorResult& R) {
-    auto gc = limit_threads(plan.threads);
-    const RenderConfig& cfg = plan.cfg;
-    const ScanGeometry& scan = plan.scan;
-    if (R.laser_begin != 0 || R.lasers != scan.laser_grid.size()) throw Error("finish_render: needs every laser point");
-
-    const Capture base = capture_layout(cfg, scan, R);
-    const nlohmann::json info = render_info(scene, cfg, R);
-    SensorModel sm = sensor_model(cfg);
-    // One capture per slot (per bounce order), plus the total.
-    RenderOutput out;
-    int last = static_cast<int>(R.slots) - 1;
-    out.capture = slot_capture(base, info, plan, R, sm, 0, last, 0);
-    if (cfg.per_bounce)
-        for (int sl = 0; sl <= last; ++sl) {
-            out.bounce_orders.push_back(sl + 3);
-            out.per_bounce.push_back(slot_capture(base, info, plan, R, sm, sl, sl, sl + 3));
-        }
-    out.paths = R.paths;
-    out.rays = R.rays;
-    out.seconds = R.seconds;
-    return out;
 }
 
 }  // namespace nlos::render
