@@ -66,29 +66,24 @@ std::vector<double> gauss_filter(const std::vector<double>& in, std::size_t nx, 
     const double sigma = 1.5;
     double w[2 * r + 1];
     for (int k = -r; k <= r; ++k) w[k + r] = std::exp(-0.5 * k * k / (sigma * sigma));
+    // One pass along y (along_x false) or x: dst = src filtered along that axis.
+    auto pass = [&](const std::vector<double>& src, std::vector<double>& dst, bool along_x) {
+        const long n = long(along_x ? nx : ny);
+        for (std::size_t ix = 0; ix < nx; ++ix)
+            for (std::size_t iy = 0; iy < ny; ++iy) {
+                double s = 0, ws = 0;
+                for (int k = -r; k <= r; ++k) {
+                    long j = long(along_x ? ix : iy) + k;
+                    if (j < 0 || j >= n) continue;
+                    s += w[k + r] * src[along_x ? j * ny + iy : ix * ny + j];
+                    ws += w[k + r];
+                }
+                dst[ix * ny + iy] = s / ws;
+            }
+    };
     std::vector<double> tmp(in.size()), out(in.size());
-    for (std::size_t ix = 0; ix < nx; ++ix)
-        for (std::size_t iy = 0; iy < ny; ++iy) {
-            double s = 0, ws = 0;
-            for (int k = -r; k <= r; ++k) {
-                long j = long(iy) + k;
-                if (j < 0 || j >= long(ny)) continue;
-                s += w[k + r] * in[ix * ny + j];
-                ws += w[k + r];
-            }
-            tmp[ix * ny + iy] = s / ws;
-        }
-    for (std::size_t ix = 0; ix < nx; ++ix)
-        for (std::size_t iy = 0; iy < ny; ++iy) {
-            double s = 0, ws = 0;
-            for (int k = -r; k <= r; ++k) {
-                long j = long(ix) + k;
-                if (j < 0 || j >= long(nx)) continue;
-                s += w[k + r] * tmp[j * ny + iy];
-                ws += w[k + r];
-            }
-            out[ix * ny + iy] = s / ws;
-        }
+    pass(in, tmp, false);
+    pass(tmp, out, true);
     return out;
 }
 

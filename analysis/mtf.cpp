@@ -4,9 +4,6 @@
 #include <cmath>
 #include <complex>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/units.h"
@@ -63,34 +60,28 @@ Mtf3 numerical_mtf(const Vec3& p, const Layout& layout, const MtfOptions& o) {
 
     FftBuffer buf(n * n * n);
     buf.zero();
-    auto taper = [&](std::size_t i) { return hann(i, n); };
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t ix = r.begin(); ix < r.end(); ++ix)
-            for (std::size_t iy = 0; iy < n; ++iy)
-                for (std::size_t iz = 0; iz < n; ++iz) {
-                    Vec3 d((ix + 0.5 - 0.5 * n) * voxel, (iy + 0.5 - 0.5 * n) * voxel, (iz + 0.5 - 0.5 * n) * voxel);
-                    Vec3 x = p + d;
-                    std::complex<double> acc = 0;
-                    for (auto& q : pg) {
-                        double tau, w = q.yp;
-                        if (o.model == MtfModel::Planar) {
-                            tau = -dot(q.b, d);
-                            if (o.falloff) {
-                                double rl = length(x - q.l), rs = length(x - q.s);
-                                w /= rl * rl * rs * rs;
-                            }
-                        } else {
-                            double rl = length(x - q.l), rs = length(x - q.s);
-                            tau = rl + rs - q.tp;
-                            if (o.falloff) w /= rl * rl * rs * rs;
-                        }
-                        double env = std::exp(-0.5 * tau * tau / (sigma_t * sigma_t));
-                        double ph = 2 * kPi * o.nu_c * tau;
-                        acc += w * env * std::complex<double>(std::cos(ph), std::sin(ph));
-                    }
-                    double t = taper(ix) * taper(iy) * taper(iz);
-                    buf[(ix * n + iy) * n + iz] = cfloat(float(acc.real() * t), float(acc.imag() * t));
+    fill_windowed_cube(buf, n, voxel, [&](const Vec3& d, double tx, double ty, double tz) {
+        Vec3 x = p + d;
+        std::complex<double> acc = 0;
+        for (auto& q : pg) {
+            double tau, w = q.yp;
+            if (o.model == MtfModel::Planar) {
+                tau = -dot(q.b, d);
+                if (o.falloff) {
+                    double rl = length(x - q.l), rs = length(x - q.s);
+                    w /= rl * rl * rs * rs;
                 }
+            } else {
+                double rl = length(x - q.l), rs = length(x - q.s);
+                tau = rl + rs - q.tp;
+                if (o.falloff) w /= rl * rl * rs * rs;
+            }
+            double env = std::exp(-0.5 * tau * tau / (sigma_t * sigma_t));
+            double ph = 2 * kPi * o.nu_c * tau;
+            acc += w * env * std::complex<double>(std::cos(ph), std::sin(ph));
+        }
+        double t = tx * ty * tz;
+        return cfloat(float(acc.real() * t), float(acc.imag() * t));
     });
     int nn = static_cast<int>(n);
     FftPlan plan({nn, nn, nn}, 1, buf.data(), buf.data(), FFTW_FORWARD, kFftPolicy, o.threads);
@@ -101,7 +92,7 @@ Mtf3 numerical_mtf(const Vec3& p, const Layout& layout, const MtfOptions& o) {
     m.voxel = voxel;
     m.mag.assign(n * n * n, 0.0f);
     // The kernel runs as exp(-j 2 pi nu b.d): FFTW's forward sign puts it at f = -nu b = nu |b| (outward).
-    auto sh = [&](std::size_t i) { return (i + n / 2) % n; };
+    auto sh = [n](std::size_t i) { return fft_centred_position(i, n); };
     std::vector<float> half(n * n * n);
     for (std::size_t ix = 0; ix < n; ++ix)
         for (std::size_t iy = 0; iy < n; ++iy)

@@ -118,7 +118,7 @@ PsfImage rsd_psf_image(const Aperture& a, double lambda, Illumination il, const 
     FftPlan plan({int(n), int(n)}, 1, buf.data(), buf.data(), FFTW_FORWARD);
     plan.execute();
     img.spectrum.assign(n * n, 0.0f);
-    auto sh = [&](std::size_t i) { return (i + n / 2) % n; };
+    auto sh = [n](std::size_t i) { return fft_centred_position(i, n); };
     for (std::size_t ix = 0; ix < n; ++ix)
         for (std::size_t iy = 0; iy < n; ++iy) img.spectrum[sh(ix) * n + sh(iy)] = std::abs(buf[ix * n + iy]);
     double df = 1 / (n * step), mx = 0;

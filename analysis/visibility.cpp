@@ -3,9 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/units.h"
@@ -102,7 +99,8 @@ double band_energy(const Volume& v, double f_lo, double f_hi, double& total) {
     FftPlan plan({int(nx), int(ny), int(nz)}, 1, buf.data(), buf.data(), FFTW_FORWARD);
     plan.execute();
     double dfx = 1 / (nx * (v.x[1] - v.x[0])), dfy = 1 / (ny * (v.y[1] - v.y[0])), dfz = 1 / (nz * (v.z[1] - v.z[0]));
-    auto fr = [](std::size_t i, std::size_t n, double df) { return (i <= n / 2 ? double(i) : double(i) - double(n)) * df; };
+    // Only |f| enters below, so the sign of an even axis's Nyquist bin does not matter.
+    auto fr = [](std::size_t i, std::size_t n, double df) { return double(fft_signed_index(i, n)) * df; };
     double e = 0;
     for (std::size_t ix = 0; ix < nx; ++ix)
         for (std::size_t iy = 0; iy < ny; ++iy)
@@ -135,20 +133,13 @@ SpectralVisibility spectral_visibility(const Feature& f, const Layout& layout, c
                                        " cycles/m, beyond the voxel Nyquist " + std::to_string(0.5 / voxel));
     Frame fr = feature_frame(f.n);
     FftBuffer buf(n * n * n);
-    auto taper = [&](std::size_t i) { return hann(i, n); };
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t ix = r.begin(); ix < r.end(); ++ix)
-            for (std::size_t iy = 0; iy < n; ++iy)
-                for (std::size_t iz = 0; iz < n; ++iz) {
-                    Vec3 d((ix + 0.5 - 0.5 * n) * voxel, (iy + 0.5 - 0.5 * n) * voxel, (iz + 0.5 - 0.5 * n) * voxel);
-                    double v = feature_value(f, fr, d, 0.7 * voxel) * taper(ix) * taper(iy) * taper(iz);
-                    buf[(ix * n + iy) * n + iz] = cfloat(float(v), 0.0f);
-                }
+    fill_windowed_cube(buf, n, voxel, [&](const Vec3& d, double tx, double ty, double tz) {
+        return cfloat(float(feature_value(f, fr, d, 0.7 * voxel) * tx * ty * tz), 0.0f);
     });
     int nn = static_cast<int>(n);
     FftPlan plan({nn, nn, nn}, 1, buf.data(), buf.data(), FFTW_FORWARD);
     plan.execute();
-    auto freq = [&](std::size_t i) { return (i < n / 2 ? double(i) : double(i) - double(n)) * df; };
+    auto freq = [&](std::size_t i) { return double(fft_signed_index(i, n)) * df; };
     double inside = 0, total = 0;
     for (std::size_t ix = 0; ix < n; ++ix)
         for (std::size_t iy = 0; iy < n; ++iy)

@@ -1,8 +1,6 @@
 // nlos recon capture.h5 --method NAME [params] -o vol.h5 [--png prefix]: any capture the project
 // reads to a volume file (and its views), through the method registry (recon/method.h), so every
 // registered method is available here.
-#include <tbb/global_control.h>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -14,7 +12,9 @@
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/image.h"
+#include "core/memory.h"
 #include "core/progress.h"
+#include "core/threads.h"
 #include "recon/method.h"
 #include "recon/rsd_movie.h"
 
@@ -125,10 +125,7 @@ const nlos::app::Registration reg(
             p.max_memory_bytes = a->max_memory_gib * 1024.0 * 1024.0 * 1024.0;
             nlos::check_output_path(a->output);
             if (!a->png.empty()) nlos::check_output_path(a->png + "_front.png");
-            std::unique_ptr<tbb::global_control> gc;
-            if (p.threads > 0)
-                gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, p.threads);
-            nlos::fft_init_threads(p.threads);
+            const nlos::ThreadLimit limit(p.threads);
             const nlos::FftPolicy& fft = nlos::fft_policy();  // a bad NLOS_FFT_PLANNER fails here, before reading
 
             nlos::Capture c = nlos::read_capture(a->input, a->mat);

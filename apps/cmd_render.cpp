@@ -6,6 +6,7 @@
 #include "core/atomic_file.h"
 #include "core/capture_io.h"
 #include "core/error.h"
+#include "core/memory.h"
 #include "core/progress.h"
 #include "render/config.h"
 #include "render/render.h"

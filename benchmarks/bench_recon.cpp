@@ -18,9 +18,12 @@
 #include <cstdio>
 #include <mutex>
 
+#include "benchmarks/bench_main.h"
 #include "core/error.h"
 #include "core/fft.h"
+#include "core/memory.h"
 #include "core/progress.h"
+#include "core/threads.h"
 #include "recon/method.h"
 #include "recon/synthetic.h"
 
@@ -78,15 +81,7 @@ static int run(int argc, char** argv);
 
 // Bad input (an unknown method, a volume that does not fit in memory) is exit 2 with its message.
 int main(int argc, char** argv) {
-    try {
-        return run(argc, argv);
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "bench_recon: %s\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "bench_recon: %s\n", e.what());
-        return 1;
-    }
+    return bench_main("bench_recon", [&] { return run(argc, argv); });
 }
 
 static int run(int argc, char** argv) {
@@ -115,7 +110,7 @@ static int run(int argc, char** argv) {
     app.add_option("--repeat", repeat, "Runs of the method in this process; the time printed is their median")
         ->check(CLI::PositiveNumber);
     CLI11_PARSE(app, argc, argv);
-    fft_init_threads(threads);
+    const ThreadLimit limit(threads);
 
     // Three point targets inside a 2 m x 2 m wall's view, 32 ps bins (0.96 cm of path).
     recon::SynthOptions so;

@@ -14,10 +14,10 @@
 #include <fstream>
 
 #include <CLI/CLI.hpp>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include "core/progress.h"
+#include "core/threads.h"
 #include "core/units.h"
 #include "render/config.h"
 #include "render/integrator.h"
@@ -89,8 +89,7 @@ int main(int argc, char** argv) {
     app.add_option("--max-spp", max_spp, "Largest samples per point tried for the noise target");
     app.add_option("--csv", csv, "Also write the numbers as CSV");
     CLI11_PARSE(app, argc, argv);
-    std::unique_ptr<tbb::global_control> gc;
-    if (threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+    const ThreadLimit limit(threads);
     std::FILE* out = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
     if (out) std::fprintf(out, "test,first_vertex,spp,seconds,paths_per_s,rays_per_s,rel_l2_noise\n");
 

@@ -18,7 +18,6 @@
 // Usage: bench_sweep CAPTURE SPEC... [--repeats 3] [--repeat-budget 0] [--threads 2] [--threshold 0.2]
 //        [--save PREFIX]
 #include <CLI/CLI.hpp>
-#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,10 +27,13 @@
 #include <sstream>
 
 #include "analysis/metrics.h"
+#include "benchmarks/bench_main.h"
 #include "core/capture_io.h"
 #include "core/error.h"
 #include "core/fft.h"
+#include "core/memory.h"
 #include "core/progress.h"
+#include "core/threads.h"
 #include "core/volume.h"
 #include "recon/method.h"
 
@@ -132,12 +134,10 @@ int main(int argc, char** argv) {
     app.add_option("--repeat-budget", repeat_budget, "Repeat only while the runs so far took less (s; 0: always)");
     app.add_option("--save", save, "Also write each volume to PREFIX_LABEL.h5");
     CLI11_PARSE(app, argc, argv);
-    try {
+    return bench_main("error", [&] {
         std::vector<Spec> parsed;
         for (auto& s : specs) parsed.push_back(parse_spec(s));
-        std::unique_ptr<tbb::global_control> gc;
-        if (threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
-        fft_init_threads(threads);
+        const ThreadLimit limit(threads);
         Capture c = read_capture(capture_path);
         analysis::GroundTruthMaps gt = analysis::parse_ground_truth(c.scene_info, capture_path);
         for (auto& s : parsed) {
@@ -188,12 +188,6 @@ int main(int argc, char** argv) {
             }
             std::fflush(stdout);
         }
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "error: %s\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "error: %s\n", e.what());
-        return 1;
-    }
-    return 0;
+        return 0;
+    });
 }

@@ -1,37 +1,93 @@
 #include "core/capture.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "core/error.h"
 
 namespace nlos {
 
+namespace {
+
+// The one table of tal's HFormat members: name, value, and what the format says of H's axes.
+struct HFormatInfo {
+    HFormat format;
+    const char* name;
+    bool exhaustive;  // laser axes before the sensor axes
+    bool grid;        // points on (X, Y) axes rather than one list axis
+};
+constexpr HFormatInfo kHFormats[] = {
+    {HFormat::T_Sx_Sy, "T_Sx_Sy", false, true},
+    {HFormat::T_Lx_Ly_Sx_Sy, "T_Lx_Ly_Sx_Sy", true, true},
+    {HFormat::T_Si, "T_Si", false, false},
+    {HFormat::T_Li_Si, "T_Li_Si", true, false},
+    {HFormat::F_Sx_Sy, "F_Sx_Sy", false, true},
+    {HFormat::F_Lx_Ly_Sx_Sy, "F_Lx_Ly_Sx_Sy", true, true},
+    {HFormat::F_Si, "F_Si", false, false},
+    {HFormat::F_Li_Si, "F_Li_Si", true, false},
+};
+
+const HFormatInfo* find_format(HFormat f) {
+    for (const HFormatInfo& i : kHFormats)
+        if (i.format == f) return &i;
+    return nullptr;
+}
+
+}  // namespace
+
 const char* to_string(HFormat f) {
-    switch (f) {
-        case HFormat::T_Sx_Sy: return "T_Sx_Sy";
-        case HFormat::T_Lx_Ly_Sx_Sy: return "T_Lx_Ly_Sx_Sy";
-        case HFormat::T_Si: return "T_Si";
-        case HFormat::T_Li_Si: return "T_Li_Si";
-        case HFormat::F_Sx_Sy: return "F_Sx_Sy";
-        case HFormat::F_Lx_Ly_Sx_Sy: return "F_Lx_Ly_Sx_Sy";
-        case HFormat::F_Si: return "F_Si";
-        case HFormat::F_Li_Si: return "F_Li_Si";
-        default: return "UNKNOWN";
-    }
+    const HFormatInfo* i = find_format(f);
+    return i ? i->name : "UNKNOWN";
+}
+
+const std::vector<std::pair<std::string, int>>& hformat_members() {
+    static const std::vector<std::pair<std::string, int>> members = [] {
+        std::vector<std::pair<std::string, int>> m = {{"UNKNOWN", 0}};
+        for (const HFormatInfo& i : kHFormats) m.emplace_back(i.name, static_cast<int>(i.format));
+        return m;
+    }();
+    return members;
+}
+
+HFormat hformat_from_int(long long v, const std::string& where) {
+    for (const HFormatInfo& i : kHFormats)
+        if (static_cast<long long>(i.format) == v) return i.format;
+    std::string known;
+    for (const HFormatInfo& i : kHFormats)
+        known += (known.empty() ? "" : ", ") + std::string(i.name) + " " + std::to_string(static_cast<int>(i.format));
+    throw InputError(where, "value " + std::to_string(v) + " is not a known H format (tal's HFormat: " + known + ")");
 }
 
 bool is_fourier(HFormat f) { return static_cast<int>(f) >= 10; }
 
-HFormat hformat_from_int(long long v, const std::string& where) {
-    switch (v) {
-        case 1: case 2: case 3: case 4: case 10: case 11: case 12: case 13: return static_cast<HFormat>(v);
-        default:
-            throw InputError(where, "value " + std::to_string(v) +
-                                        " is not a known H format (tal's HFormat: T_Sx_Sy 1, T_Lx_Ly_Sx_Sy 2, T_Si 3, "
-                                        "T_Li_Si 4, F_Sx_Sy 10, F_Lx_Ly_Sx_Sy 11, F_Si 12, F_Li_Si 13)");
+bool is_exhaustive_format(HFormat f) {
+    const HFormatInfo* i = find_format(f);
+    return i && i->exhaustive;
+}
+
+bool is_paired_format(HFormat f) {
+    const HFormatInfo* i = find_format(f);
+    return i && !i->exhaustive;
+}
+
+bool is_grid_format(HFormat f) {
+    const HFormatInfo* i = find_format(f);
+    return i && i->grid;
+}
+
+std::size_t hformat_rank(HFormat f) {
+    const HFormatInfo* i = find_format(f);
+    if (!i) return 0;
+    return 1 + (i->grid ? 2 : 1) * (i->exhaustive ? 2 : 1);
+}
+
+const char* to_string(ScanKind k) {
+    switch (k) {
+        case ScanKind::Confocal: return "confocal";
+        case ScanKind::SingleLaser: return "single-laser";
+        case ScanKind::Exhaustive: return "exhaustive";
+        case ScanKind::PairedNonConfocal: return "paired non-confocal";
     }
+    return "?";
 }
 
 WallGrid WallGrid::regular(const Vec3& center, const Vec3& u, const Vec3& v, const Vec3& normal,
@@ -68,16 +124,21 @@ std::size_t Capture::spatial_size() const {
 std::size_t Capture::element_count() const { return shape.empty() ? 0 : nt() * spatial_size(); }
 
 bool Capture::is_laser_paired_to_sensor() const {
-    HFormat f = h_format;
-    if (f == HFormat::T_Sx_Sy || f == HFormat::T_Si || f == HFormat::F_Sx_Sy || f == HFormat::F_Si)
-        return sensor_grid.format == laser_grid.format && sensor_grid.dims == laser_grid.dims;
-    return false;
+    return is_paired_format(h_format) && sensor_grid.format == laser_grid.format && sensor_grid.dims == laser_grid.dims;
 }
 
-bool Capture::is_exhaustive() const {
-    HFormat f = h_format;
-    return f == HFormat::T_Lx_Ly_Sx_Sy || f == HFormat::T_Li_Si || f == HFormat::F_Lx_Ly_Sx_Sy ||
-           f == HFormat::F_Li_Si;
+bool Capture::is_exhaustive() const { return is_exhaustive_format(h_format); }
+
+ScanKind Capture::scan_kind() const {
+    if (is_exhaustive()) return ScanKind::Exhaustive;
+    if (is_confocal()) return ScanKind::Confocal;
+    if (laser_grid.size() == 1) return ScanKind::SingleLaser;
+    return ScanKind::PairedNonConfocal;
+}
+
+std::string scan_type_name(const Capture& c) {
+    if (is_fourier(c.h_format)) return "Fourier-domain";
+    return to_string(c.scan_kind());
 }
 
 bool Capture::is_confocal() const {
@@ -112,14 +173,8 @@ void Capture::validate_layout(const std::string& where) const {
     auto fail = [&](const std::string& field, const std::string& what) {
         throw InputError(where + (field.empty() ? "" : ": " + field), what);
     };
-    std::size_t expected_rank = 0;
-    switch (h_format) {
-        case HFormat::T_Sx_Sy: case HFormat::F_Sx_Sy: expected_rank = 3; break;
-        case HFormat::T_Lx_Ly_Sx_Sy: case HFormat::F_Lx_Ly_Sx_Sy: expected_rank = 5; break;
-        case HFormat::T_Si: case HFormat::F_Si: expected_rank = 2; break;
-        case HFormat::T_Li_Si: case HFormat::F_Li_Si: expected_rank = 3; break;
-        default: fail("H_format", "unknown H format " + std::to_string(static_cast<int>(h_format)));
-    }
+    const std::size_t expected_rank = hformat_rank(h_format);
+    if (expected_rank == 0) fail("H_format", "unknown H format " + std::to_string(static_cast<int>(h_format)));
     if (shape.size() != expected_rank)
         fail("H", std::string("H_format ") + to_string(h_format) + " needs " + std::to_string(expected_rank) +
                       " dimensions, H has " + std::to_string(shape.size()));
@@ -166,41 +221,6 @@ void Capture::validate_layout(const std::string& where) const {
         // Paired (confocal) data has as many laser points as sensor points; otherwise one laser point.
         if (laser_grid.size() != sensor_grid.size() && laser_grid.size() != 1)
             fail("laser_grid_xyz", "must hold one point per sensor point (confocal) or a single point");
-    }
-}
-
-static double read_proc_kb(const char* file, const char* key) {
-    std::ifstream f(file);
-    std::string line;
-    std::string k = key;
-    while (std::getline(f, line)) {
-        if (line.compare(0, k.size(), k) == 0) {
-            std::istringstream is(line.substr(k.size()));
-            double v = 0;
-            is >> v;
-            return v * 1024.0;
-        }
-    }
-    return -1;
-}
-
-double available_memory_bytes() {
-    double v = read_proc_kb("/proc/meminfo", "MemAvailable:");
-    return v > 0 ? v : 1e15;
-}
-
-double peak_memory_bytes() {
-    double v = read_proc_kb("/proc/self/status", "VmHWM:");
-    return v > 0 ? v : 0;
-}
-
-void check_fits_in_memory(double bytes, const std::string& where, const std::string& what) {
-    double avail = available_memory_bytes();
-    if (!(bytes <= 0.9 * avail)) {
-        char buf[256];
-        std::snprintf(buf, sizeof buf, "%s needs %.2f GiB but only %.2f GiB of memory is available", what.c_str(),
-                      bytes / (1024.0 * 1024 * 1024), avail / (1024.0 * 1024 * 1024));
-        throw InputError(where, buf);
     }
 }
 

@@ -4,6 +4,7 @@
 #include <complex>
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -26,11 +27,33 @@ enum class HFormat : int {
 };
 enum class GridFormat : int { Unknown = 0, N_3 = 1, X_Y_3 = 2 };
 
+// tal's member names ("T_Sx_Sy", ...; "UNKNOWN" for 0 and any value outside the enum), from the one
+// table of HFormat members that hformat_members() also returns.
 const char* to_string(HFormat f);
-bool is_fourier(HFormat f);
+// Every member of tal's HFormat as (name, value), UNKNOWN first: the HDF5 enum type of H_format.
+const std::vector<std::pair<std::string, int>>& hformat_members();
 // tal's HFormat for a stored integer; InputError naming `where` for a value outside the enum
 // (0, UNKNOWN, included: no method can read data of an unknown layout).
 HFormat hformat_from_int(long long v, const std::string& where);
+
+// What a format says of H's layout. Each is false for UNKNOWN.
+// Frequency on axis 0 (complex64 data): the F_ formats.
+bool is_fourier(HFormat f);
+// H holds every laser x sensor pair, laser axes before sensor axes: T_Lx_Ly_Sx_Sy, T_Li_Si, F_ versions.
+bool is_exhaustive_format(HFormat f);
+// H's spatial axes hold one laser point per sensor point, or a single laser point: T_Sx_Sy, T_Si, F_ versions.
+bool is_paired_format(HFormat f);
+// The points (sensor, and laser when exhaustive) are (X, Y) grid axes of H rather than one list
+// axis: T_Sx_Sy, T_Lx_Ly_Sx_Sy, F_ versions.
+bool is_grid_format(HFormat f);
+// Rank of H: one time (or frequency) axis, then one or two axes per grid; 0 for UNKNOWN.
+std::size_t hformat_rank(HFormat f);
+
+// How the laser points pair with the sensor points, whatever the domain of H (Capture::scan_kind()).
+enum class ScanKind { Confocal, SingleLaser, Exhaustive, PairedNonConfocal };
+// "confocal", "single-laser", "exhaustive", "paired non-confocal": the words of messages and of
+// Volume.info.
+const char* to_string(ScanKind k);
 
 // Points on the relay wall: either a list (N_3, dims = {N}) or a grid (X_Y_3, dims = {X, Y}).
 // xyz and normals are in C order: index = ix * Y + iy for a grid.
@@ -75,6 +98,8 @@ struct Capture {
     bool is_laser_paired_to_sensor() const;
     // Exhaustive (T_Lx_Ly_Sx_Sy / T_Li_Si) data holds every laser x sensor pair.
     bool is_exhaustive() const;
+    // Exhaustive, else confocal, else single-laser (one laser point), else paired non-confocal.
+    ScanKind scan_kind() const;
 
     // Throws InputError (naming `where` and the field) when shapes, grids or values are inconsistent,
     // H holds NaN/Inf, or there are no bins.
@@ -85,12 +110,8 @@ struct Capture {
     void validate_layout(const std::string& where) const;
 };
 
-// Bytes needed for a capture's H with `elements` entries of `bytes_per` bytes, checked against
-// the memory this machine has available; throws InputError naming `where` if it does not fit.
-void check_fits_in_memory(double bytes, const std::string& where, const std::string& what);
-// MemAvailable from /proc/meminfo, bytes (or a large value if unknown).
-double available_memory_bytes();
-// Peak resident set size of this process so far, bytes (VmHWM).
-double peak_memory_bytes();
+// The scan as messages and Volume.info["scan_type"] name it: "Fourier-domain" for Fourier-domain
+// data, else to_string(c.scan_kind()).
+std::string scan_type_name(const Capture& c);
 
 }  // namespace nlos

@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/memory.h"
 #include "core/hdf5_file.h"
 #include "core/units.h"
 #include "core/yaml_json.h"
@@ -20,9 +21,6 @@ namespace nlos {
 
 namespace {
 
-const std::vector<std::pair<std::string, int>> kHFormatMembers = {
-    {"UNKNOWN", 0}, {"T_Sx_Sy", 1}, {"T_Lx_Ly_Sx_Sy", 2}, {"T_Si", 3}, {"T_Li_Si", 4},
-    {"F_Sx_Sy", 10}, {"F_Lx_Ly_Sx_Sy", 11}, {"F_Si", 12}, {"F_Li_Si", 13}};
 const std::vector<std::pair<std::string, int>> kGridFormatMembers = {{"UNKNOWN", 0}, {"N_3", 1}, {"X_Y_3", 2}};
 const std::vector<std::pair<std::string, int>> kVolumeFormatMembers = {
     {"UNKNOWN", 0}, {"N_3", 1}, {"X_Y_Z_3", 2}, {"X_Y_3", 3}};
@@ -555,7 +553,7 @@ void write_capture(const std::string& path, const Capture& c) {
         H5File f(out.temp_path(), H5File::Mode::Truncate);
         if (is_fourier(c.h_format)) f.write_complex("H", c.Hf.data(), c.shape);
         else f.write_float("H", c.H.data(), c.shape);
-        f.write_enum("H_format", static_cast<int>(c.h_format), kHFormatMembers);
+        f.write_enum("H_format", static_cast<int>(c.h_format), hformat_members());
         auto write_grid = [&](const WallGrid& g, const std::string& prefix) {
             std::vector<std::size_t> dims = g.dims;
             dims.push_back(3);

@@ -26,7 +26,7 @@ std::mutex& plan_mutex() {
     static std::mutex m;
     return m;
 }
-int g_threads = 0;
+std::atomic<int> g_threads{0};  // written under plan_mutex(), read anywhere
 std::atomic<double> g_planning_s{0.0};
 bool g_wisdom_loaded = false;  // under plan_mutex()
 

@@ -15,7 +15,8 @@ namespace nlos {
 
 using cfloat = std::complex<float>;
 
-// Initialises FFTW's threads once (threads <= 0: TBB's default concurrency).
+// The FFTW threads of plans made from now on (threads <= 0: TBB's default concurrency); FFTW's thread
+// support is initialised on the first call. Runs set it through ThreadLimit (core/threads.h).
 void fft_init_threads(int threads);
 int fft_threads();
 
@@ -119,6 +120,16 @@ public:
 private:
     fftwf_plan plan_ = nullptr;
 };
+
+// Signed frequency index of DFT bin i of n, in numpy.fft.fftfreq's order: 0, 1, ..., ceil(n/2) - 1,
+// then -floor(n/2), ..., -1. The one convention of the project: an even n's Nyquist bin n/2 is
+// -n/2 (the value of that bin is the same at +n/2 and -n/2; only its sign here is a choice).
+inline long fft_signed_index(std::size_t i, std::size_t n) {
+    return i < (n + 1) / 2 ? static_cast<long>(i) : static_cast<long>(i) - static_cast<long>(n);
+}
+// Position of DFT bin i on the centred axis numpy.fft.fftshift makes: signed index s at
+// s + floor(n/2), so the DC term sits at n/2.
+inline std::size_t fft_centred_position(std::size_t i, std::size_t n) { return (i + n / 2) % n; }
 
 // Smallest n' >= n whose prime factors are 2, 3, 5 and 7 (fast FFT sizes).
 std::size_t next_fast_size(std::size_t n);

@@ -15,8 +15,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/capture.h"
 #include "core/error.h"
+#include "core/memory.h"
 
 namespace nlos {
 

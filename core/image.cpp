@@ -11,26 +11,30 @@
 
 namespace nlos {
 
-static void write_oiio(const std::string& path, const std::vector<float>& px, std::size_t w, std::size_t h, int ch) {
+void write_image_file(const std::string& path, const std::function<void(const std::string& tmp)>& write) {
     AtomicOutput out(path);
-    std::string ext = std::filesystem::path(path).extension().string();
     // OIIO picks the format from the extension: write the temporary under the same extension.
-    TempFile tmp_file(out.temp_path() + ext);
+    TempFile tmp_file(out.temp_path() + std::filesystem::path(path).extension().string());
     const std::string tmp = tmp_file.path();
-    {
-        auto img = OIIO::ImageOutput::create(path);
-        if (!img) throw InputError(path, "no image writer for this file extension");
-        bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
-        OIIO::ImageSpec spec((int)w, (int)h, ch, is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-        if (!img->open(tmp, spec)) throw InputError(path, "cannot write image: " + img->geterror());
-        if (!img->write_image(OIIO::TypeDesc::FLOAT, px.data())) throw Error(path + ": cannot write image");
-        img->close();
-    }
+    write(tmp);
     std::error_code ec;
     std::filesystem::rename(tmp, out.temp_path(), ec);
     if (ec) throw Error(path + ": " + ec.message());
     tmp_file.release();
     out.commit();
+}
+
+static void write_oiio(const std::string& path, const std::vector<float>& px, std::size_t w, std::size_t h, int ch) {
+    write_image_file(path, [&](const std::string& tmp) {
+        auto img = OIIO::ImageOutput::create(path);
+        if (!img) throw InputError(path, "no image writer for this file extension");
+        std::string ext = std::filesystem::path(path).extension().string();
+        bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
+        OIIO::ImageSpec spec((int)w, (int)h, ch, is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+        if (!img->open(tmp, spec)) throw InputError(path, "cannot write image: " + img->geterror());
+        if (!img->write_image(OIIO::TypeDesc::FLOAT, px.data())) throw Error(path + ": cannot write image");
+        img->close();
+    });
 }
 
 void write_image(const std::string& path, const std::vector<float>& pixels, std::size_t width, std::size_t height,
@@ -96,26 +100,23 @@ std::vector<std::string> write_volume_views(const std::string& prefix, const Vol
     paths.push_back(prefix + "_front.png");
     write_image(prefix + "_depth.png", dimg, nx, ny, false);
     paths.push_back(prefix + "_depth.png");
+    // A maximum projection as a width x height image: pixel (col, row) = max over k of at(col, row, k).
+    auto max_view = [&](const std::string& suffix, std::size_t width, std::size_t height, std::size_t depth, auto at) {
+        std::vector<float> view(width * height, 0.0f);
+        for (std::size_t row = 0; row < height; ++row)
+            for (std::size_t col = 0; col < width; ++col) {
+                float m = 0;
+                for (std::size_t k = 0; k < depth; ++k) m = std::max(m, at(col, row, k));
+                view[row * width + col] = m;
+            }
+        write_image(prefix + suffix, view, width, height);
+        paths.push_back(prefix + suffix);
+    };
     // top: width = x, height = z (top row = nearest the wall)
-    std::vector<float> top(nx * nz, 0.0f);
-    for (std::size_t ix = 0; ix < nx; ++ix)
-        for (std::size_t iz = 0; iz < nz; ++iz) {
-            float m = 0;
-            for (std::size_t iy = 0; iy < ny; ++iy) m = std::max(m, mag(ix, iy, iz));
-            top[iz * nx + ix] = m;
-        }
-    write_image(prefix + "_top.png", top, nx, nz);
-    paths.push_back(prefix + "_top.png");
-    // side: width = z, height = y
-    std::vector<float> side(nz * ny, 0.0f);
-    for (std::size_t iy = 0; iy < ny; ++iy)
-        for (std::size_t iz = 0; iz < nz; ++iz) {
-            float m = 0;
-            for (std::size_t ix = 0; ix < nx; ++ix) m = std::max(m, mag(ix, iy, iz));
-            side[(ny - 1 - iy) * nz + iz] = m;
-        }
-    write_image(prefix + "_side.png", side, nz, ny);
-    paths.push_back(prefix + "_side.png");
+    max_view("_top.png", nx, nz, ny, [&](std::size_t ix, std::size_t iz, std::size_t iy) { return mag(ix, iy, iz); });
+    // side: width = z, height = y (top row = largest y)
+    max_view("_side.png", nz, ny, nx,
+             [&](std::size_t iz, std::size_t row, std::size_t ix) { return mag(ix, ny - 1 - row, iz); });
     return paths;
 }
 

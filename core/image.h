@@ -1,5 +1,6 @@
 // Image output through OpenImageIO (PNG, EXR, ... by extension), and the standard views of a volume.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,11 @@ void write_image(const std::string& path, const std::vector<float>& pixels, std:
                  bool normalize = true);
 // RGB (interleaved), values in [0,1] for 8-bit formats.
 void write_image_rgb(const std::string& path, const std::vector<float>& rgb, std::size_t width, std::size_t height);
+
+// Writes `path` atomically through OpenImageIO, which picks its writer from the file name's
+// extension: write(tmp) writes the file at tmp, a temporary beside `path` with the same extension,
+// which is then renamed into place. Nothing is left behind if write() throws.
+void write_image_file(const std::string& path, const std::function<void(const std::string& tmp)>& write);
 
 // Maximum projections of |volume| (front: x-y seen from the wall, top: x-z, side: z-y) and a depth
 // map (z of the maximum along each wall pixel, masked where the maximum is below `depth_threshold`

@@ -1,37 +1,30 @@
 // Baseline methods register here (bp, fbp, lct, fk, pf-lct): each resolves its grid, checks the
 // scan type and the memory it will need before any heavy work, runs, resamples its native grid
 // onto the requested one and records every parameter and its run time in Volume.info.
-#include <tbb/global_control.h>
-
 #include <cmath>
 #include <memory>
 
 #include "core/error.h"
 #include "core/fft.h"
+#include "core/memory.h"
 #include "core/progress.h"
+#include "core/threads.h"
 #include "recon/background.h"
 #include "recon/bp.h"
+#include "recon/confocal_cube.h"
 #include "recon/fbp.h"
 #include "recon/fk.h"
 #include "recon/lct.h"
 #include "recon/method.h"
+#include "recon/method_memory.h"
 #include "recon/midpoint.h"
 #include "recon/pf_lct.h"
 #include "recon/resample.h"
+#include "recon/scan_pairs.h"
 
 namespace nlos::recon {
 
 namespace {
-
-// Thread limit for the run (Params::threads > 0), for TBB and FFTW alike.
-struct ThreadScope {
-    std::unique_ptr<tbb::global_control> gc;
-    explicit ThreadScope(int threads) {
-        fft_init_threads(threads);
-        if (threads > 0)
-            gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
-    }
-};
 
 void require_time_domain(const Capture& c, const std::string& method) {
     if (is_fourier(c.h_format))
@@ -107,7 +100,7 @@ ConfocalCube prepare_cube(const Capture& c, const Params& p, const Grid3& g, Ext
 
 Volume run_lct(const Capture& c, const Params& p) {
     Timer timer;
-    ThreadScope ts(p.threads);
+    const ThreadLimit limit(p.threads);
     if (!(p.snr > 0)) throw InputError("--snr", "must be positive");
     Grid3 g = resolve_volume(c, p.volume);
     Volume v = make_volume(g, p);
@@ -127,7 +120,7 @@ Volume run_lct(const Capture& c, const Params& p) {
 
 Volume run_fk(const Capture& c, const Params& p) {
     Timer timer;
-    ThreadScope ts(p.threads);
+    const ThreadLimit limit(p.threads);
     Grid3 g = resolve_volume(c, p.volume);
     Volume v = make_volume(g, p);
     ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
@@ -143,7 +136,7 @@ Volume run_fk(const Capture& c, const Params& p) {
 
 Volume run_pf_lct(const Capture& c, const Params& p) {
     Timer timer;
-    ThreadScope ts(p.threads);
+    const ThreadLimit limit(p.threads);
     Grid3 g = resolve_volume(c, p.volume);
     Volume v = make_volume(g, p);
     require_time_domain(c, p.method);
@@ -168,7 +161,7 @@ Volume run_pf_lct(const Capture& c, const Params& p) {
 // its resampling; any other scan, or --direct, by direct ellipsoidal integration.
 Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
     Timer timer;
-    ThreadScope ts(p.threads);
+    const ThreadLimit limit(p.threads);
     require_time_domain(c, p.method);
     if (filtered && p.filter != "laplacian" && p.filter != "log" && p.filter != "auto")
         throw InputError("--filter", "unknown filter '" + p.filter + "' (known: auto, laplacian, log)");

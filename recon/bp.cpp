@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "recon/fast_math.h"
+#include "recon/scan_pairs.h"
 
 namespace nlos::recon {
 

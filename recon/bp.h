@@ -10,7 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "recon/resample.h"
+#include "core/capture.h"
+#include "recon/method.h"
 
 namespace nlos::recon {
 

@@ -14,10 +14,6 @@ double fk_memory_bytes(const PaddedShape& s) { return 8.0 * s.half_padded() + 2.
 
 namespace {
 
-long signed_index(std::size_t i, std::size_t n) {
-    return i < (n + 1) / 2 ? static_cast<long>(i) : static_cast<long>(i) - static_cast<long>(n);
-}
-
 // Stolt interpolation in place on the one-sided spectrum. Column (kx, ky) holds the temporal
 // frequencies m = 0..pn/2; output index q (depth frequency q / (pn dz), dz = dt / 2) takes the
 // value at m = sqrt(q^2 + (pn dt / 2)^2 (fx^2 + fy^2)) (dispersion f_t = |f| / 2: the field
@@ -29,9 +25,9 @@ void stolt(const PaddedShape& s, FftBuffer& buf) {
     const double c = 0.5 * s.pn * s.dt;
     tbb::parallel_for(std::size_t(0), s.px, [&](std::size_t ix) {
         std::vector<cfloat> tmp(h);
-        double fx = signed_index(ix, s.px) / (s.px * s.dx);
+        double fx = fft_signed_index(ix, s.px) / (s.px * s.dx);
         for (std::size_t iy = 0; iy < s.py; ++iy) {
-            double fy = signed_index(iy, s.py) / (s.py * s.dy);
+            double fy = fft_signed_index(iy, s.py) / (s.py * s.dy);
             double lat = c * c * (fx * fx + fy * fy);
             cfloat* col = buf.data() + s.hindex(ix, iy, 0);
             std::copy(col, col + h, tmp.begin());

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "recon/square_resampler.h"
 
 namespace nlos::recon {
 

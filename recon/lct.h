@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/fft.h"
+#include "recon/confocal_cube.h"
 #include "recon/resample.h"
 
 namespace nlos::recon {

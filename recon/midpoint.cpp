@@ -6,19 +6,15 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "recon/scan_pairs.h"
 
 namespace nlos::recon {
 
 namespace {
 
-struct MidGrid {
-    WallFrame frame;
-    double x0, y0, h;
-    std::size_t nx, ny;
-};
-
-MidGrid midpoint_grid(const Capture& c) {
-    MidGrid g;
+// The midpoint grid as an empty cube: frame, nx, ny, x0, y0 and dx = dy set, no bins.
+ConfocalCube midpoint_grid(const Capture& c) {
+    ConfocalCube g;
     g.frame = wall_frame_of(c.sensor_grid);
     double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
     for (std::size_t p = 0; p < pair_count(c); ++p) {
@@ -27,21 +23,14 @@ MidGrid midpoint_grid(const Capture& c) {
         lo_x = std::min(lo_x, m.x); hi_x = std::max(hi_x, m.x);
         lo_y = std::min(lo_y, m.y); hi_y = std::max(hi_y, m.y);
     }
-    g.h = wall_spacing(c) * (c.laser_grid.size() == 1 ? 0.5 : 1.0);
-    g.nx = static_cast<std::size_t>(std::llround((hi_x - lo_x) / g.h)) + 1;
-    g.ny = static_cast<std::size_t>(std::llround((hi_y - lo_y) / g.h)) + 1;
+    const double h = wall_spacing(c) * (c.laser_grid.size() == 1 ? 0.5 : 1.0);
+    g.dx = g.dy = h;
+    g.nx = static_cast<std::size_t>(std::llround((hi_x - lo_x) / h)) + 1;
+    g.ny = static_cast<std::size_t>(std::llround((hi_y - lo_y) / h)) + 1;
     // centre the grid on the midpoints' box
-    g.x0 = 0.5 * (lo_x + hi_x) - 0.5 * g.h * (g.nx - 1.0);
-    g.y0 = 0.5 * (lo_y + hi_y) - 0.5 * g.h * (g.ny - 1.0);
+    g.x0 = 0.5 * (lo_x + hi_x) - 0.5 * h * (g.nx - 1.0);
+    g.y0 = 0.5 * (lo_y + hi_y) - 0.5 * h * (g.ny - 1.0);
     return g;
-}
-
-std::size_t midpoint_bins(const Capture& c, double max_path) {
-    double end = -1e300;
-    for (std::size_t p = 0; p < pair_count(c); ++p) end = std::max(end, path_offset(c, p) + c.nt() * c.delta_t);
-    if (max_path > 0) end = std::min(end, max_path);
-    if (!(end > 0)) return 0;
-    return static_cast<std::size_t>(std::ceil(end / c.delta_t - 1e-9));
 }
 
 void require_non_confocal(const Capture& c, const std::string& method) {
@@ -54,31 +43,25 @@ void require_non_confocal(const Capture& c, const std::string& method) {
 }  // namespace
 
 void midpoint_dims(const Capture& c, std::size_t& nx, std::size_t& ny) {
-    MidGrid g = midpoint_grid(c);
+    ConfocalCube g = midpoint_grid(c);
     nx = g.nx;
     ny = g.ny;
 }
 
 double midpoint_cube_bytes(const Capture& c, double max_path) {
-    MidGrid g = midpoint_grid(c);
-    return 4.0 * g.nx * g.ny * midpoint_bins(c, max_path);
+    ConfocalCube g = midpoint_grid(c);
+    return 4.0 * g.nx * g.ny * confocal_cube_bins(c, max_path);
 }
 
 ConfocalCube midpoint_cube(const Capture& c, const std::string& method, double max_path, bool moveout,
                            const std::vector<float>* floor) {
     require_non_confocal(c, method);
-    MidGrid g = midpoint_grid(c);
-    if (g.nx < 2 || g.ny < 2)
+    ConfocalCube q = midpoint_grid(c);
+    if (q.nx < 2 || q.ny < 2)
         throw InputError(method, "the laser-sensor midpoints span fewer than 2 x 2 grid points");
-    ConfocalCube q;
-    q.frame = g.frame;
-    q.nx = g.nx;
-    q.ny = g.ny;
-    q.x0 = g.x0;
-    q.y0 = g.y0;
-    q.dx = q.dy = g.h;
+    const double h = q.dx;
     q.dt = c.delta_t;
-    q.nt = midpoint_bins(c, max_path);
+    q.nt = confocal_cube_bins(c, max_path);
     if (q.nt == 0) throw InputError(method, "the capture's time window ends before light returns to the wall");
     // Bilinear splat weights of each pair on the grid.
     const std::size_t P = pair_count(c);
@@ -87,8 +70,8 @@ ConfocalCube midpoint_cube(const Capture& c, const std::string& method, double m
     std::vector<double> weight(q.nx * q.ny, 0.0);
     for (std::size_t p = 0; p < P; ++p) {
         PairIndex pi = pair_of(c, p);
-        Vec3 m = g.frame.to_local(0.5 * (c.laser_grid.xyz[pi.laser] + c.sensor_grid.xyz[pi.sensor]));
-        double fx = std::clamp((m.x - g.x0) / g.h, 0.0, q.nx - 1.0), fy = std::clamp((m.y - g.y0) / g.h, 0.0, q.ny - 1.0);
+        Vec3 m = q.frame.to_local(0.5 * (c.laser_grid.xyz[pi.laser] + c.sensor_grid.xyz[pi.sensor]));
+        double fx = std::clamp((m.x - q.x0) / h, 0.0, q.nx - 1.0), fy = std::clamp((m.y - q.y0) / h, 0.0, q.ny - 1.0);
         std::size_t ix = std::min(static_cast<std::size_t>(fx), q.nx - 2), iy = std::min(static_cast<std::size_t>(fy), q.ny - 2);
         double ax = fx - ix, ay = fy - iy;
         Splat& s = sp[p];

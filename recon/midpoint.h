@@ -7,7 +7,11 @@
 // every depth. The grid covers the midpoints' bounding box in the sensor wall's frame
 // at the sensor spacing (half of it for a single laser point, whose midpoints are twice as dense).
 #pragma once
-#include "recon/resample.h"
+#include <string>
+#include <vector>
+
+#include "core/capture.h"
+#include "recon/confocal_cube.h"
 
 namespace nlos::recon {
 

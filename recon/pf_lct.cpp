@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/units.h"
+#include "recon/square_resampler.h"
 
 namespace nlos::recon {
 

@@ -11,13 +11,14 @@
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
+#include "core/memory.h"
 #include "core/progress.h"
+#include "core/threads.h"
 #include "core/units.h"
 #include "recon/background.h"
 #include "recon/phasor.h"
@@ -29,13 +30,6 @@
 namespace nlos::recon {
 
 namespace {
-
-std::string scan_name(const Capture& c) {
-    if (c.is_confocal()) return "confocal";
-    if (c.is_exhaustive()) return "exhaustive";
-    if (c.laser_grid.size() == 1) return "single-laser";
-    return "paired non-confocal";
-}
 
 // The wall lattice: sensor point (ix, iy) at local (x0 + ix dx, y0 + iy dy), checked regular and planar.
 struct Lattice {
@@ -99,14 +93,12 @@ long lattice_offset(double out0, double in0, double d, const char* axis, const s
 }
 
 void check_scan(const Capture& c, const std::string& method, const RsdOptions& o) {
-    const std::string scan = scan_name(c);
+    const std::string scan = to_string(c.scan_kind());
     const HFormat hf = c.h_format;
-    bool grid_format = hf == HFormat::T_Sx_Sy || hf == HFormat::F_Sx_Sy || hf == HFormat::T_Lx_Ly_Sx_Sy ||
-                       hf == HFormat::F_Lx_Ly_Sx_Sy;
-    if (!grid_format || c.sensor_grid.format != GridFormat::X_Y_3)
+    if (!is_grid_format(hf) || c.sensor_grid.format != GridFormat::X_Y_3)
         throw InputError("--method", "method '" + method + "' cannot handle " + to_string(hf) + " (" + scan +
                                          ") captures: it needs a regular X_Y_3 sensor grid");
-    if (scan == "paired non-confocal")
+    if (c.scan_kind() == ScanKind::PairedNonConfocal)
         throw InputError("--method", "method '" + method + "' cannot handle paired non-confocal scans (" +
                                          to_string(hf) + "): laser points must equal sensor points, or be one point");
     if (o.camera == RsdCamera::Transient && (c.is_exhaustive() || is_fourier(hf)))
@@ -243,7 +235,7 @@ void resolve_windows(const Capture& c, const RsdOptions& o, Setup& s) {
 Setup make_setup(const Capture& c, const Params& p, const RsdOptions& o) {
     Setup s;
     s.method = p.method;
-    s.scan = scan_name(c);
+    s.scan = to_string(c.scan_kind());
     check_scan(c, s.method, o);
     s.confocal = c.is_confocal();
     s.summed = o.camera == RsdCamera::Gated && s.confocal;
@@ -255,7 +247,7 @@ Setup make_setup(const Capture& c, const Params& p, const RsdOptions& o) {
     if (p.frequency_block < 0) throw InputError("--frequency-block", "must be >= 0 (0: all frequencies at once)");
     s.nsec = static_cast<std::size_t>(p.sections);
     s.nsrc = source_count(c);
-    s.threads = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+    s.threads = thread_slots();
     if (o.camera == RsdCamera::Transient) {
         s.frames = p.frames > 0 ? std::min<std::size_t>(static_cast<std::size_t>(p.frames), c.nt()) : c.nt();
         for (std::size_t i = 0; i < s.frames; ++i) s.frame_bins.push_back(i * c.nt() / s.frames);
@@ -526,9 +518,8 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
 
 Volume run_rsd(const Capture& c, const Params& p, const RsdOptions& o) {
     if (p.threads < 0) throw InputError("--threads", "must be >= 0");
-    if (p.threads == 0) return run_rsd_impl(c, p, o);
-    tbb::task_arena arena(p.threads);
-    return arena.execute([&] { return run_rsd_impl(c, p, o); });
+    const ThreadLimit limit(p.threads);
+    return limit.run([&] { return run_rsd_impl(c, p, o); });
 }
 
 }  // namespace nlos::recon

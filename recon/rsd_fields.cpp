@@ -2,12 +2,12 @@
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
+#include "core/threads.h"
 #include "core/units.h"
 #include "recon/fast_math.h"
 
@@ -108,7 +108,7 @@ FieldPropagator::FieldPropagator(const SpectralPlane& p, const PlaneOutput& out,
     }
 }
 
-std::size_t FieldPropagator::slots() { return static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()); }
+std::size_t FieldPropagator::slots() { return thread_slots(); }
 
 double FieldPropagator::work_bytes() const {
     std::size_t most = 0;

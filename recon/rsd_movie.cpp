@@ -4,10 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
-#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/image.h"
 
 namespace nlos::recon {
 
@@ -26,10 +25,7 @@ std::string write_transient_movie(const std::string& prefix, const Volume& v, do
                 gmax = std::max(gmax, m);
             }
     std::string path = prefix + "_movie.gif";
-    AtomicOutput out(path);
-    TempFile tmp_file(out.temp_path() + ".gif");  // OIIO picks the writer from the extension
-    const std::string tmp = tmp_file.path();
-    {
+    write_image_file(path, [&](const std::string& tmp) {
         auto img = OIIO::ImageOutput::create(path);
         if (!img) throw Error(path + ": OpenImageIO has no GIF writer here");
         std::vector<OIIO::ImageSpec> specs(nt, OIIO::ImageSpec(static_cast<int>(nx), static_cast<int>(ny), 3,
@@ -51,12 +47,7 @@ std::string write_transient_movie(const std::string& prefix, const Volume& v, do
             if (!img->write_image(OIIO::TypeDesc::FLOAT, rgb.data())) throw Error(path + ": " + img->geterror());
         }
         img->close();
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, out.temp_path(), ec);
-    if (ec) throw Error(path + ": " + ec.message());
-    tmp_file.release();
-    out.commit();
+    });
     return path;
 }
 

@@ -87,9 +87,9 @@ public:
     double kx(std::size_t q) const { return kx_[q]; }
     double ky(std::size_t q) const { return ky_[q]; }
     const double* ky_data() const { return ky_.data(); }
-    // Signed index of FFT index q.
-    long sx(std::size_t q) const { return q <= (mx_ - 1) / 2 ? static_cast<long>(q) : static_cast<long>(q) - static_cast<long>(mx_); }
-    long sy(std::size_t q) const { return q <= (my_ - 1) / 2 ? static_cast<long>(q) : static_cast<long>(q) - static_cast<long>(my_); }
+    // Signed index of FFT index q (fft_signed_index: an even size's Nyquist bin is negative).
+    long sx(std::size_t q) const { return fft_signed_index(q, mx_); }
+    long sy(std::size_t q) const { return fft_signed_index(q, my_); }
 
     // Padded spectra of `count` wavefronts (in + f * stride, nx_in * ny_in each, C order), 8 at a
     // time, TBB over batches: sink(f0, nb, planes) receives planes[b * plane() + q] = the DFT of

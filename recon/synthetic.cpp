@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/units.h"
+#include "recon/scan_pairs.h"
 
 namespace nlos::recon {
 
@@ -37,6 +38,25 @@ double contribution(const Vec3& y, double w, const Vec3& xl, const Vec3& xs, con
     return a;
 }
 
+// H (allocated here) of a capture whose format, shape and grids are set: every point's contribution
+// to every scan pair, in pair order. Also sets the time axis and scene_info.
+void synthesize(Capture& c, const std::vector<PointTarget>& pts, const SynthOptions& o) {
+    c.delta_t = o.delta_t;
+    c.t_start = o.t_start;
+    const std::size_t s = c.spatial_size();
+    c.H.assign(o.bins * s, 0.0f);
+    for (std::size_t p = 0; p < s; ++p) {
+        const PairIndex q = pair_of(c, p);
+        const Vec3 &xl = c.laser_grid.xyz[q.laser], &xs = c.sensor_grid.xyz[q.sensor];
+        for (auto& pt : pts) {
+            double t;
+            double a = contribution(pt.position, pt.weight, xl, xs, o, t);
+            splat(&c.H[p], s, o, t, a);
+        }
+    }
+    c.scene_info = {{"original_format", "SYNTHETIC"}};
+}
+
 }  // namespace
 
 Capture synth_confocal(const std::vector<PointTarget>& pts, std::size_t nx, std::size_t ny, double size,
@@ -44,19 +64,9 @@ Capture synth_confocal(const std::vector<PointTarget>& pts, std::size_t nx, std:
     Capture c;
     c.h_format = HFormat::T_Sx_Sy;
     c.shape = {o.bins, nx, ny};
-    c.H.assign(o.bins * nx * ny, 0.0f);
     c.sensor_grid = WallGrid::regular({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, size, size, nx, ny);
     c.laser_grid = c.sensor_grid;
-    c.delta_t = o.delta_t;
-    c.t_start = o.t_start;
-    std::size_t s = nx * ny;
-    for (std::size_t i = 0; i < s; ++i)
-        for (auto& p : pts) {
-            double t;
-            double a = contribution(p.position, p.weight, c.sensor_grid.xyz[i], c.sensor_grid.xyz[i], o, t);
-            splat(&c.H[i], s, o, t, a);
-        }
-    c.scene_info = {{"original_format", "SYNTHETIC"}};
+    synthesize(c, pts, o);
     return c;
 }
 
@@ -65,20 +75,10 @@ Capture synth_single_laser(const std::vector<PointTarget>& pts, const Vec3& lase
     Capture c;
     c.h_format = HFormat::T_Sx_Sy;
     c.shape = {o.bins, nx, ny};
-    c.H.assign(o.bins * nx * ny, 0.0f);
     c.sensor_grid = WallGrid::regular({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, size, size, nx, ny);
     c.laser_grid = WallGrid::list({laser}, {Vec3(0, 0, 1)});
     c.laser_grid.format = GridFormat::N_3;
-    c.delta_t = o.delta_t;
-    c.t_start = o.t_start;
-    std::size_t s = nx * ny;
-    for (std::size_t i = 0; i < s; ++i)
-        for (auto& p : pts) {
-            double t;
-            double a = contribution(p.position, p.weight, laser, c.sensor_grid.xyz[i], o, t);
-            splat(&c.H[i], s, o, t, a);
-        }
-    c.scene_info = {{"original_format", "SYNTHETIC"}};
+    synthesize(c, pts, o);
     return c;
 }
 
@@ -89,18 +89,7 @@ Capture synth_exhaustive(const std::vector<PointTarget>& pts, std::size_t lx, st
     c.shape = {o.bins, lx, ly, nx, ny};
     c.sensor_grid = WallGrid::regular({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, size, size, nx, ny);
     c.laser_grid = WallGrid::regular({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, size, size, lx, ly);
-    std::size_t s = lx * ly * nx * ny;
-    c.H.assign(o.bins * s, 0.0f);
-    c.delta_t = o.delta_t;
-    c.t_start = o.t_start;
-    for (std::size_t l = 0; l < lx * ly; ++l)
-        for (std::size_t i = 0; i < nx * ny; ++i)
-            for (auto& p : pts) {
-                double t;
-                double a = contribution(p.position, p.weight, c.laser_grid.xyz[l], c.sensor_grid.xyz[i], o, t);
-                splat(&c.H[l * nx * ny + i], s, o, t, a);
-            }
-    c.scene_info = {{"original_format", "SYNTHETIC"}};
+    synthesize(c, pts, o);
     return c;
 }
 

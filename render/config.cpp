@@ -6,6 +6,7 @@
 
 #include "core/config.h"
 #include "core/error.h"
+#include "core/memory.h"
 
 namespace nlos::render {
 

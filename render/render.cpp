@@ -3,9 +3,8 @@
 #include <filesystem>
 #include <memory>
 
-#include <tbb/global_control.h>
-
 #include "core/error.h"
+#include "core/threads.h"
 #include "core/units.h"
 #include "render/integrator.h"
 #include "render/sensor.h"
@@ -77,11 +76,6 @@ RenderOutput render_scene(const Scene& scene, RenderConfig cfg, const RenderRun&
     return finish_render(scene, plan, R);
 }
 
-static std::unique_ptr<tbb::global_control> limit_threads(int threads) {
-    if (threads <= 0) return nullptr;
-    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
-}
-
 RenderPlan plan_render(const Scene& scene, RenderConfig cfg, const RenderRun& run) {
     cfg.wall = scene.wall();
     const WallSpec& w = cfg.wall;
@@ -118,7 +112,7 @@ RenderPlan plan_render(const Scene& scene, RenderConfig cfg, const RenderRun& ru
 }
 
 IntegratorResult integrate_range(const Scene& scene, const RenderPlan& plan, std::size_t begin, std::size_t end) {
-    auto gc = limit_threads(plan.threads);
+    const ThreadLimit limit(plan.threads);
     IntegratorOptions opt = plan.opt;
     opt.laser_begin = begin;
     opt.laser_end = end;
@@ -134,7 +128,7 @@ IntegratorResult integrate_range(const Scene& scene, const RenderPlan& plan, std
 }
 
 RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const IntegratorResult& R) {
-    auto gc = limit_threads(plan.threads);
+    const ThreadLimit limit(plan.threads);
     const RenderConfig& cfg = plan.cfg;
     const ScanGeometry& scan = plan.scan;
     const WallSpec& w = cfg.wall;

@@ -5,7 +5,8 @@
 #include <random>
 
 #include "core/error.h"
-#include "recon/resample.h"
+#include "recon/confocal_cube.h"
+#include "recon/square_resampler.h"
 #include "recon/synthetic.h"
 
 using namespace nlos;

@@ -1,14 +1,13 @@
 // nlos._recon: `nlos recon` (apps/cmd_recon.cpp) as a function from a capture to a volume. Every
 // option of `nlos recon --help` is a keyword of the same name (dashes as underscores; -o is
 // `output`), the capture and --method are the positional arguments.
-#include <tbb/global_control.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "core/atomic_file.h"
 #include "core/fft.h"
 #include "core/image.h"
+#include "core/threads.h"
 #include "python/src/bindings.h"
 #include "python/src/call.h"
 #include "recon/method.h"
@@ -111,10 +110,7 @@ py::object recon(py::object capture, const std::string& method, py::dict kwargs,
     auto vo = std::make_shared<VolumeObj>();
     *vo->v = run_call(
         [&] {
-            std::unique_ptr<tbb::global_control> gc;
-            if (p.threads > 0)
-                gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, p.threads);
-            fft_init_threads(p.threads);
+            const ThreadLimit limit(p.threads);
             const FftPolicy& fft = fft_policy();
             if (skip_bins > 0) {
                 skipped = *c;

@@ -1,0 +1,51 @@
+#include "core/memory.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace nlos {
+
+namespace {
+
+// The value of `key` (in kB) in a /proc file, bytes; -1 if absent.
+double read_proc_kb(const char* file, const char* key) {
+    std::ifstream f(file);
+    std::string line;
+    std::string k = key;
+    while (std::getline(f, line)) {
+        if (line.compare(0, k.size(), k) == 0) {
+            std::istringstream is(line.substr(k.size()));
+            double v = 0;
+            is >> v;
+            return v * 1024.0;
+        }
+    }
+    return -1;
+}
+
+}  // namespace
+
+double available_memory_bytes() {
+    double v = read_proc_kb("/proc/meminfo", "MemAvailable:");
+    return v > 0 ? v : 1e15;
+}
+
+double peak_memory_bytes() {
+    double v = read_proc_kb("/proc/self/status", "VmHWM:");
+    return v > 0 ? v : 0;
+}
+
+void check_fits_in_memory(double bytes, const std::string& where, const std::string& what) {
+    double avail = available_memory_bytes();
+    if (!(bytes <= 0.9 * avail)) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "%s needs %.2f GiB but only %.2f GiB of memory is available", what.c_str(),
+                      bytes / (1024.0 * 1024 * 1024), avail / (1024.0 * 1024 * 1024));
+        throw InputError(where, buf);
+    }
+}
+
+}  // namespace nlos

@@ -1,0 +1,16 @@
+// This process's memory: what the machine has available (/proc/meminfo), this process's peak
+// resident set (/proc/self/status), and the check made before a large allocation.
+#pragma once
+#include <string>
+
+namespace nlos {
+
+// MemAvailable from /proc/meminfo, bytes (1e15 if unknown).
+double available_memory_bytes();
+// Peak resident set size of this process so far, bytes (VmHWM; 0 if unknown).
+double peak_memory_bytes();
+// Throws InputError naming `where` unless `bytes` fit in 90% of the available memory; the message
+// says "<what> needs X GiB but only Y GiB of memory is available".
+void check_fits_in_memory(double bytes, const std::string& where, const std::string& what);
+
+}  // namespace nlos
