@@ -21,8 +21,8 @@
 #include <set>
 #include <tuple>
 
-#include "core/capture.h"
 #include "core/error.h"
+#include "core/memory.h"
 
 namespace nlos {
 
