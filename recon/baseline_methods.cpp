@@ -1,4 +1,4 @@
-// Baseline methods register here (bp, fbp, lct, fk, pf-lct): each resolves its grid, checks the
+// The baseline methods' entries (bp, fbp, lct, fk, pf-lct): each resolves its grid, checks the
 // scan type and the memory it will need before any heavy work, runs, resamples its native grid
 // onto the requested one and records every parameter and its run time in Volume.info.
 #include <tbb/global_control.h>
@@ -105,47 +105,63 @@ ConfocalCube prepare_cube(const Capture& c, const Params& p, const Grid3& g, Ext
     return cube;
 }
 
+// lct_reconstruct's and lct_backproject's own bytes for an nx x ny x n cube (phasor: pf-lct's).
+auto lct_bytes(bool phasor) {
+    return [phasor](std::size_t nx, std::size_t ny, std::size_t n) {
+        return lct_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1), phasor);
+    };
+}
+
+// The light-cone methods' common part: the confocal cube (prepare_cube, `extra` the method's own
+// bytes), `reconstruct(cube, info)` on it, its native grid resampled onto `g` and recorded in `v`.
+template <class Extra, class Reconstruct>
+void cube_to_grid(const Capture& c, const Params& p, const Grid3& g, Extra extra, Reconstruct reconstruct, Volume& v) {
+    ConfocalCube cube = prepare_cube(c, p, g, extra, v);
+    NativeVolume nv = reconstruct(cube, v.info);
+    cube = ConfocalCube();
+    resample_to_grid(nv, g, v);
+    record_native(v, nv);
+}
+
+// lct, fk, pf-lct: the volume of `g` from cube_to_grid, with the common fields recorded.
+template <class Extra, class Reconstruct>
+Volume reconstruct_cube(const Capture& c, const Params& p, const Grid3& g, const Timer& timer, Extra extra,
+                        Reconstruct reconstruct) {
+    Volume v = make_volume(g, p);
+    cube_to_grid(c, p, g, extra, reconstruct, v);
+    record_common(v, c, p, timer);
+    return v;
+}
+
 Volume run_lct(const Capture& c, const Params& p) {
     Timer timer;
     ThreadScope ts(p.threads);
     if (!(p.snr > 0)) throw InputError("--snr", "must be positive");
     Grid3 g = resolve_volume(c, p.volume);
-    Volume v = make_volume(g, p);
-    ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
-        return lct_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1), false);
-    }, v);
     LctOptions o;
     o.snr = p.snr;
     o.compensate_falloff = p.compensate_falloff;
-    NativeVolume nv = lct_reconstruct(cube, o, v.info);
-    cube = ConfocalCube();
-    resample_to_grid(nv, g, v);
-    record_native(v, nv);
-    record_common(v, c, p, timer);
-    return v;
+    return reconstruct_cube(c, p, g, timer, lct_bytes(false), [&](const ConfocalCube& cube, nlohmann::json& info) {
+        return lct_reconstruct(cube, o, info);
+    });
 }
 
 Volume run_fk(const Capture& c, const Params& p) {
     Timer timer;
     ThreadScope ts(p.threads);
     Grid3 g = resolve_volume(c, p.volume);
-    Volume v = make_volume(g, p);
-    ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
+    auto fk_bytes = [](std::size_t nx, std::size_t ny, std::size_t n) {
         return fk_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1));
-    }, v);
-    NativeVolume nv = fk_reconstruct(cube, p.compensate_falloff, v.info);
-    cube = ConfocalCube();
-    resample_to_grid(nv, g, v);
-    record_native(v, nv);
-    record_common(v, c, p, timer);
-    return v;
+    };
+    return reconstruct_cube(c, p, g, timer, fk_bytes, [&](const ConfocalCube& cube, nlohmann::json& info) {
+        return fk_reconstruct(cube, p.compensate_falloff, info);
+    });
 }
 
 Volume run_pf_lct(const Capture& c, const Params& p) {
     Timer timer;
     ThreadScope ts(p.threads);
     Grid3 g = resolve_volume(c, p.volume);
-    Volume v = make_volume(g, p);
     require_time_domain(c, p.method);
     PfLctOptions o;
     o.cycles = p.cycles;
@@ -153,15 +169,9 @@ Volume run_pf_lct(const Capture& c, const Params& p) {
     // Checked before the cube is built: the wall spacing of the (midpoint) grid sets the wavelength.
     double spacing = wall_spacing(c) * (!c.is_confocal() && c.laser_grid.size() == 1 ? 0.5 : 1.0);
     o.wavelength = pf_wavelength(p.wavelength, spacing, c.delta_t, p.allow_aliasing);
-    ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
-        return lct_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1), true);
-    }, v);
-    NativeVolume nv = pf_lct_reconstruct(cube, o, v.info);
-    cube = ConfocalCube();
-    resample_to_grid(nv, g, v);
-    record_native(v, nv);
-    record_common(v, c, p, timer);
-    return v;
+    return reconstruct_cube(c, p, g, timer, lct_bytes(true), [&](const ConfocalCube& cube, nlohmann::json& info) {
+        return pf_lct_reconstruct(cube, o, info);
+    });
 }
 
 // bp / fbp: confocal data (and --midpoint) through the light cone (lct_backproject), exact up to
@@ -176,13 +186,9 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
     Volume v = make_volume(g, p);
     const bool light_cone = !p.direct && (c.is_confocal() || p.midpoint);
     if (light_cone) {
-        ConfocalCube cube = prepare_cube(c, p, g, [](std::size_t nx, std::size_t ny, std::size_t n) {
-            return lct_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1), false);
+        cube_to_grid(c, p, g, lct_bytes(false), [&](const ConfocalCube& cube, nlohmann::json& info) {
+            return lct_backproject(cube, p.compensate_falloff, info);
         }, v);
-        NativeVolume nv = lct_backproject(cube, p.compensate_falloff, v.info);
-        cube = ConfocalCube();
-        resample_to_grid(nv, g, v);
-        record_native(v, nv);
     } else {
         check_method_memory(bp_memory_bytes(c, g) * (filtered ? 1.5 : 1.0), p,
                             p.method + " of " + std::to_string(pair_count(c)) + " scan pairs");
@@ -208,31 +214,21 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
     return v;
 }
 
-// Each entry runs with Params::method set to its own name (it names the method in errors and info).
-template <class F>
-std::function<Volume(const Capture&, const Params&)> named(const char* name, F f) {
-    return [name, f](const Capture& c, const Params& p) {
-        Params q = p;
-        q.method = name;
-        return f(c, q);
-    };
-}
-
 }  // namespace
 
-void register_baseline_methods(std::vector<MethodInfo>& out) {
-    out.push_back({"bp", "backprojection: confocal (and --midpoint) through the light cone, else (and --direct) direct "
-                         "ellipsoidal integration, any scan geometry, O(voxels x pairs)",
-                   named("bp", [](const Capture& c, const Params& p) { return run_bp_common(c, p, false); })});
-    out.push_back({"fbp", "filtered backprojection: bp then a 3D Laplacian (--filter laplacian) or LoG (--filter log); "
-                          "auto: LoG on data with a background floor",
-                   named("fbp", [](const Capture& c, const Params& p) { return run_bp_common(c, p, true); })});
-    out.push_back({"lct", "light-cone transform with Wiener filter (O'Toole et al. 2018), confocal or --midpoint",
-                   named("lct", run_lct)});
-    out.push_back({"fk", "f-k migration with Stolt interpolation (Lindell et al. 2019), confocal or --midpoint",
-                   named("fk", run_fk)});
-    out.push_back({"pf-lct", "phasor-field filter, then LCT's light-cone backprojection, magnitude; confocal or --midpoint",
-                   named("pf-lct", run_pf_lct)});
+std::vector<MethodInfo> baseline_methods() {
+    return {
+        {"bp", "backprojection: confocal (and --midpoint) through the light cone, else (and --direct) direct "
+               "ellipsoidal integration, any scan geometry, O(voxels x pairs)",
+         [](const Capture& c, const Params& p) { return run_bp_common(c, p, false); }},
+        {"fbp", "filtered backprojection: bp then a 3D Laplacian (--filter laplacian) or LoG (--filter log); "
+                "auto: LoG on data with a background floor",
+         [](const Capture& c, const Params& p) { return run_bp_common(c, p, true); }},
+        {"lct", "light-cone transform with Wiener filter (O'Toole et al. 2018), confocal or --midpoint", run_lct},
+        {"fk", "f-k migration with Stolt interpolation (Lindell et al. 2019), confocal or --midpoint", run_fk},
+        {"pf-lct", "phasor-field filter, then LCT's light-cone backprojection, magnitude; confocal or --midpoint",
+         run_pf_lct},
+    };
 }
 
 }  // namespace nlos::recon

@@ -1,5 +1,5 @@
 // The reconstruction interface shared by every method: parameters, the volume they fill, and the
-// registry `nlos recon --method NAME` dispatches through.
+// method table (core/registry.h) `nlos recon --method NAME` dispatches through.
 #pragma once
 #include <cmath>
 #include <functional>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/capture.h"
+#include "core/registry.h"
 #include "core/volume.h"
 #include "core/wall_frame.h"
 
@@ -67,19 +68,22 @@ struct Params {
     std::string input_path;           // recorded in Volume.info
 };
 
+// One entry of the method table. Every method reads the fields of Params it documents (there is
+// one Params for all of them); `run` sees Params::method set to `name` whatever the caller passed
+// (methods() sets it: it names the method in errors and in Volume.info).
 struct MethodInfo {
     std::string name;
     std::string description;
     std::function<Volume(const Capture&, const Params&)> run;
 };
 
-// All registered methods, sorted by name.
-const std::vector<MethodInfo>& methods();
-const MethodInfo& find_method(const std::string& name);  // InputError listing the known names
+// The method table, sorted by name: the entries of rsd_methods() and baseline_methods().
+const Registry<MethodInfo>& methods();
+const MethodInfo& find_method(const std::string& name);  // InputError("--method") listing the known names
 
-// Registration hooks, one per source file family; registry.cpp calls each once.
-void register_rsd_methods(std::vector<MethodInfo>& out);
-void register_baseline_methods(std::vector<MethodInfo>& out);
+// Each source file family lists its own entries (name, description, run); methods() joins them.
+std::vector<MethodInfo> rsd_methods();       // rsd_methods.cpp
+std::vector<MethodInfo> baseline_methods();  // baseline_methods.cpp
 
 // The resolved voxel grid for a spec and a capture: axes in the wall frame.
 struct Grid3 {

@@ -5,23 +5,23 @@
 
 namespace nlos::recon {
 
-const std::vector<MethodInfo>& methods() {
-    static const std::vector<MethodInfo> all = [] {
-        std::vector<MethodInfo> v;
-        register_rsd_methods(v);
-        register_baseline_methods(v);
+const Registry<MethodInfo>& methods() {
+    static const Registry<MethodInfo> all = [] {
+        std::vector<MethodInfo> v = rsd_methods();
+        for (MethodInfo& m : baseline_methods()) v.push_back(std::move(m));
         std::sort(v.begin(), v.end(), [](auto& a, auto& b) { return a.name < b.name; });
-        return v;
+        // Each entry runs with Params::method set to its own name (it names the method in errors and info).
+        for (MethodInfo& m : v)
+            m.run = [name = m.name, run = std::move(m.run)](const Capture& c, const Params& p) {
+                Params q = p;
+                q.method = name;
+                return run(c, q);
+            };
+        return Registry<MethodInfo>(std::move(v));
     }();
     return all;
 }
 
-const MethodInfo& find_method(const std::string& name) {
-    for (auto& m : methods())
-        if (m.name == name) return m;
-    std::string known;
-    for (auto& m : methods()) known += (known.empty() ? "" : ", ") + m.name;
-    throw InputError("--method", "unknown method '" + name + "' (known: " + known + ")");
-}
+const MethodInfo& find_method(const std::string& name) { return methods().get(name, "--method", "method"); }
 
 }  // namespace nlos::recon
