@@ -1,8 +1,10 @@
 // Parameter checks shared by the scene generators: each throws InputError("scene <kind>: <name>").
 #pragma once
 #include <cmath>
+#include <initializer_list>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "core/error.h"
 #include "core/vec.h"
@@ -25,6 +27,10 @@ inline void require_finite(const std::string& kind, const std::string& name, con
 }
 inline void require_positive(const std::string& kind, const std::string& name, double v) {
     if (!(std::isfinite(v) && v > 0)) throw InputError(param_where(kind, name), "must be positive, got " + num(v));
+}
+// Each (name, value) of `values` in turn, as above.
+inline void require_positive(const std::string& kind, std::initializer_list<std::pair<const char*, double>> values) {
+    for (auto& [name, v] : values) require_positive(kind, name, v);
 }
 inline void require_nonnegative(const std::string& kind, const std::string& name, double v) {
     if (!(std::isfinite(v) && v >= 0)) throw InputError(param_where(kind, name), "must be >= 0, got " + num(v));

@@ -89,11 +89,9 @@ Mesh plane_rect(const std::string& name, int axis, double value, const Vec3& lo,
 
 SceneModel room_scene(const RoomParams& p) {
     const std::string k = "room";
-    require_positive(k, "width", p.width);
-    require_positive(k, "height", p.height);
+    require_positive(k, {{"width", p.width}, {"height", p.height}});
     require_finite(k, "floor_y", p.floor_y);
-    require_positive(k, "near", p.near);
-    require_positive(k, "far", p.far);
+    require_positive(k, {{"near", p.near}, {"far", p.far}});
     // The furnishings below need about 1.2 m of depth and 1.5 m of width.
     if (p.far - p.near < 1.2) throw InputError("scene room: far", "must be at least 1.2 m beyond near");
     if (p.width < 1.5) throw InputError("scene room: width", "must be at least 1.5 m");
@@ -141,9 +139,7 @@ SceneModel room_scene(const RoomParams& p) {
 
 SceneModel shelf_scene(const ShelfParams& p) {
     const std::string k = "shelf";
-    require_positive(k, "width", p.width);
-    require_positive(k, "depth", p.depth);
-    require_positive(k, "front", p.front);
+    require_positive(k, {{"width", p.width}, {"depth", p.depth}, {"front", p.front}});
     require_finite(k, "floor_y", p.floor_y);
     require_positive(k, "level_gap", p.level_gap);
     if (p.levels < 1 || p.levels > 8) throw InputError("scene shelf: levels", "must be between 1 and 8");

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 #include <sstream>
+#include <utility>
 
 #include "core/error.h"
 #include "scenes/generators.h"
@@ -26,47 +28,13 @@ std::vector<ParamSpec> with_placement(std::vector<ParamSpec> own) {
     return own;
 }
 
-const std::vector<SceneKind> kKinds = {
-    {"patch", "a flat two-sided rectangle; rotation 0 faces the wall (normal -z)",
-     with_placement({{"width", "0.2", "width along the local x axis (m)"},
-                     {"height", "0.2", "height along the local y axis (m)"}})},
-    {"text", "letters and digits as thin two-sided plates (stroke font: A-Z, 0-9, i, space)",
-     with_placement({{"text", "4", "the characters, e.g. 4, 44i, NLOS, S"},
-                     {"height", "0.5", "character height including the stroke (m)"},
-                     {"stroke_width", "0.06", "stroke width (m), at most height/4"},
-                     {"spacing", "0.1", "gap between characters (m)"}})},
-    {"bars", "a resolution bar chart: groups of equal bars and gaps, widths decreasing",
-     with_placement({{"widths", "0.08,0.06,0.04,0.03,0.02", "bar (= gap) width of each group (m)"},
-                     {"bars", "3", "bars per group"},
-                     {"length", "0.3", "bar length (m)"},
-                     {"group_gap", "0.06", "gap between groups (m)"}})},
-    {"three_patches", "the three patches of the thesis's Fig. 1.2: a and c parallel, c's normals miss the aperture",
-     {{"size", "0.3", "side of each square patch (m)"},
-      {"tilt_deg", "30", "yaw of patches a and c (deg)"},
-      {"offset", "0.35", "a at x = +offset, c at x = -offset (m)"},
-      {"depth", "0.7", "z of patches a and c (m)"},
-      {"depth_b", "1", "z of patch b, facing the wall at x = 0 (m)"},
-      {"aperture", "1", "side of the scanned square aperture centred on the wall (m)"},
-      {"albedo", "0.8", "diffuse albedo in [0, 1]"}}},
-    {"room", "floor, back and side walls, an occluder, diffuse and glossy objects from near to far",
-     {{"width", "2.5", "room width along x (m)"},
-      {"height", "2.2", "wall height above the floor (m)"},
-      {"floor_y", "-1", "floor height (m)"},
-      {"near", "0.5", "depth where floor and side walls start; the near target's depth (m)"},
-      {"far", "2.5", "depth of the back wall (m)"}}},
-    {"shelf", "a shelf unit with boards holding boxes and plates at several depths",
-     {{"width", "1.2", "shelf width (m)"},
-      {"depth", "0.4", "board depth (m)"},
-      {"front", "0.8", "depth of the front edge (m)"},
-      {"floor_y", "-1", "height of the lowest board (m)"},
-      {"level_gap", "0.45", "vertical distance between boards (m)"},
-      {"levels", "4", "number of boards"}}},
-};
+}  // namespace
 
-// Typed access to the parameter strings of one kind, with defaults.
-class Args {
+// The parameter strings of one kind, defaults filled in, read as text, numbers, lists, a vector or
+// the placement's rotation; a malformed value is an InputError naming the kind and parameter.
+class SceneArgs {
 public:
-    Args(const SceneKind& kind, const std::map<std::string, std::string>& values) : kind_(kind) {
+    SceneArgs(const SceneKind& kind, const std::map<std::string, std::string>& values) : kind_(kind) {
         for (auto& p : kind.params) v_[p.name] = p.default_value;
         for (auto& [k, val] : values) {
             if (!v_.count(k)) {
@@ -113,83 +81,113 @@ private:
     std::map<std::string, std::string> v_;
 };
 
+namespace {
+
+// Reads the parameters `fields` names, in order, into the members they point to.
+template <class P>
+P& read_numbers(const SceneArgs& a, P& p, std::initializer_list<std::pair<const char*, double P::*>> fields) {
+    for (auto& [name, member] : fields) p.*member = a.number(name);
+    return p;
+}
+
+// The placement every flat kind shares (kPlacement).
+template <class P>
+P placed(P p, const SceneArgs& a) {
+    p.center = a.vec3("center");
+    p.rotation = a.rotation();
+    p.albedo = a.number("albedo");
+    return p;
+}
+
 }  // namespace
 
-const std::vector<SceneKind>& scene_kinds() { return kKinds; }
-
-const SceneKind* find_scene_kind(const std::string& name) {
-    for (auto& k : kKinds)
-        if (k.name == name) return &k;
-    return nullptr;
+const Registry<SceneKind>& scene_kinds() {
+    static const Registry<SceneKind> kinds({
+        {"patch", "a flat two-sided rectangle; rotation 0 faces the wall (normal -z)",
+         with_placement({{"width", "0.2", "width along the local x axis (m)"},
+                         {"height", "0.2", "height along the local y axis (m)"}}),
+         [](const SceneArgs& a) {
+             using P = PatchParams;
+             P p;
+             return patch_scene(placed(read_numbers(a, p, {{"width", &P::width}, {"height", &P::height}}), a));
+         }},
+        {"text", "letters and digits as thin two-sided plates (stroke font: A-Z, 0-9, i, space)",
+         with_placement({{"text", "4", "the characters, e.g. 4, 44i, NLOS, S"},
+                         {"height", "0.5", "character height including the stroke (m)"},
+                         {"stroke_width", "0.06", "stroke width (m), at most height/4"},
+                         {"spacing", "0.1", "gap between characters (m)"}}),
+         [](const SceneArgs& a) {
+             using P = TextParams;
+             P p;
+             p.text = a.text("text");
+             read_numbers(a, p, {{"height", &P::height}, {"stroke_width", &P::stroke_width}, {"spacing", &P::spacing}});
+             return text_scene(placed(p, a));
+         }},
+        {"bars", "a resolution bar chart: groups of equal bars and gaps, widths decreasing",
+         with_placement({{"widths", "0.08,0.06,0.04,0.03,0.02", "bar (= gap) width of each group (m)"},
+                         {"bars", "3", "bars per group", true},
+                         {"length", "0.3", "bar length (m)"},
+                         {"group_gap", "0.06", "gap between groups (m)"}}),
+         [](const SceneArgs& a) {
+             using P = BarsParams;
+             P p;
+             p.widths = a.list("widths");
+             p.bars = a.integer("bars");
+             read_numbers(a, p, {{"length", &P::length}, {"group_gap", &P::group_gap}});
+             return bars_scene(placed(p, a));
+         }},
+        {"three_patches", "the three patches of the thesis's Fig. 1.2: a and c parallel, c's normals miss the aperture",
+         {{"size", "0.3", "side of each square patch (m)"},
+          {"tilt_deg", "30", "yaw of patches a and c (deg)"},
+          {"offset", "0.35", "a at x = +offset, c at x = -offset (m)"},
+          {"depth", "0.7", "z of patches a and c (m)"},
+          {"depth_b", "1", "z of patch b, facing the wall at x = 0 (m)"},
+          {"aperture", "1", "side of the scanned square aperture centred on the wall (m)"},
+          {"albedo", "0.8", "diffuse albedo in [0, 1]"}},
+         [](const SceneArgs& a) {
+             using P = ThreePatchesParams;
+             P p;
+             return three_patches_scene(read_numbers(a, p, {{"size", &P::size}, {"tilt_deg", &P::tilt_deg},
+                                                            {"offset", &P::offset}, {"depth", &P::depth},
+                                                            {"depth_b", &P::depth_b}, {"aperture", &P::aperture},
+                                                            {"albedo", &P::albedo}}));
+         }},
+        {"room", "floor, back and side walls, an occluder, diffuse and glossy objects from near to far",
+         {{"width", "2.5", "room width along x (m)"},
+          {"height", "2.2", "wall height above the floor (m)"},
+          {"floor_y", "-1", "floor height (m)"},
+          {"near", "0.5", "depth where floor and side walls start; the near target's depth (m)"},
+          {"far", "2.5", "depth of the back wall (m)"}},
+         [](const SceneArgs& a) {
+             using P = RoomParams;
+             P p;
+             return room_scene(read_numbers(a, p, {{"width", &P::width}, {"height", &P::height},
+                                                   {"floor_y", &P::floor_y}, {"near", &P::near}, {"far", &P::far}}));
+         }},
+        {"shelf", "a shelf unit with boards holding boxes and plates at several depths",
+         {{"width", "1.2", "shelf width (m)"},
+          {"depth", "0.4", "board depth (m)"},
+          {"front", "0.8", "depth of the front edge (m)"},
+          {"floor_y", "-1", "height of the lowest board (m)"},
+          {"level_gap", "0.45", "vertical distance between boards (m)"},
+          {"levels", "4", "number of boards", true}},
+         [](const SceneArgs& a) {
+             using P = ShelfParams;
+             P p;
+             read_numbers(a, p, {{"width", &P::width}, {"depth", &P::depth}, {"front", &P::front},
+                                 {"floor_y", &P::floor_y}, {"level_gap", &P::level_gap}});
+             p.levels = a.integer("levels");
+             return shelf_scene(p);
+         }},
+    });
+    return kinds;
 }
 
 SceneModel build_scene(const std::string& kind, const std::map<std::string, std::string>& values) {
-    const SceneKind* sk = find_scene_kind(kind);
-    if (!sk) {
-        std::string known;
-        for (auto& k : kKinds) known += (known.empty() ? "" : ", ") + k.name;
-        throw InputError("scene", "unknown kind '" + kind + "' (known: " + known + ")");
-    }
-    Args a(*sk, values);
-    SceneModel s;
-    if (kind == "patch") {
-        PatchParams p;
-        p.width = a.number("width");
-        p.height = a.number("height");
-        p.center = a.vec3("center");
-        p.rotation = a.rotation();
-        p.albedo = a.number("albedo");
-        s = patch_scene(p);
-    } else if (kind == "text") {
-        TextParams p;
-        p.text = a.text("text");
-        p.height = a.number("height");
-        p.stroke_width = a.number("stroke_width");
-        p.spacing = a.number("spacing");
-        p.center = a.vec3("center");
-        p.rotation = a.rotation();
-        p.albedo = a.number("albedo");
-        s = text_scene(p);
-    } else if (kind == "bars") {
-        BarsParams p;
-        p.widths = a.list("widths");
-        p.bars = a.integer("bars");
-        p.length = a.number("length");
-        p.group_gap = a.number("group_gap");
-        p.center = a.vec3("center");
-        p.rotation = a.rotation();
-        p.albedo = a.number("albedo");
-        s = bars_scene(p);
-    } else if (kind == "three_patches") {
-        ThreePatchesParams p;
-        p.size = a.number("size");
-        p.tilt_deg = a.number("tilt_deg");
-        p.offset = a.number("offset");
-        p.depth = a.number("depth");
-        p.depth_b = a.number("depth_b");
-        p.aperture = a.number("aperture");
-        p.albedo = a.number("albedo");
-        s = three_patches_scene(p);
-    } else if (kind == "room") {
-        RoomParams p;
-        p.width = a.number("width");
-        p.height = a.number("height");
-        p.floor_y = a.number("floor_y");
-        p.near = a.number("near");
-        p.far = a.number("far");
-        s = room_scene(p);
-    } else {
-        ShelfParams p;
-        p.width = a.number("width");
-        p.depth = a.number("depth");
-        p.front = a.number("front");
-        p.floor_y = a.number("floor_y");
-        p.level_gap = a.number("level_gap");
-        p.levels = a.integer("levels");
-        s = shelf_scene(p);
-    }
+    const SceneKind& k = scene_kinds().get(kind, "scene", "kind");
+    SceneModel s = k.build(SceneArgs(k, values));
     std::string gen = "nlos scene " + kind;
-    for (auto& [k, v] : values) gen += " --" + k + " " + v;
+    for (auto& [key, v] : values) gen += " --" + key + " " + v;
     s.generator = gen;
     return s;
 }
@@ -197,7 +195,7 @@ SceneModel build_scene(const std::string& kind, const std::map<std::string, std:
 std::string scene_kinds_help() {
     std::ostringstream o;
     o << "Kinds and parameters (default in brackets):\n";
-    for (auto& k : kKinds) {
+    for (auto& k : scene_kinds()) {
         o << "  " << k.name << ": " << k.description << "\n";
         for (auto& p : k.params) o << "      --" << p.name << " [" << p.default_value << "]  " << p.help << "\n";
     }
