@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
 #include "core/error.h"
 #include "scenes/generators.h"
+#include "scenes/scene_kinds.h"
 #include "scenes/stroke_font.h"
 
 namespace fs = std::filesystem;
@@ -32,30 +34,22 @@ std::string num(double v) {
     return o.str();
 }
 
-struct Def {
-    const char* key;
-    double value;
-    bool integer;
-};
-
-const std::vector<Def> kPlacement = {{"x", 0, false},         {"y", 0, false},         {"depth", 0.8, false},
-                                     {"yaw_deg", 0, false},   {"pitch_deg", 0, false}, {"roll_deg", 0, false},
-                                     {"albedo", 0.8, false},  {"metallic", 0, false},  {"roughness", 1, false}};
-
-std::vector<Def> defs_of(Family f) {
-    switch (f) {
-        case Family::Letters: return {{"height", 0.4, false}, {"stroke_width", 0.05, false}, {"spacing", 0.08, false}, {"length", 1, true}};
-        case Family::Patches: return {{"count", 1, true}, {"width", 0.3, false}, {"height", 0.3, false}};
-        case Family::Composition: return {{"count", 3, true}, {"size", 0.25, false}};
-        case Family::Shelf: return {{"width", 1.2, false}, {"depth", 0.4, false}, {"front", 0.8, false}, {"floor_y", -1, false}, {"level_gap", 0.45, false}, {"levels", 4, true}};
-        case Family::Room: return {{"width", 2.5, false}, {"height", 2.2, false}, {"floor_y", -1, false}, {"near", 0.5, false}, {"far", 2.5, false}};
-        case Family::Models: return {{"size", 0.4, false}};
-    }
-    return {};
+// The placement parameters of the placed families (depth: the default depth).
+std::vector<FamilyParam> with_placement(std::vector<FamilyParam> own, double depth = 0.8) {
+    own.insert(own.end(), {{"x", 0, false},         {"y", 0, false},         {"depth", depth, false},
+                           {"yaw_deg", 0, false},   {"pitch_deg", 0, false}, {"roll_deg", 0, false},
+                           {"albedo", 0.8, false},  {"metallic", 0, false},  {"roughness", 1, false}});
+    return own;
 }
-bool placed(Family f) { return f != Family::Shelf && f != Family::Room; }
 
-const std::vector<std::string> kNames = {"letters", "patches", "composition", "shelf", "room", "models"};
+// A scene kind's parameters as the family's: the same names, defaults and integer flags.
+std::vector<FamilyParam> params_of_kind(const std::string& kind) {
+    std::vector<FamilyParam> out;
+    for (const scenes::ParamSpec& p : scenes::scene_kinds().get(kind, "dataset", "scene kind").params)
+        out.push_back({p.name, std::strtod(p.default_value.c_str(), nullptr), p.integer});
+    return out;
+}
+
 const std::vector<std::string> kKinds = {"patch", "box", "sphere", "letter"};
 const std::string kDefaultCharset = "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
 
@@ -133,9 +127,243 @@ double letters_radius(const FamilySpec& f) {
     return 0.5 * std::hypot(w, tp.height);
 }
 
+// --- Each family's checks of its config entry (after its parameters are parsed): they read the
+// entry's other keys into f and return the bounding radius of its largest object (placed families).
+
+double parse_letters(ConfigNode& n, const std::string&, FamilySpec& f) {
+    auto pw = [&](const std::string& k) { return n.where(k); };
+    if (n.has("strings")) {
+        const auto& s = n.raw("strings");
+        if (!s.is_array() || s.empty()) throw InputError(pw("strings"), "must be a non-empty list of strings");
+        for (auto& e : s) {
+            if (!e.is_string() || e.get<std::string>().empty()) throw InputError(pw("strings"), "must be non-empty strings");
+            f.strings.push_back(e.get<std::string>());
+        }
+        if (n.has("charset")) throw InputError(pw("charset"), "give either strings or charset and length");
+    } else {
+        f.charset = n.get_string("charset", kDefaultCharset);
+        if (f.charset.empty()) throw InputError(pw("charset"), "must not be empty");
+    }
+    for (const std::string& s : f.strings.empty() ? std::vector<std::string>{f.charset} : f.strings)
+        for (char c : s)
+            if (!scenes::find_glyph(c))
+                throw InputError(pw(f.strings.empty() ? "charset" : "strings"),
+                                 std::string("no glyph for '") + c + "' (supported: " + scenes::supported_characters() + ")");
+    require_within(f.p("length"), pw("length"), 1, 64);
+    require_within(f.p("height"), pw("height"), 1e-3, 10);
+    require_within(f.p("stroke_width"), pw("stroke_width"), 1e-4, 10);
+    if (f.p("stroke_width").max() > 0.25 * f.p("height").min())
+        throw InputError(pw("stroke_width"), "must be at most a quarter of the smallest height");
+    require_within(f.p("spacing"), pw("spacing"), 0, 10);
+    return letters_radius(f);
+}
+
+double parse_patches(ConfigNode& n, const std::string&, FamilySpec& f) {
+    require_within(f.p("count"), n.where("count"), 1, 64);
+    require_within(f.p("width"), n.where("width"), 1e-3, 10);
+    require_within(f.p("height"), n.where("height"), 1e-3, 10);
+    return 0.5 * std::hypot(f.p("width").max(), f.p("height").max());
+}
+
+double parse_composition(ConfigNode& n, const std::string&, FamilySpec& f) {
+    auto pw = [&](const std::string& k) { return n.where(k); };
+    require_within(f.p("count"), pw("count"), 1, 32);
+    require_within(f.p("size"), pw("size"), 1e-3, 10);
+    if (n.has("kinds")) {
+        const auto& k = n.raw("kinds");
+        if (!k.is_array() || k.empty()) throw InputError(pw("kinds"), "must be a non-empty list");
+        for (auto& e : k) {
+            if (!e.is_string() || std::find(kKinds.begin(), kKinds.end(), e.get<std::string>()) == kKinds.end())
+                throw InputError(pw("kinds"), "each kind must be patch, box, sphere or letter");
+            f.kinds.push_back(e.get<std::string>());
+        }
+    } else {
+        f.kinds = kKinds;
+    }
+    f.charset = n.get_string("charset", kDefaultCharset);
+    for (char c : f.charset)
+        if (!scenes::find_glyph(c)) throw InputError(pw("charset"), std::string("no glyph for '") + c + "'");
+    return kRadiusPerSize * f.p("size").max();
+}
+
+double parse_shelf(ConfigNode& n, const std::string&, FamilySpec& f) {
+    require_within(f.p("levels"), n.where("levels"), 1, 8);
+    if (f.p("front").min() < kWallGap)
+        throw InputError(n.where("front"),
+                         "the shelf cannot fit in front of the wall: front must be at least " + num(kWallGap) + " m");
+    return 0;
+}
+
+double parse_room(ConfigNode& n, const std::string&, FamilySpec& f) {
+    if (f.p("near").min() < kWallGap)
+        throw InputError(n.where("near"),
+                         "the room cannot fit in front of the wall: near must be at least " + num(kWallGap) + " m");
+    if (f.p("far").min() - f.p("near").max() < 1.2)
+        throw InputError(n.where("far"), "must be at least 1.2 m beyond near for every draw (far.min - near.max >= 1.2)");
+    return 0;
+}
+
+double parse_models(ConfigNode& n, const std::string& base_dir, FamilySpec& f) {
+    std::string folder = n.require_string("folder");
+    fs::path p(folder);
+    if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
+    f.folder = p.string();
+    if (!fs::is_directory(p)) throw InputError(n.where("folder"), "\"" + f.folder + "\" is not a directory");
+    load_models(f);
+    if (f.models.empty()) throw InputError(n.where("folder"), "\"" + f.folder + "\" holds no .gltf or .glb model");
+    require_within(f.p("size"), n.where("size"), 1e-3, 10);
+    return kRadiusPerSize * f.p("size").max();
+}
+
+// --- Each family's scene for one item's draws.
+
+void build_letters(const FamilySpec& f, const Draw& d, FamilyScene& out) {
+    nlohmann::json obj = {{"kind", "letters"}};
+    scenes::TextParams tp;
+    tp.text = draw_text(f, d, "letters");
+    tp.height = d.value(f.p("height"), "letters.height");
+    tp.stroke_width = d.value(f.p("stroke_width"), "letters.stroke_width");
+    tp.spacing = d.value(f.p("spacing"), "letters.spacing");
+    tp.center = position(f, d, "letters", d.value(f.p("depth"), "letters.depth"), obj);
+    tp.rotation = rotation(f, d, "letters", obj);
+    scenes::Material m = look(f, d, "letters", "letters", obj);
+    out.scene = scenes::text_scene(tp);
+    set_material(out.scene, 0, m);
+    obj["text"] = tp.text;
+    obj["size"] = {{"height", tp.height}, {"stroke_width", tp.stroke_width}, {"spacing", tp.spacing},
+                   {"width", scenes::text_width(tp)}};
+    out.objects.push_back(obj);
+}
+
+void build_patches(const FamilySpec& f, const Draw& d, FamilyScene& out) {
+    long long count = d.integer(f.p("count"), "count");
+    for (long long k = 0; k < count; ++k) {
+        std::string key = "objects[" + std::to_string(k) + "]";
+        nlohmann::json obj = {{"kind", "patch"}, {"name", "patch_" + std::to_string(k)}};
+        scenes::PatchParams pp;
+        pp.name = obj["name"];
+        pp.width = d.value(f.p("width"), key + ".width");
+        pp.height = d.value(f.p("height"), key + ".height");
+        pp.center = position(f, d, key, d.value(f.p("depth"), key + ".depth"), obj);
+        pp.rotation = rotation(f, d, key, obj);
+        scenes::Material m = look(f, d, key, pp.name, obj);
+        scenes::Mesh mesh = scenes::make_patch(pp);
+        mesh.material = m;
+        out.scene.meshes.push_back(std::move(mesh));
+        obj["size"] = {{"width", pp.width}, {"height", pp.height}};
+        out.objects.push_back(obj);
+    }
+    out.params["count"] = count;
+}
+
+// One object of a composition, of `kind`, centred at c.
+void add_composed(const FamilySpec& f, const Draw& d, const std::string& key, const std::string& kind,
+                  const std::string& name, double size, const Vec3& c, const scenes::Rotation& r, scenes::Material m,
+                  nlohmann::json& obj, FamilyScene& out) {
+    if (kind == "patch") {
+        scenes::PatchParams pp;
+        pp.name = name;
+        pp.width = pp.height = size;
+        pp.center = c;
+        pp.rotation = r;
+        scenes::Mesh mesh = scenes::make_patch(pp);
+        mesh.material = m;
+        out.scene.meshes.push_back(std::move(mesh));
+    } else if (kind == "box") {
+        m.double_sided = false;  // a closed solid
+        out.scene.meshes.push_back(scenes::make_box(name, c, Vec3(size, size, size), m));
+        obj.erase("rotation_deg");
+    } else if (kind == "sphere") {
+        m.double_sided = false;
+        out.scene.meshes.push_back(scenes::make_sphere(name, c, 0.5 * size, 16, m));
+        obj.erase("rotation_deg");
+    } else {
+        scenes::TextParams tp;
+        tp.text = std::string(1, f.charset[d.index(f.charset.size(), key + ".char")]);
+        tp.height = size;
+        tp.stroke_width = 0.15 * size;
+        tp.center = c;
+        tp.rotation = r;
+        std::size_t from = out.scene.meshes.size();
+        append(out.scene, scenes::text_scene(tp), name + "_");
+        set_material(out.scene, from, m);
+        obj["text"] = tp.text;
+    }
+}
+
+void build_composition(const FamilySpec& f, const Draw& d, FamilyScene& out) {
+    long long count = d.integer(f.p("count"), "count");
+    const Param& dp = f.p("depth");
+    for (long long k = 0; k < count; ++k) {
+        std::string key = "objects[" + std::to_string(k) + "]";
+        std::string kind = f.kinds[d.index(f.kinds.size(), key + ".kind")];
+        std::string name = "obj" + std::to_string(k) + "_" + kind;
+        nlohmann::json obj = {{"kind", kind}, {"name", name}};
+        // Object k in the k-th of `count` depth slabs: nearer objects occlude farther ones.
+        double u = dp.kind == Param::Kind::Range ? (k + d.uniform(key + ".slab")) / double(count) : 0.0;
+        if (d.mode() != Draw::Mode::Random) u = d.mode() == Draw::Mode::High ? 1.0 : 0.0;
+        double depth = dp.kind == Param::Kind::Range ? dp.lo + u * (dp.hi - dp.lo) : d.value(dp, key + ".depth");
+        double size = d.value(f.p("size"), key + ".size");
+        Vec3 c = position(f, d, key, depth, obj);
+        scenes::Rotation r = rotation(f, d, key, obj);
+        scenes::Material m = look(f, d, key, name, obj);
+        obj["size"] = size;
+        add_composed(f, d, key, kind, name, size, c, r, m, obj, out);
+        out.objects.push_back(obj);
+    }
+    out.params["count"] = count;
+}
+
+// shelf, room: the scene kind of the family's name with each parameter drawn (keyed by its name).
+// A value reaches the kind as the shortest text that reads back as the same double.
+void build_scene_kind(const FamilySpec& f, const Draw& d, FamilyScene& out) {
+    const scenes::SceneKind& kind = scenes::scene_kinds().get(f.name, f.where, "scene kind");
+    std::map<std::string, std::string> text;
+    for (const scenes::ParamSpec& p : kind.params) {
+        const Param& fp = f.p(p.name);
+        nlohmann::json v = p.integer ? nlohmann::json(d.integer(fp, p.name)) : nlohmann::json(d.value(fp, p.name));
+        text[p.name] = v.dump();
+        out.params[p.name] = v;
+    }
+    out.scene = scenes::build_scene(kind.name, text);
+    out.objects.push_back({{"kind", f.name}, {"params", out.params}});
+}
+
+void build_models(const FamilySpec& f, const Draw& d, FamilyScene& out) {
+    std::size_t mi = d.index(f.models.size(), "model");
+    nlohmann::json obj = {{"kind", "model"}, {"model", fs::path(f.models[mi].file).filename().string()}};
+    double size = d.value(f.p("size"), "model.size");
+    Vec3 c = position(f, d, "model", d.value(f.p("depth"), "model.depth"), obj);
+    scenes::Rotation r = rotation(f, d, "model", obj);
+    scenes::Material m = look(f, d, "model", "model", obj);
+    obj["size"] = size;
+    add_model(f, mi, size, c, r, m, "model", out.scene);
+    out.objects.push_back(obj);
+}
+
 }  // namespace
 
-const std::vector<std::string>& family_names() { return kNames; }
+const Registry<FamilyKind>& family_kinds() {
+    static const Registry<FamilyKind> kinds({
+        {"letters", "a string of stroke-font letters / digits as thin plates",
+         with_placement({{"height", 0.4, false}, {"stroke_width", 0.05, false}, {"spacing", 0.08, false},
+                         {"length", 1, true}}),
+         true, parse_letters, build_letters},
+        {"patches", "planar rectangles, each with its own size, position and rotation",
+         with_placement({{"count", 1, true}, {"width", 0.3, false}, {"height", 0.3, false}}), true, parse_patches,
+         build_patches},
+        // Spread over depth and laterally overlapping by default.
+        {"composition", "objects (patch, box, sphere, letter) in depth order, nearer ones occluding farther ones",
+         with_placement({{"count", 3, true}, {"size", 0.25, false}}, 0.9), true, parse_composition, build_composition},
+        {"shelf", "the shelf scene kind with its dimensions drawn", params_of_kind("shelf"), false, parse_shelf,
+         build_scene_kind},
+        {"room", "the room scene kind with its dimensions drawn", params_of_kind("room"), false, parse_room,
+         build_scene_kind},
+        {"models", "glTF models from a folder, each placed with a drawn pose, scale and material",
+         with_placement({{"size", 0.4, false}}), true, parse_models, build_models},
+    });
+    return kinds;
+}
 
 nlohmann::json FamilySpec::to_json() const {
     nlohmann::json j = {{"family", name}, {"weight", weight}};
@@ -143,8 +371,8 @@ nlohmann::json FamilySpec::to_json() const {
     if (!strings.empty()) j["strings"] = strings;
     if (!charset.empty()) j["charset"] = charset;
     if (!kinds.empty()) j["kinds"] = kinds;
-    if (placed(family)) j["double_sided"] = double_sided;
-    if (family == Family::Models) {
+    if (family->placed) j["double_sided"] = double_sided;
+    if (!models.empty()) {  // the models family
         nlohmann::json files = nlohmann::json::array();
         for (auto& m : models) files.push_back(fs::path(m.file).filename().string());
         j["models"] = files;
@@ -156,116 +384,28 @@ FamilySpec parse_family(ConfigNode& n, const std::string& base_dir) {
     FamilySpec f;
     f.where = n.where();
     f.name = n.require_string("family");
-    auto it = std::find(kNames.begin(), kNames.end(), f.name);
-    if (it == kNames.end()) {
-        std::string all;
-        for (auto& k : kNames) all += (all.empty() ? "" : ", ") + k;
-        throw InputError(n.where("family"), "unknown family \"" + f.name + "\" (known: " + all + ")");
-    }
-    f.family = static_cast<Family>(it - kNames.begin());
+    f.family = family_kinds().find(f.name);
+    if (!f.family)
+        throw InputError(n.where("family"),
+                         "unknown family \"" + f.name + "\" (known: " + family_kinds().names() + ")");
     f.weight = n.get_number("weight", 1.0);
     if (!(std::isfinite(f.weight) && f.weight > 0)) throw InputError(n.where("weight"), "must be positive");
-    std::vector<Def> defs = defs_of(f.family);
-    if (placed(f.family)) defs.insert(defs.end(), kPlacement.begin(), kPlacement.end());
-    if (f.family == Family::Composition) {  // spread over depth and laterally overlapping by default
-        for (auto& d : defs)
-            if (std::string(d.key) == "depth") d.value = 0.9;
-    }
-    for (const Def& d : defs) f.params[d.key] = parse_param(n, d.key, d.value, d.integer);
-
-    auto pw = [&](const std::string& k) { return n.where(k); };
-    if (placed(f.family)) {
-        require_within(f.p("albedo"), pw("albedo"), 0, 1);
-        require_within(f.p("metallic"), pw("metallic"), 0, 1);
-        require_within(f.p("roughness"), pw("roughness"), 0, 1);
-        for (const char* k : {"yaw_deg", "pitch_deg", "roll_deg"}) require_within(f.p(k), pw(k), -360, 360);
+    for (const FamilyParam& d : f.family->params) f.params[d.key] = parse_param(n, d.key, d.value, d.integer);
+    if (f.family->placed) {
+        require_within(f.p("albedo"), n.where("albedo"), 0, 1);
+        require_within(f.p("metallic"), n.where("metallic"), 0, 1);
+        require_within(f.p("roughness"), n.where("roughness"), 0, 1);
+        for (const char* k : {"yaw_deg", "pitch_deg", "roll_deg"}) require_within(f.p(k), n.where(k), -360, 360);
         f.double_sided = n.get_bool("double_sided", true);
     }
-    double radius = 0;  // bounding radius of the largest object
-    switch (f.family) {
-        case Family::Letters: {
-            if (n.has("strings")) {
-                const auto& s = n.raw("strings");
-                if (!s.is_array() || s.empty()) throw InputError(pw("strings"), "must be a non-empty list of strings");
-                for (auto& e : s) {
-                    if (!e.is_string() || e.get<std::string>().empty()) throw InputError(pw("strings"), "must be non-empty strings");
-                    f.strings.push_back(e.get<std::string>());
-                }
-                if (n.has("charset")) throw InputError(pw("charset"), "give either strings or charset and length");
-            } else {
-                f.charset = n.get_string("charset", kDefaultCharset);
-                if (f.charset.empty()) throw InputError(pw("charset"), "must not be empty");
-            }
-            for (const std::string& s : f.strings.empty() ? std::vector<std::string>{f.charset} : f.strings)
-                for (char c : s)
-                    if (!scenes::find_glyph(c))
-                        throw InputError(pw(f.strings.empty() ? "charset" : "strings"),
-                                         std::string("no glyph for '") + c + "' (supported: " + scenes::supported_characters() + ")");
-            require_within(f.p("length"), pw("length"), 1, 64);
-            require_within(f.p("height"), pw("height"), 1e-3, 10);
-            require_within(f.p("stroke_width"), pw("stroke_width"), 1e-4, 10);
-            if (f.p("stroke_width").max() > 0.25 * f.p("height").min())
-                throw InputError(pw("stroke_width"), "must be at most a quarter of the smallest height");
-            require_within(f.p("spacing"), pw("spacing"), 0, 10);
-            radius = letters_radius(f);
-            break;
-        }
-        case Family::Patches:
-            require_within(f.p("count"), pw("count"), 1, 64);
-            require_within(f.p("width"), pw("width"), 1e-3, 10);
-            require_within(f.p("height"), pw("height"), 1e-3, 10);
-            radius = 0.5 * std::hypot(f.p("width").max(), f.p("height").max());
-            break;
-        case Family::Composition: {
-            require_within(f.p("count"), pw("count"), 1, 32);
-            require_within(f.p("size"), pw("size"), 1e-3, 10);
-            if (n.has("kinds")) {
-                const auto& k = n.raw("kinds");
-                if (!k.is_array() || k.empty()) throw InputError(pw("kinds"), "must be a non-empty list");
-                for (auto& e : k) {
-                    if (!e.is_string() || std::find(kKinds.begin(), kKinds.end(), e.get<std::string>()) == kKinds.end())
-                        throw InputError(pw("kinds"), "each kind must be patch, box, sphere or letter");
-                    f.kinds.push_back(e.get<std::string>());
-                }
-            } else {
-                f.kinds = kKinds;
-            }
-            f.charset = n.get_string("charset", kDefaultCharset);
-            for (char c : f.charset)
-                if (!scenes::find_glyph(c)) throw InputError(pw("charset"), std::string("no glyph for '") + c + "'");
-            radius = kRadiusPerSize * f.p("size").max();
-            break;
-        }
-        case Family::Shelf:
-            require_within(f.p("levels"), pw("levels"), 1, 8);
-            if (f.p("front").min() < kWallGap)
-                throw InputError(pw("front"), "the shelf cannot fit in front of the wall: front must be at least " + num(kWallGap) + " m");
-            break;
-        case Family::Room:
-            if (f.p("near").min() < kWallGap)
-                throw InputError(pw("near"), "the room cannot fit in front of the wall: near must be at least " + num(kWallGap) + " m");
-            if (f.p("far").min() - f.p("near").max() < 1.2)
-                throw InputError(pw("far"), "must be at least 1.2 m beyond near for every draw (far.min - near.max >= 1.2)");
-            break;
-        case Family::Models: {
-            std::string folder = n.require_string("folder");
-            fs::path p(folder);
-            if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
-            f.folder = p.string();
-            if (!fs::is_directory(p)) throw InputError(pw("folder"), "\"" + f.folder + "\" is not a directory");
-            load_models(f);
-            if (f.models.empty()) throw InputError(pw("folder"), "\"" + f.folder + "\" holds no .gltf or .glb model");
-            require_within(f.p("size"), pw("size"), 1e-3, 10);
-            radius = kRadiusPerSize * f.p("size").max();
-            break;
-        }
-    }
-    if (placed(f.family)) {
+    const double radius = f.family->parse(n, base_dir, f);  // bounding radius of the largest object
+    if (f.family->placed) {
         double nearest = f.p("depth").min() - radius;
         if (nearest < kWallGap)
-            throw InputError(pw("depth"), "objects up to " + num(2 * radius) + " m across cannot fit in front of the wall at depth " +
-                                              num(f.p("depth").min()) + " m (the nearest depth must be at least " +
-                                              num(radius + kWallGap) + " m)");
+            throw InputError(n.where("depth"), "objects up to " + num(2 * radius) +
+                                                   " m across cannot fit in front of the wall at depth " +
+                                                   num(f.p("depth").min()) + " m (the nearest depth must be at least " +
+                                                   num(radius + kWallGap) + " m)");
     }
     // The generators' own checks, at both ends of every range.
     for (bool high : {false, true}) {
@@ -284,136 +424,7 @@ FamilyScene make_family_scene(const FamilySpec& f, const Draw& d) {
     out.scene.generator = "nlos dataset (" + f.name + ")";
     out.objects = nlohmann::json::array();
     out.params = nlohmann::json::object();
-    switch (f.family) {
-        case Family::Letters: {
-            nlohmann::json obj = {{"kind", "letters"}};
-            scenes::TextParams tp;
-            tp.text = draw_text(f, d, "letters");
-            tp.height = d.value(f.p("height"), "letters.height");
-            tp.stroke_width = d.value(f.p("stroke_width"), "letters.stroke_width");
-            tp.spacing = d.value(f.p("spacing"), "letters.spacing");
-            tp.center = position(f, d, "letters", d.value(f.p("depth"), "letters.depth"), obj);
-            tp.rotation = rotation(f, d, "letters", obj);
-            scenes::Material m = look(f, d, "letters", "letters", obj);
-            out.scene = scenes::text_scene(tp);
-            set_material(out.scene, 0, m);
-            obj["text"] = tp.text;
-            obj["size"] = {{"height", tp.height}, {"stroke_width", tp.stroke_width}, {"spacing", tp.spacing},
-                           {"width", scenes::text_width(tp)}};
-            out.objects.push_back(obj);
-            break;
-        }
-        case Family::Patches: {
-            long long count = d.integer(f.p("count"), "count");
-            for (long long k = 0; k < count; ++k) {
-                std::string key = "objects[" + std::to_string(k) + "]";
-                nlohmann::json obj = {{"kind", "patch"}, {"name", "patch_" + std::to_string(k)}};
-                scenes::PatchParams pp;
-                pp.name = obj["name"];
-                pp.width = d.value(f.p("width"), key + ".width");
-                pp.height = d.value(f.p("height"), key + ".height");
-                pp.center = position(f, d, key, d.value(f.p("depth"), key + ".depth"), obj);
-                pp.rotation = rotation(f, d, key, obj);
-                scenes::Material m = look(f, d, key, pp.name, obj);
-                scenes::Mesh mesh = scenes::make_patch(pp);
-                mesh.material = m;
-                out.scene.meshes.push_back(std::move(mesh));
-                obj["size"] = {{"width", pp.width}, {"height", pp.height}};
-                out.objects.push_back(obj);
-            }
-            out.params["count"] = count;
-            break;
-        }
-        case Family::Composition: {
-            long long count = d.integer(f.p("count"), "count");
-            const Param& dp = f.p("depth");
-            for (long long k = 0; k < count; ++k) {
-                std::string key = "objects[" + std::to_string(k) + "]";
-                std::string kind = f.kinds[d.index(f.kinds.size(), key + ".kind")];
-                std::string name = "obj" + std::to_string(k) + "_" + kind;
-                nlohmann::json obj = {{"kind", kind}, {"name", name}};
-                // Object k in the k-th of `count` depth slabs: nearer objects occlude farther ones.
-                double u = dp.kind == Param::Kind::Range ? (k + d.uniform(key + ".slab")) / double(count) : 0.0;
-                if (d.mode() != Draw::Mode::Random) u = d.mode() == Draw::Mode::High ? 1.0 : 0.0;
-                double depth = dp.kind == Param::Kind::Range ? dp.lo + u * (dp.hi - dp.lo) : d.value(dp, key + ".depth");
-                double size = d.value(f.p("size"), key + ".size");
-                Vec3 c = position(f, d, key, depth, obj);
-                scenes::Rotation r = rotation(f, d, key, obj);
-                scenes::Material m = look(f, d, key, name, obj);
-                obj["size"] = size;
-                if (kind == "patch") {
-                    scenes::PatchParams pp;
-                    pp.name = name;
-                    pp.width = pp.height = size;
-                    pp.center = c;
-                    pp.rotation = r;
-                    scenes::Mesh mesh = scenes::make_patch(pp);
-                    mesh.material = m;
-                    out.scene.meshes.push_back(std::move(mesh));
-                } else if (kind == "box") {
-                    m.double_sided = false;  // a closed solid
-                    out.scene.meshes.push_back(scenes::make_box(name, c, Vec3(size, size, size), m));
-                    obj.erase("rotation_deg");
-                } else if (kind == "sphere") {
-                    m.double_sided = false;
-                    out.scene.meshes.push_back(scenes::make_sphere(name, c, 0.5 * size, 16, m));
-                    obj.erase("rotation_deg");
-                } else {
-                    scenes::TextParams tp;
-                    tp.text = std::string(1, f.charset[d.index(f.charset.size(), key + ".char")]);
-                    tp.height = size;
-                    tp.stroke_width = 0.15 * size;
-                    tp.center = c;
-                    tp.rotation = r;
-                    std::size_t from = out.scene.meshes.size();
-                    append(out.scene, scenes::text_scene(tp), name + "_");
-                    set_material(out.scene, from, m);
-                    obj["text"] = tp.text;
-                }
-                out.objects.push_back(obj);
-            }
-            out.params["count"] = count;
-            break;
-        }
-        case Family::Shelf: {
-            scenes::ShelfParams sp;
-            sp.width = d.value(f.p("width"), "width");
-            sp.depth = d.value(f.p("depth"), "depth");
-            sp.front = d.value(f.p("front"), "front");
-            sp.floor_y = d.value(f.p("floor_y"), "floor_y");
-            sp.level_gap = d.value(f.p("level_gap"), "level_gap");
-            sp.levels = static_cast<int>(d.integer(f.p("levels"), "levels"));
-            out.scene = scenes::shelf_scene(sp);
-            out.params = {{"width", sp.width}, {"depth", sp.depth}, {"front", sp.front},
-                          {"floor_y", sp.floor_y}, {"level_gap", sp.level_gap}, {"levels", sp.levels}};
-            out.objects.push_back({{"kind", "shelf"}, {"params", out.params}});
-            break;
-        }
-        case Family::Room: {
-            scenes::RoomParams rp;
-            rp.width = d.value(f.p("width"), "width");
-            rp.height = d.value(f.p("height"), "height");
-            rp.floor_y = d.value(f.p("floor_y"), "floor_y");
-            rp.near = d.value(f.p("near"), "near");
-            rp.far = d.value(f.p("far"), "far");
-            out.scene = scenes::room_scene(rp);
-            out.params = {{"width", rp.width}, {"height", rp.height}, {"floor_y", rp.floor_y}, {"near", rp.near}, {"far", rp.far}};
-            out.objects.push_back({{"kind", "room"}, {"params", out.params}});
-            break;
-        }
-        case Family::Models: {
-            std::size_t mi = d.index(f.models.size(), "model");
-            nlohmann::json obj = {{"kind", "model"}, {"model", fs::path(f.models[mi].file).filename().string()}};
-            double size = d.value(f.p("size"), "model.size");
-            Vec3 c = position(f, d, "model", d.value(f.p("depth"), "model.depth"), obj);
-            scenes::Rotation r = rotation(f, d, "model", obj);
-            scenes::Material m = look(f, d, "model", "model", obj);
-            obj["size"] = size;
-            add_model(f, mi, size, c, r, m, "model", out.scene);
-            out.objects.push_back(obj);
-            break;
-        }
-    }
+    f.family->build(f, d, out);
     out.scene.name = "dataset " + f.name;
     out.scene.generator = "nlos dataset (" + f.name + ")";
     return out;

@@ -104,19 +104,21 @@ void remove_stale(const ItemPaths& p) {
     fs::remove(p.failed, ec);
 }
 
+// What was drawn for the item under which config, recorded alike in its captures and its sidecar.
+nlohmann::json drawn(const DatasetSpec& s, const ItemPlan& p) {
+    return {{"config_digest", s.digest},
+            {"family", s.families[p.family].name},
+            {"params", p.scene.params},
+            {"objects", p.scene.objects}};
+}
+
 void annotate(Capture& c, const DatasetSpec& s, const ItemPlan& p) {
     nlohmann::json& info = c.scene_info;
     if (info.contains("render")) info["render"].erase("seconds");  // timings go to the sidecar
     info["config_file"] = p.paths.stem + ".json";
     info["scene_file"] = p.paths.stem + ".gltf";
-    info["dataset"] = {{"name", s.name},
-                       {"seed", s.seed},
-                       {"item", p.index},
-                       {"item_seed", p.seed},
-                       {"config_digest", s.digest},
-                       {"family", s.families[p.family].name},
-                       {"params", p.scene.params},
-                       {"objects", p.scene.objects}};
+    info["dataset"] = drawn(s, p);
+    info["dataset"].update({{"name", s.name}, {"seed", s.seed}, {"item", p.index}, {"item_seed", p.seed}});
 }
 
 }  // namespace
@@ -193,14 +195,11 @@ nlohmann::json render_item(const DatasetSpec& s, const ItemPlan& p, const render
         bounce_files.push_back(rel(s, p.paths.bounces[k]));
     }
     const nlohmann::json& gt = out.capture.scene_info["ground_truth"];
-    nlohmann::json side = {
+    nlohmann::json side = drawn(s, p);
+    side.update({
         {"item", p.index},
         {"seed", p.seed},
         {"dataset", s.name},
-        {"config_digest", s.digest},
-        {"family", s.families[p.family].name},
-        {"params", p.scene.params},
-        {"objects", p.scene.objects},
         {"capture_config", p.capture},
         {"files", {{"scene", rel(s, p.paths.scene)}, {"capture", rel(s, p.paths.capture)}, {"bounces", bounce_files}}},
         {"totals",
@@ -213,7 +212,7 @@ nlohmann::json render_item(const DatasetSpec& s, const ItemPlan& p, const render
           {"hidden_triangles", scene.hidden_triangle_count()},
           {"hidden_area", scene.hidden_area()},
           {"gt_hit_fraction", gt.value("hit_fraction", 0.0)}}},
-        {"timing", {{"render_seconds", render_seconds}, {"item_seconds", timer.seconds()}, {"ranks", size}, {"threads", run.threads}}}};
+        {"timing", {{"render_seconds", render_seconds}, {"item_seconds", timer.seconds()}, {"ranks", size}, {"threads", run.threads}}}});
     write_text(p.paths.sidecar, side.dump(1) + "\n");
     return side;
 }
