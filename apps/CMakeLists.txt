@@ -1,4 +1,4 @@
-# Every apps/cmd_*.cpp registers one subcommand of `nlos` through apps/command.h.
+# Every apps/cmd_*.cpp defines one subcommand of `nlos`, an entry of the table in main.cpp (apps/command.h).
 file(GLOB NLOS_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(nlos ${NLOS_APP_SOURCES})
 target_link_libraries(nlos PRIVATE nlos_core nlos_render nlos_recon nlos_analysis nlos_scenes nlos_dataset CLI11::CLI11)

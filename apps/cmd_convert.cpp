@@ -12,7 +12,7 @@ struct ConvertArgs {
     nlos::MatReadOptions mat;
 };
 
-const nlos::app::Registration reg("convert", "Convert a capture (Zaragoza HDF5, LCT/f-k .mat, tal) to tal's HDF5", [](CLI::App& app) {
+std::function<int()> setup(CLI::App& app) {
     auto a = std::make_shared<ConvertArgs>();
     app.add_option("input", a->input, "Input capture")->required();
     app.add_option("-o,--output", a->output, "Output tal HDF5 file")->required();
@@ -27,6 +27,10 @@ const nlos::app::Registration reg("convert", "Convert a capture (Zaragoza HDF5, 
         nlos::write_capture(a->output, c);
         return 0;
     });
-});
+}
 
 }  // namespace
+
+nlos::app::Command nlos::app::convert_command() {
+    return {"convert", "Convert a capture (Zaragoza HDF5, LCT/f-k .mat, tal) to tal's HDF5", setup};
+}

@@ -69,46 +69,49 @@ int run(const DatasetArgs& a, nlos::dataset::Comm& comm, bool& validated) {
     return st.failed > 0 ? 1 : 0;
 }
 
-const nlos::app::Registration reg(
-    "dataset", "Render a synthetic dataset (randomised scenes and captures) from a dataset config", [](CLI::App& app) {
-        auto a = std::make_shared<DatasetArgs>();
-        app.add_option("config", a->config, "Dataset config (JSON; see docs/dataset.md)")->required();
-        app.add_option("-o,--output-dir", a->output, "Output folder (default: the config's \"output_dir\")");
-        app.add_option("--shard", a->shard, "Render only items i with i % n == k (job arrays)");
-        app.add_option("--item", a->items, "Render only these items (repeatable; regenerates them alone)");
-        app.add_option("--limit", a->limit, "Render at most N items in this run (per process)");
-        app.add_option("--threads", a->threads, "Worker threads per process (0: all cores); outputs do not depend on it")
-            ->check(CLI::NonNegativeNumber);
-        app.add_flag("--split-points", a->split, "Under MPI: split each item's scan points over the ranks (large captures)");
-        app.add_flag("--mpi", a->mpi, "Initialise MPI even if no MPI launcher is detected");
-        app.add_flag("--force", a->force, "Redo items that are already complete");
-        app.add_flag("--check", a->check, "Validate the config and draw every item's scene; render nothing");
-        app.add_flag("--manifest-only", a->manifest, "Only rebuild manifest.jsonl and summary.json (after a job array)");
-        app.add_flag("-q,--quiet", a->quiet, "No per-item progress lines");
-        return std::function<int()>([a]() {
-            using namespace nlos::dataset;
-            if (!mpi_available() && launched_by_mpirun() && launcher_size() > 1)
-                throw nlos::InputError("mpirun", "started as " + std::to_string(launcher_size()) +
-                                                     " processes, but this nlos was built without MPI: each would render every "
-                                                     "item; use --shard k/n, or build with MPI");
-            std::unique_ptr<Comm> comm = (a->mpi || (launched_by_mpirun() && mpi_available())) ? make_mpi_comm() : make_serial_comm();
-            bool validated = false;
-            if (comm->size() == 1) return run(*a, *comm, validated);
-            // Under MPI every rank validates the same config and fails the same way (rank 0
-            // reports it); any later error may be one rank's alone and must end every rank.
-            try {
-                return run(*a, *comm, validated);
-            } catch (const std::exception& e) {
-                bool input = dynamic_cast<const nlos::InputError*>(&e) != nullptr;
-                if (!validated) {
-                    if (comm->rank() == 0) std::fprintf(stderr, "error: %s\n", e.what());
-                    return input ? 2 : 1;
-                }
-                std::fprintf(stderr, "error: [rank %d] %s\n", comm->rank(), e.what());
-                comm->abort(input ? 2 : 1);
+std::function<int()> setup(CLI::App& app) {
+    auto a = std::make_shared<DatasetArgs>();
+    app.add_option("config", a->config, "Dataset config (JSON; see docs/dataset.md)")->required();
+    app.add_option("-o,--output-dir", a->output, "Output folder (default: the config's \"output_dir\")");
+    app.add_option("--shard", a->shard, "Render only items i with i % n == k (job arrays)");
+    app.add_option("--item", a->items, "Render only these items (repeatable; regenerates them alone)");
+    app.add_option("--limit", a->limit, "Render at most N items in this run (per process)");
+    app.add_option("--threads", a->threads, "Worker threads per process (0: all cores); outputs do not depend on it")
+        ->check(CLI::NonNegativeNumber);
+    app.add_flag("--split-points", a->split, "Under MPI: split each item's scan points over the ranks (large captures)");
+    app.add_flag("--mpi", a->mpi, "Initialise MPI even if no MPI launcher is detected");
+    app.add_flag("--force", a->force, "Redo items that are already complete");
+    app.add_flag("--check", a->check, "Validate the config and draw every item's scene; render nothing");
+    app.add_flag("--manifest-only", a->manifest, "Only rebuild manifest.jsonl and summary.json (after a job array)");
+    app.add_flag("-q,--quiet", a->quiet, "No per-item progress lines");
+    return std::function<int()>([a]() {
+        using namespace nlos::dataset;
+        if (!mpi_available() && launched_by_mpirun() && launcher_size() > 1)
+            throw nlos::InputError("mpirun", "started as " + std::to_string(launcher_size()) +
+                                                 " processes, but this nlos was built without MPI: each would render every "
+                                                 "item; use --shard k/n, or build with MPI");
+        std::unique_ptr<Comm> comm = (a->mpi || (launched_by_mpirun() && mpi_available())) ? make_mpi_comm() : make_serial_comm();
+        bool validated = false;
+        if (comm->size() == 1) return run(*a, *comm, validated);
+        // Under MPI every rank validates the same config and fails the same way (rank 0
+        // reports it); any later error may be one rank's alone and must end every rank.
+        try {
+            return run(*a, *comm, validated);
+        } catch (const std::exception& e) {
+            bool input = dynamic_cast<const nlos::InputError*>(&e) != nullptr;
+            if (!validated) {
+                if (comm->rank() == 0) std::fprintf(stderr, "error: %s\n", e.what());
                 return input ? 2 : 1;
             }
-        });
+            std::fprintf(stderr, "error: [rank %d] %s\n", comm->rank(), e.what());
+            comm->abort(input ? 2 : 1);
+            return input ? 2 : 1;
+        }
     });
+}
 
 }  // namespace
+
+nlos::app::Command nlos::app::dataset_command() {
+    return {"dataset", "Render a synthetic dataset (randomised scenes and captures) from a dataset config", setup};
+}

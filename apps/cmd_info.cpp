@@ -18,7 +18,7 @@ void print_grid(const char* name, const nlos::WallGrid& g) {
     std::printf(" points, x [%.4g, %.4g] y [%.4g, %.4g] z [%.4g, %.4g] m\n", lo.x, hi.x, lo.y, hi.y, lo.z, hi.z);
 }
 
-const nlos::app::Registration reg("info", "Print the shape, grids, time window and totals of a capture", [](CLI::App& app) {
+std::function<int()> setup(CLI::App& app) {
     auto path = std::make_shared<std::string>();
     app.add_option("capture", *path, "Capture file (tal HDF5, Zaragoza HDF5, LCT/f-k .mat)")->required();
     return std::function<int()>([path]() {
@@ -54,6 +54,10 @@ const nlos::app::Registration reg("info", "Print the shape, grids, time window a
             std::printf("original format: %s\n", c.scene_info["original_format"].get<std::string>().c_str());
         return 0;
     });
-});
+}
 
 }  // namespace
+
+nlos::app::Command nlos::app::info_command() {
+    return {"info", "Print the shape, grids, time window and totals of a capture", setup};
+}

@@ -17,7 +17,7 @@ struct KindOptions {
     std::map<std::string, CLI::Option*> options;
 };
 
-const nlos::app::Registration reg("scene", "Write a parametric hidden scene (patch, letters, bars, ...) as glTF 2.0", [](CLI::App& app) {
+std::function<int()> setup(CLI::App& app) {
     app.require_subcommand(1);
     auto kinds = std::make_shared<std::vector<std::unique_ptr<KindOptions>>>();
     for (const auto& k : nlos::scenes::scene_kinds()) {
@@ -54,6 +54,10 @@ const nlos::app::Registration reg("scene", "Write a parametric hidden scene (pat
         }
         return 1;
     });
-});
+}
 
 }  // namespace
+
+nlos::app::Command nlos::app::scene_command() {
+    return {"scene", "Write a parametric hidden scene (patch, letters, bars, ...) as glTF 2.0", setup};
+}

@@ -1,5 +1,5 @@
-// Subcommand registry of the `nlos` executable: each apps/cmd_*.cpp defines one static
-// Registration that adds its CLI11 subcommand and returns the function that runs it.
+// The subcommands of the `nlos` executable: one table (commands(), main.cpp) of entries, each
+// defined by its apps/cmd_<name>.cpp (core/registry.h describes the shape every table shares).
 #pragma once
 #include <functional>
 #include <string>
@@ -7,19 +7,30 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/registry.h"
+
 namespace nlos::app {
 
-// setup(app) adds options to the subcommand and returns the action to run (exit code).
+// setup(sub) adds the subcommand's options (its parameters) to `sub` and returns the action to
+// run once they are parsed: the exit code (main turns an InputError into exit code 2 and any
+// other exception into 1).
 using Setup = std::function<std::function<int()>(CLI::App&)>;
 
-struct Registration {
-    Registration(std::string name, std::string description, Setup setup);
-};
-
-struct CommandEntry {
+struct Command {
     std::string name, description;
     Setup setup;
 };
-std::vector<CommandEntry>& commands();
+
+// Every subcommand, by name (the order of `nlos --help`).
+const Registry<Command>& commands();
+
+// The entries, one per apps/cmd_<name>.cpp.
+Command analyze_command();
+Command convert_command();
+Command dataset_command();
+Command info_command();
+Command recon_command();
+Command render_command();
+Command scene_command();
 
 }  // namespace nlos::app

@@ -1,6 +1,5 @@
 // nlos: render, reconstruct and analyse non-line-of-sight captures.
 // Exit codes: 0 success, 2 bad input (file, key, argument), 1 internal failure.
-#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <map>
@@ -11,13 +10,10 @@
 
 namespace nlos::app {
 
-std::vector<CommandEntry>& commands() {
-    static std::vector<CommandEntry> c;
-    return c;
-}
-
-Registration::Registration(std::string name, std::string description, Setup setup) {
-    commands().push_back({std::move(name), std::move(description), std::move(setup)});
+const Registry<Command>& commands() {
+    static const Registry<Command> table({analyze_command(), convert_command(), dataset_command(), info_command(),
+                                          recon_command(), render_command(), scene_command()});
+    return table;
 }
 
 }  // namespace nlos::app
@@ -31,9 +27,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string(NLOS_VERSION));
     std::map<CLI::App*, std::function<int()>> actions;
-    auto& cmds = commands();
-    std::sort(cmds.begin(), cmds.end(), [](auto& a, auto& b) { return a.name < b.name; });
-    for (auto& c : cmds) {
+    for (auto& c : commands()) {
         CLI::App* sub = app.add_subcommand(c.name, c.description);
         actions[sub] = c.setup(*sub);
     }
