@@ -15,9 +15,9 @@ namespace nlos::analysis {
 
 struct ConeAnalysis {
     Vec3 p;
-    Vec3 axis;                 // unit: the normalised mean sampled direction, pointing into the scene (+z side)
-    Vec3 e1, e2;               // azimuth frame about the axis: e1 along the wall's x as far as possible
-    double tilt_deg = 0;       // angle between the axis and the wall normal
+    Vec3 axis;                    // unit: the normalised mean sampled direction, pointing into the scene (+z side)
+    Vec3 e1, e2;                  // azimuth frame about the axis: e1 along the wall's x as far as possible
+    double tilt_deg = 0;          // angle between the axis and the wall normal
     double m_min = 0, m_max = 0;  // range of |u_l + u_s| (2 for confocal)
     std::size_t pairs = 0;
     // Convex hull of the sampled directions in the gnomonic projection about the axis

@@ -27,8 +27,8 @@ namespace {
 
 // A perceptually ordered dark-to-bright map (five stops, close to matplotlib's inferno).
 void colour(double t, float* rgb) {
-    static const float stops[5][3] = {{0.0f, 0.0f, 0.02f}, {0.34f, 0.06f, 0.43f}, {0.73f, 0.21f, 0.33f},
-                                      {0.98f, 0.55f, 0.04f}, {0.99f, 1.0f, 0.64f}};
+    static const float stops[5][3] = {
+        {0.0f, 0.0f, 0.02f}, {0.34f, 0.06f, 0.43f}, {0.73f, 0.21f, 0.33f}, {0.98f, 0.55f, 0.04f}, {0.99f, 1.0f, 0.64f}};
     t = std::clamp(t, 0.0, 1.0) * 4;
     int i = std::min(3, static_cast<int>(t));
     double f = t - i;
@@ -65,7 +65,9 @@ void write_plot_png(const std::string& path, const std::vector<PlotSeries>& seri
     auto put = [&](long px, long py, float r, float g, float b) {
         if (px < 0 || py < 0 || px >= long(width) || py >= long(height)) return;
         float* p = &rgb[3 * (std::size_t(py) * width + std::size_t(px))];
-        p[0] = r; p[1] = g; p[2] = b;
+        p[0] = r;
+        p[1] = g;
+        p[2] = b;
     };
     long w = long(width) - 2 * m, h = long(height) - 2 * m;
     for (int k = 0; k <= 10; ++k) {
@@ -87,7 +89,8 @@ void write_plot_png(const std::string& path, const std::vector<PlotSeries>& seri
             for (int k = 0; k <= steps; ++k) {
                 double px = x0 + (x1 - x0) * k / steps, py = y0 + (y1 - y0) * k / steps;
                 for (int dx = -1; dx <= 1; ++dx)
-                    for (int dy = -1; dy <= 1; ++dy) put(long(std::lround(px)) + dx, long(std::lround(py)) + dy, s.r, s.g, s.b);
+                    for (int dy = -1; dy <= 1; ++dy)
+                        put(long(std::lround(px)) + dx, long(std::lround(py)) + dy, s.r, s.g, s.b);
             }
         }
     }

@@ -77,7 +77,8 @@ void validate_layout(const Layout& l, const std::string& where) {
 
 void validate_point(const Vec3& p, const std::string& where) {
     if (!is_finite(p)) throw InputError(where, "point is not finite");
-    if (!(p.z > 0)) throw InputError(where, "point must be in the hidden scene (z > 0), got z = " + std::to_string(p.z));
+    if (!(p.z > 0))
+        throw InputError(where, "point must be in the hidden scene (z > 0), got z = " + std::to_string(p.z));
 }
 
 }  // namespace nlos::analysis

@@ -91,7 +91,11 @@ double bilinear(const std::vector<float>& img, const std::vector<double>& x, con
                 double py) {
     std::size_t nx = x.size(), ny = y.size();
     auto locate = [](const std::vector<double>& a, double p, std::size_t& i, double& t) {
-        if (a.size() == 1) { i = 0; t = 0; return std::abs(p - a[0]) < 1e-12; }
+        if (a.size() == 1) {
+            i = 0;
+            t = 0;
+            return std::abs(p - a[0]) < 1e-12;
+        }
         double h = (a.back() - a.front()) / (a.size() - 1);
         double u = (p - a.front()) / h;
         if (u < 0 || u > a.size() - 1) return false;
@@ -103,7 +107,8 @@ double bilinear(const std::vector<float>& img, const std::vector<double>& x, con
     double tx, ty;
     if (!locate(x, px, i, tx) || !locate(y, py, j, ty)) return 0;
     auto at = [&](std::size_t a, std::size_t b) { return double(img[std::min(a, nx - 1) * ny + std::min(b, ny - 1)]); };
-    return (1 - tx) * ((1 - ty) * at(i, j) + ty * at(i, j + 1)) + tx * ((1 - ty) * at(i + 1, j) + ty * at(i + 1, j + 1));
+    return (1 - tx) * ((1 - ty) * at(i, j) + ty * at(i, j + 1)) +
+           tx * ((1 - ty) * at(i + 1, j) + ty * at(i + 1, j + 1));
 }
 
 }  // namespace
@@ -185,7 +190,8 @@ GroundTruthMaps parse_ground_truth(const nlohmann::json& j0, const std::string& 
             if (!a[i].is_array() || a[i].size() != ny)
                 throw InputError(where, std::string("scene_info.ground_truth.") + k + ": ragged array");
             for (std::size_t jj = 0; jj < ny; ++jj) {
-                if (!a[i][jj].is_number()) throw InputError(where, std::string("scene_info.ground_truth.") + k + ": not a number");
+                if (!a[i][jj].is_number())
+                    throw InputError(where, std::string("scene_info.ground_truth.") + k + ": not a number");
                 out[i * ny + jj] = a[i][jj].get<float>();
             }
         }

@@ -28,7 +28,8 @@ DepthError depth_error(const std::vector<float>& est, const std::vector<float>& 
 double psnr(const std::vector<float>& a, const std::vector<float>& b, double peak = 1.0);
 // Mean structural similarity (Wang et al. 2004): Gaussian window sigma 1.5 truncated at 5 pixels,
 // K1 = 0.01, K2 = 0.03, dynamic range `peak`; windows are renormalised at the borders.
-double ssim(const std::vector<float>& a, const std::vector<float>& b, std::size_t nx, std::size_t ny, double peak = 1.0);
+double ssim(const std::vector<float>& a, const std::vector<float>& b, std::size_t nx, std::size_t ny,
+            double peak = 1.0);
 // Divides by the maximum (all-zero stays zero); negative values clamp to 0.
 std::vector<float> normalized(const std::vector<float>& v);
 
@@ -63,7 +64,7 @@ GroundTruthMaps parse_ground_truth(const nlohmann::json& j, const std::string& w
 struct VolumeScore {
     DepthError depth;
     double psnr = 0, ssim = 0;
-    double resolved_width = -1;  // only with bar groups
+    double resolved_width = -1;                         // only with bar groups
     std::vector<float> est_image, gt_image, est_depth;  // on the ground truth's grid
 };
 // Front projection and depth map of v (depth masked where the maximum is below depth_threshold of

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <complex>
 
+#include "analysis/window.h"
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/units.h"
-#include "analysis/window.h"
 
 namespace nlos::analysis {
 
@@ -34,8 +34,8 @@ Mtf3 numerical_mtf(const Vec3& p, const Layout& layout, const MtfOptions& o) {
     if (o.n > 256) throw InputError("--n", "at most 256 voxels per side");
     if (!(o.window > 0)) throw InputError("--window", "window must be positive");
     if (p.z <= 0.5 * o.window)
-        throw InputError("--window", "window of side " + std::to_string(o.window) + " m around z = " +
-                                         std::to_string(p.z) + " m reaches the wall");
+        throw InputError("--window", "window of side " + std::to_string(o.window) +
+                                         " m around z = " + std::to_string(p.z) + " m reaches the wall");
     if (o.model == MtfModel::Spherical && !layout.confocal())
         throw InputError("--model", "the spherical model needs a confocal layout (use elliptical)");
     double voxel = o.window / o.n;
@@ -49,7 +49,10 @@ Mtf3 numerical_mtf(const Vec3& p, const Layout& layout, const MtfOptions& o) {
     double sigma_t = 1 / (2 * kPi * sigma_nu);
     std::size_t n = o.n;
 
-    struct PairGeo { Vec3 l, s, b; double tp, yp; };
+    struct PairGeo {
+        Vec3 l, s, b;
+        double tp, yp;
+    };
     std::vector<PairGeo> pg;
     pg.reserve(layout.pairs());
     layout.for_each_pair([&](const Vec3& l, const Vec3& s) {
@@ -141,8 +144,9 @@ std::vector<float> Mtf3::slice_yz() const {
     return out;
 }
 
-std::vector<double> measured_half_angles(const Mtf3& m, const ConeAnalysis& cone, const std::vector<double>& azimuth_deg,
-                                         double f_lo, double f_hi, double threshold, double step_deg) {
+std::vector<double> measured_half_angles(const Mtf3& m, const ConeAnalysis& cone,
+                                         const std::vector<double>& azimuth_deg, double f_lo, double f_hi,
+                                         double threshold, double step_deg) {
     std::vector<double> out;
     std::size_t nr = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil((f_hi - f_lo) / (0.25 * m.df))));
     for (double az : azimuth_deg) {

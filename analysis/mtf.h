@@ -20,19 +20,19 @@ MtfModel mtf_model_from_string(const std::string& s);  // InputError for unknown
 
 struct MtfOptions {
     MtfModel model = MtfModel::Planar;
-    double window = 0.25;       // cube side (metres) centred at p
-    std::size_t n = 64;         // voxels per side (even)
-    bool falloff = false;       // include 1/r^2 per leg
-    double nu_c = 45;           // centre path frequency, cycles per metre of path
-    double rel_bandwidth = 0.3; // FWHM of the pulse spectrum relative to nu_c
+    double window = 0.25;        // cube side (metres) centred at p
+    std::size_t n = 64;          // voxels per side (even)
+    bool falloff = false;        // include 1/r^2 per leg
+    double nu_c = 45;            // centre path frequency, cycles per metre of path
+    double rel_bandwidth = 0.3;  // FWHM of the pulse spectrum relative to nu_c
     int threads = 0;
 };
 
 struct Mtf3 {
     std::size_t n = 0;
-    double df = 0;               // FFT bin (cycles/m) = 1 / window
+    double df = 0;  // FFT bin (cycles/m) = 1 / window
     double voxel = 0;
-    std::vector<float> mag;      // |F|, fft-shifted: bin i holds frequency (i - n/2) * df; index (ix*n+iy)*n+iz
+    std::vector<float> mag;  // |F|, fft-shifted: bin i holds frequency (i - n/2) * df; index (ix*n+iy)*n+iz
     float at(std::size_t ix, std::size_t iy, std::size_t iz) const { return mag[(ix * n + iy) * n + iz]; }
     // Trilinear |F| at frequency f (cycles/m); 0 outside the grid.
     double sample(const Vec3& f) const;
@@ -48,8 +48,9 @@ Mtf3 numerical_mtf(const Vec3& p, const Layout& layout, const MtfOptions& o);
 // Boundary angle (deg from cone.axis) of the numerical MTF per azimuth of `cone`: the largest
 // polar angle theta whose maximum |F| over the radial band [f_lo, f_hi] reaches `threshold` times
 // the maximum along that azimuth. Scans theta in `step_deg`.
-std::vector<double> measured_half_angles(const Mtf3& m, const ConeAnalysis& cone, const std::vector<double>& azimuth_deg,
-                                         double f_lo, double f_hi, double threshold = 0.5, double step_deg = 0.25);
+std::vector<double> measured_half_angles(const Mtf3& m, const ConeAnalysis& cone,
+                                         const std::vector<double>& azimuth_deg, double f_lo, double f_hi,
+                                         double threshold = 0.5, double step_deg = 0.25);
 
 // Angular discretisation of the numerical MTF at radius f (deg): one FFT bin (1/window) seen from
 // radius f. The Hann taper's spectrum falls to half its peak exactly one bin off a line, so a

@@ -20,12 +20,14 @@ using cd = std::complex<double>;
 double wave_number(double lambda, Illumination il) { return (il == Illumination::Confocal ? 4 : 2) * kPi / lambda; }
 
 void check_aperture(const Aperture& a, double lambda, Illumination il, const double t[3]) {
-    if (!(a.half_x > 0) || !(a.half_y >= 0) || !(a.spacing > 0)) throw InputError("--aperture", "aperture and spacing must be positive");
+    if (!(a.half_x > 0) || !(a.half_y >= 0) || !(a.spacing > 0))
+        throw InputError("--aperture", "aperture and spacing must be positive");
     if (!(lambda > 0)) throw InputError("--lambda", "wavelength must be positive");
     double eff = il == Illumination::Confocal ? 0.5 * lambda : lambda;
     if (eff < 2 * a.spacing)
-        throw InputError("--lambda", "wall spacing " + std::to_string(a.spacing) + " m aliases an effective wavelength of " +
-                                         std::to_string(eff) + " m (need >= 2x the spacing)");
+        throw InputError("--lambda", "wall spacing " + std::to_string(a.spacing) +
+                                         " m aliases an effective wavelength of " + std::to_string(eff) +
+                                         " m (need >= 2x the spacing)");
     if (!(t[2] > 0)) throw InputError("--target", "target must be in the hidden scene (z > 0)");
     double pts = (2 * a.half_x / a.spacing + 1) * (2 * a.half_y / a.spacing + 1);
     if (pts > 4e6) throw InputError("--spacing", "more than 4 million wall samples");
@@ -45,9 +47,15 @@ void widths(const std::vector<double>& x, const std::vector<double>& v, double l
     std::size_t pk = std::max_element(v.begin(), v.end()) - v.begin();
     double l = x.front(), r = x.back();
     for (std::size_t i = pk; i > 0; --i)
-        if (v[i - 1] < level) { l = x[i - 1] + (level - v[i - 1]) / (v[i] - v[i - 1]) * (x[i] - x[i - 1]); break; }
+        if (v[i - 1] < level) {
+            l = x[i - 1] + (level - v[i - 1]) / (v[i] - v[i - 1]) * (x[i] - x[i - 1]);
+            break;
+        }
     for (std::size_t i = pk; i + 1 < v.size(); ++i)
-        if (v[i + 1] < level) { r = x[i] + (v[i] - level) / (v[i] - v[i + 1]) * (x[i + 1] - x[i]); break; }
+        if (v[i + 1] < level) {
+            r = x[i] + (v[i] - level) / (v[i] - v[i + 1]) * (x[i + 1] - x[i]);
+            break;
+        }
     width = r - l;
     std::size_t il = pk, ir = pk;
     while (il > 0 && v[il - 1] <= v[il]) --il;
@@ -83,7 +91,8 @@ std::vector<std::complex<double>> rsd_focus(const Aperture& a, double lambda, Il
 
 PsfProfile rsd_psf_profile(const Aperture& a, double lambda, Illumination il, const double t[3], double half_range,
                            std::size_t n) {
-    if (n < 5 || !(half_range > 0)) throw InputError("--points", "need at least 5 profile points over a positive range");
+    if (n < 5 || !(half_range > 0))
+        throw InputError("--points", "need at least 5 profile points over a positive range");
     std::vector<std::array<double, 3>> at;
     PsfProfile p;
     for (std::size_t i = 0; i < n; ++i) {
@@ -139,7 +148,9 @@ double phasor_resolution(double lambda, double w, double z, Illumination il) {
     return (il == Illumination::Confocal ? 0.25 : 0.5) * lambda / s;
 }
 
-double confocal_lateral_resolution(double gamma, double w, double z) { return gamma * std::sqrt(w * w + z * z) / (2 * w); }
+double confocal_lateral_resolution(double gamma, double w, double z) {
+    return gamma * std::sqrt(w * w + z * z) / (2 * w);
+}
 double confocal_axial_resolution(double gamma) { return gamma / 2; }
 
 void rsd_spectrum_bounds(double lambda, double w, double xt, double z, Illumination il, double& f_lo, double& f_hi) {
@@ -151,7 +162,8 @@ void rsd_spectrum_bounds(double lambda, double w, double xt, double z, Illuminat
 ConfocalPsf confocal_bp_psf(const Aperture& a, double gamma, const double t[3], double half_range, std::size_t n) {
     if (!(gamma > 0)) throw InputError("--gamma", "pulse FWHM must be positive");
     if (!(t[2] > 0)) throw InputError("--target", "target must be in the hidden scene (z > 0)");
-    if (n < 5 || !(half_range > 0)) throw InputError("--points", "need at least 5 profile points over a positive range");
+    if (n < 5 || !(half_range > 0))
+        throw InputError("--points", "need at least 5 profile points over a positive range");
     if (!(a.spacing > 0) || !(a.half_x > 0)) throw InputError("--aperture", "aperture and spacing must be positive");
     auto w = wall_samples(a);
     double sigma = gamma / (2 * std::sqrt(2 * std::log(2.0)));

@@ -26,8 +26,8 @@ std::vector<std::complex<double>> rsd_focus(const Aperture& a, double lambda, Il
 
 struct PsfProfile {
     std::vector<double> offset, intensity;  // along x through the target, intensity normalised to its peak
-    double fwhm = 0;          // full width at half maximum (metres)
-    double first_zero = 0;    // mean distance from the peak to the first minimum on either side
+    double fwhm = 0;                        // full width at half maximum (metres)
+    double first_zero = 0;                  // mean distance from the peak to the first minimum on either side
 };
 // |U|^2 along x at the target's depth, n points over [-half_range, half_range] around x_t.
 PsfProfile rsd_psf_profile(const Aperture& a, double lambda, Illumination il, const double t[3], double half_range,

@@ -14,13 +14,13 @@
 namespace nlos::analysis {
 
 struct LayoutSpec {
-    std::string type = "confocal";          // confocal | laser | exhaustive | capture
-    std::vector<double> aperture{1.0, 1.0}; // sensor aperture w, h (metres)
-    std::vector<int> grid{32, 32};          // sensor points nx, ny
-    std::vector<double> lasers{0.0, 0.0};   // laser: x, y pairs on the wall
-    std::vector<double> laser_aperture;     // exhaustive: laser aperture (default: the sensor's)
-    std::vector<int> laser_grid{8, 8};      // exhaustive: laser points
-    std::string capture;                    // capture: file whose grids give the layout
+    std::string type = "confocal";           // confocal | laser | exhaustive | capture
+    std::vector<double> aperture{1.0, 1.0};  // sensor aperture w, h (metres)
+    std::vector<int> grid{32, 32};           // sensor points nx, ny
+    std::vector<double> lasers{0.0, 0.0};    // laser: x, y pairs on the wall
+    std::vector<double> laser_aperture;      // exhaustive: laser aperture (default: the sensor's)
+    std::vector<int> laser_grid{8, 8};       // exhaustive: laser points
+    std::string capture;                     // capture: file whose grids give the layout
 };
 Layout build_layout(const LayoutSpec& s);
 nlohmann::json layout_json(const LayoutSpec& s, const Layout& l);
@@ -38,9 +38,9 @@ nlohmann::json run_cone_report(const ConeReportOptions& o);
 struct VisibilityReportOptions {
     LayoutSpec layout;
     Feature feature;
-    std::vector<double> psi;        // empty: 0, 5, ..., 60
+    std::vector<double> psi;  // empty: 0, 5, ..., 60
     SpectralOptions spectral;
-    std::string method;             // non-empty: also the reconstruction experiment (synthetic point clouds)
+    std::string method;  // non-empty: also the reconstruction experiment (synthetic point clouds)
     ReconVisibilityOptions recon;
     std::vector<std::string> volumes;  // non-empty: reconstructions (one per psi) scored the same way
     std::string out = "visibility";
@@ -65,11 +65,11 @@ struct PsfReportOptions {
     double spacing = 0.01;
     std::vector<double> depths{0.5, 1.0, 2.0};
     std::vector<double> offsets{0.0, 0.5};
-    std::string illumination = "oneway";     // oneway | confocal
-    double gamma = 0.02;                     // confocal pulse FWHM (metres of path)
+    std::string illumination = "oneway";  // oneway | confocal
+    double gamma = 0.02;                  // confocal pulse FWHM (metres of path)
     int image_n = 32;
     double image_step = 0.005;
-    int map_depths = 16, map_offsets = 16;   // Fresnel error map resolution
+    int map_depths = 16, map_offsets = 16;  // Fresnel error map resolution
     std::string out = "psf";
 };
 nlohmann::json run_psf_report(const PsfReportOptions& o);

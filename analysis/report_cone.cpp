@@ -56,7 +56,8 @@ Layout build_layout(const LayoutSpec& s) {
             if (s.lasers.empty() || s.lasers.size() % 2)
                 throw InputError("--laser", "layout has no laser points: give x,y pairs");
             std::vector<Vec3> pts;
-            for (std::size_t i = 0; i + 1 < s.lasers.size(); i += 2) pts.emplace_back(s.lasers[i], s.lasers[i + 1], 0.0);
+            for (std::size_t i = 0; i + 1 < s.lasers.size(); i += 2)
+                pts.emplace_back(s.lasers[i], s.lasers[i + 1], 0.0);
             l = laser_points_layout(pts, s.aperture[0], s.aperture[1], s.grid[0], s.grid[1]);
         } else if (s.type == "exhaustive") {
             need_grid(s.laser_grid, "--laser-grid");
@@ -73,10 +74,15 @@ Layout build_layout(const LayoutSpec& s) {
 }
 
 nlohmann::json layout_json(const LayoutSpec& s, const Layout& l) {
-    nlohmann::json j = {{"type", s.type}, {"lasers", l.lasers.size()}, {"sensors", l.sensors.size()},
-                        {"pairs", l.pairs()}, {"confocal", l.confocal()}};
-    if (s.type == "capture") j["capture"] = s.capture;
-    else j["aperture_m"] = s.aperture, j["grid"] = s.grid;
+    nlohmann::json j = {{"type", s.type},
+                        {"lasers", l.lasers.size()},
+                        {"sensors", l.sensors.size()},
+                        {"pairs", l.pairs()},
+                        {"confocal", l.confocal()}};
+    if (s.type == "capture")
+        j["capture"] = s.capture;
+    else
+        j["aperture_m"] = s.aperture, j["grid"] = s.grid;
     if (s.type == "laser") j["lasers_xy"] = s.lasers;
     if (s.type == "exhaustive") j["laser_grid"] = s.laser_grid;
     return j;
@@ -93,12 +99,9 @@ nlohmann::json run_cone_report(const ConeReportOptions& o) {
     j["figure"] = "local Fourier cone (the thesis, Sec. 5.4, Fig. 5.3, 5.5)";
     j["layout"] = layout_json(o.layout, l);
     j["point_m"] = jvec(p);
-    j["analytic"] = {{"axis", jvec(c.axis)},
-                     {"azimuth_frame", {{"e1", jvec(c.e1)}, {"e2", jvec(c.e2)}}},
-                     {"tilt_deg", c.tilt_deg},
-                     {"b_magnitude_range", {c.m_min, c.m_max}},
-                     {"azimuth_deg", c.azimuth_deg},
-                     {"half_angle_deg", c.half_angle_deg}};
+    j["analytic"] = {{"axis", jvec(c.axis)},         {"azimuth_frame", {{"e1", jvec(c.e1)}, {"e2", jvec(c.e2)}}},
+                     {"tilt_deg", c.tilt_deg},       {"b_magnitude_range", {c.m_min, c.m_max}},
+                     {"azimuth_deg", c.azimuth_deg}, {"half_angle_deg", c.half_angle_deg}};
     nlohmann::json hull = nlohmann::json::array();
     for (auto& h : c.hull) hull.push_back({h[0], h[1]});
     j["analytic"]["gnomonic_hull_tan"] = hull;
@@ -108,7 +111,8 @@ nlohmann::json run_cone_report(const ConeReportOptions& o) {
         auto more = outputs(o.out, {"_mtf_xz.png", "_mtf_yz.png", "_cone_xz.png", "_mtf3d.h5", "_cone3d.h5"});
         files.insert(files.end(), more.begin(), more.end());
         Mtf3 m = numerical_mtf(p, l, o.mtf);
-        double nu_lo = o.mtf.nu_c * (1 - 0.5 * o.mtf.rel_bandwidth), nu_hi = o.mtf.nu_c * (1 + 0.5 * o.mtf.rel_bandwidth);
+        double nu_lo = o.mtf.nu_c * (1 - 0.5 * o.mtf.rel_bandwidth),
+               nu_hi = o.mtf.nu_c * (1 + 0.5 * o.mtf.rel_bandwidth);
         double f_lo = nu_lo * c.m_min, f_hi = nu_hi * c.m_max;
         auto meas = measured_half_angles(m, c, c.azimuth_deg, f_lo, f_hi);
         double bound = mtf_angular_resolution_deg(m, f_lo);
@@ -135,7 +139,9 @@ nlohmann::json run_cone_report(const ConeReportOptions& o) {
             mv.y.push_back(f);
             mv.z.push_back(f);
         }
-        cv.x = mv.x; cv.y = mv.y; cv.z = mv.z;
+        cv.x = mv.x;
+        cv.y = mv.y;
+        cv.z = mv.z;
         mv.data = m.mag;
         cv.allocate();
         for (std::size_t ix = 0; ix < m.n; ++ix)
@@ -147,7 +153,8 @@ nlohmann::json run_cone_report(const ConeReportOptions& o) {
             for (std::size_t col = 0; col < m.n; ++col) cs[r * m.n + col] = cv.at(col, m.n / 2, m.n - 1 - r);
         write_map_png(files[4], cs, m.n, m.n);
         nlohmann::json info = {{"content", "numerical local MTF |F|, axes in cycles per metre"},
-                               {"point_m", jvec(p)}, {"model", to_string(o.mtf.model)}};
+                               {"point_m", jvec(p)},
+                               {"model", to_string(o.mtf.model)}};
         mv.info = info;
         cv.info = {{"content", "analytic cone mask (1 sampled), axes in cycles per metre"}, {"point_m", jvec(p)}};
         write_volume(files[5], mv);
@@ -170,8 +177,12 @@ nlohmann::json run_visibility_report(const VisibilityReportOptions& o) {
     nlohmann::json j;
     j["figure"] = "feature visibility under rotation (the thesis, Sec. 5.5, Fig. 5.4, 5.7, 5.8)";
     j["layout"] = layout_json(o.layout, l);
-    j["feature"] = {{"kind", to_string(o.feature.kind)}, {"point_m", jvec(o.feature.p)}, {"normal", jvec(o.feature.n)},
-                    {"size_m", o.feature.size}, {"corner_angle_deg", o.feature.angle_deg}, {"gap_m", o.feature.gap},
+    j["feature"] = {{"kind", to_string(o.feature.kind)},
+                    {"point_m", jvec(o.feature.p)},
+                    {"normal", jvec(o.feature.n)},
+                    {"size_m", o.feature.size},
+                    {"corner_angle_deg", o.feature.angle_deg},
+                    {"gap_m", o.feature.gap},
                     {"radius_m", o.feature.radius}};
     std::vector<bool> normal_ok;
     std::vector<double> margin;
@@ -198,7 +209,8 @@ nlohmann::json run_visibility_report(const VisibilityReportOptions& o) {
         ReconVisibilityOptions r = o.recon;
         r.method = o.method;
         if (o.layout.type == "laser") {
-            if (o.layout.lasers.size() != 2) throw InputError("--laser", "the reconstruction experiment takes one laser");
+            if (o.layout.lasers.size() != 2)
+                throw InputError("--laser", "the reconstruction experiment takes one laser");
             r.confocal = false;
             r.laser = Vec3(o.layout.lasers[0], o.layout.lasers[1], 0);
         } else if (o.layout.type != "confocal") {
@@ -207,15 +219,16 @@ nlohmann::json run_visibility_report(const VisibilityReportOptions& o) {
         r.aperture = o.layout.aperture[0];
         r.wall_n = std::size_t(o.layout.grid[0]);
         AngleCurve rc = recon_patch_curve(o.feature, r, psi);
-        j["reconstructed"] = {{"method", r.method},
-                              {"source", "synthetic point cloud on the patch (recon/synthetic.h), 1/r^2, no object cosines"},
-                              {"quantity", "energy of the reconstruction's box around p in the spatial band"},
-                              {"band_cycles_per_m", {r.f_lo, r.f_hi}},
-                              {"voxel_m", r.voxel},
-                              {"energy", rc.value},
-                              {"relative", rc.relative},
-                              {"total_energy", rc.total},
-                              {"psi_half_deg", json_number(rc.psi_half_deg)}};
+        j["reconstructed"] = {
+            {"method", r.method},
+            {"source", "synthetic point cloud on the patch (recon/synthetic.h), 1/r^2, no object cosines"},
+            {"quantity", "energy of the reconstruction's box around p in the spatial band"},
+            {"band_cycles_per_m", {r.f_lo, r.f_hi}},
+            {"voxel_m", r.voxel},
+            {"energy", rc.value},
+            {"relative", rc.relative},
+            {"total_energy", rc.total},
+            {"psi_half_deg", json_number(rc.psi_half_deg)}};
         plot.push_back({psi, rc.relative, 0.85f, 0.1f, 0.1f});
     }
     if (!o.volumes.empty()) {

@@ -118,7 +118,9 @@ nlohmann::json run_psf_report(const PsfReportOptions& o) {
     std::string json_path = checked(o.out + ".json");
     std::vector<std::string> files = {json_path};
     nlohmann::json j;
-    j["figure"] = "RSD PSF with a finite aperture (the thesis's Eq. 4.16, Fig. 4.3) and the Fresnel focusing error (Eq. 4.20, Fig. 4.5)";
+    j["figure"] =
+        "RSD PSF with a finite aperture (the thesis's Eq. 4.16, Fig. 4.3) and the Fresnel focusing error (Eq. 4.20, "
+        "Fig. 4.5)";
     j["lambda_m"] = o.lambda;
     j["aperture_half_m"] = o.aperture;
     j["spacing_m"] = o.spacing;
@@ -155,10 +157,14 @@ nlohmann::json run_psf_report(const PsfReportOptions& o) {
         double t[3] = {0, 0, z};
         double dx = confocal_lateral_resolution(o.gamma, a.half_x, z), dz = confocal_axial_resolution(o.gamma);
         ConfocalPsf p = confocal_bp_psf(a, o.gamma, t, 4 * std::max(dx, dz), 161);
-        conf.push_back({{"depth_m", z}, {"lateral_hwhm_m", p.lateral_hwhm}, {"closed_form_dx_m", dx},
-                        {"axial_fwhm_m", 2 * p.axial_hwhm}, {"closed_form_dz_m", dz}});
+        conf.push_back({{"depth_m", z},
+                        {"lateral_hwhm_m", p.lateral_hwhm},
+                        {"closed_form_dx_m", dx},
+                        {"axial_fwhm_m", 2 * p.axial_hwhm},
+                        {"closed_form_dz_m", dz}});
     }
-    j["confocal_time_domain"] = {{"gamma_m", o.gamma}, {"backprojection", "unfiltered, Gaussian pulse"}, {"depths", conf}};
+    j["confocal_time_domain"] = {
+        {"gamma_m", o.gamma}, {"backprojection", "unfiltered, Gaussian pulse"}, {"depths", conf}};
     double zmax = *std::max_element(o.depths.begin(), o.depths.end());
     double zmin = *std::min_element(o.depths.begin(), o.depths.end());
     if (o.map_depths < 2 || o.map_offsets < 2) throw InputError("--map", "the error map needs at least 2 x 2 cells");
@@ -173,7 +179,9 @@ nlohmann::json run_psf_report(const PsfReportOptions& o) {
     write_map_png(mp, pic, mo.size(), md.size());
     files.push_back(mp);
     j["fresnel_error"] = {{"quantity", "||U_RSD - U_Fresnel|| / ||U_RSD|| around the target, 1D aperture"},
-                          {"depth_m", md}, {"offset_m", mo}, {"error", em.error}};
+                          {"depth_m", md},
+                          {"offset_m", mo},
+                          {"error", em.error}};
     j["files"] = files;
     write_json_figure(json_path, j);
     return j;
@@ -245,9 +253,7 @@ nlohmann::json run_metrics_report(const MetricsReportOptions& o) {
         if (!f) throw InputError(o.ground_truth, "cannot open");
         try {
             info = nlohmann::json::parse(f);
-        } catch (const std::exception& e) {
-            throw InputError(o.ground_truth, std::string("not JSON: ") + e.what());
-        }
+        } catch (const std::exception& e) { throw InputError(o.ground_truth, std::string("not JSON: ") + e.what()); }
     } else {
         info = read_capture(o.ground_truth).scene_info;
     }
@@ -259,7 +265,8 @@ nlohmann::json run_metrics_report(const MetricsReportOptions& o) {
         bars = bar_chart_groups(o.bar_widths, o.bars, o.bar_length, o.bar_gap, o.bar_center[0], o.bar_center[1]);
     }
     std::string json_path = checked(o.out + ".json");
-    std::string pe = checked(o.out + "_estimate.png"), pg = checked(o.out + "_truth.png"), pd = checked(o.out + "_depth.png");
+    std::string pe = checked(o.out + "_estimate.png"), pg = checked(o.out + "_truth.png"),
+                pd = checked(o.out + "_depth.png");
     VolumeScore s = score_volume(v, gt, o.depth_threshold, bars);
     std::size_t nx = gt.x.size(), ny = gt.y.size();
     auto picture = [&](const std::vector<float>& a) {  // rows = y from top, columns = x
@@ -275,13 +282,17 @@ nlohmann::json run_metrics_report(const MetricsReportOptions& o) {
     j["volume"] = o.volume;
     j["ground_truth"] = o.ground_truth;
     j["depth_threshold"] = o.depth_threshold;
-    j["depth"] = {{"rmse_m", json_number(s.depth.rmse)}, {"mae_m", json_number(s.depth.mae)},
-                  {"median_abs_m", json_number(s.depth.median)}, {"pixels", s.depth.count},
+    j["depth"] = {{"rmse_m", json_number(s.depth.rmse)},
+                  {"mae_m", json_number(s.depth.mae)},
+                  {"median_abs_m", json_number(s.depth.median)},
+                  {"pixels", s.depth.count},
                   {"coverage", s.depth.coverage}};
     j["front_projection"] = {{"psnr_db", json_number(s.psnr)}, {"psnr_infinite", std::isinf(s.psnr)}, {"ssim", s.ssim}};
     if (!bars.empty()) {
-        j["bars"] = {{"widths_m", o.bar_widths}, {"criterion_dip", kRayleighDip},
-                     {"resolved_width_m", s.resolved_width < 0 ? nlohmann::json(nullptr) : nlohmann::json(s.resolved_width)}};
+        j["bars"] = {
+            {"widths_m", o.bar_widths},
+            {"criterion_dip", kRayleighDip},
+            {"resolved_width_m", s.resolved_width < 0 ? nlohmann::json(nullptr) : nlohmann::json(s.resolved_width)}};
         nlohmann::json dips = nlohmann::json::array();
         for (auto& b : bars) dips.push_back(bar_dip(s.est_image, gt.x, gt.y, b));
         j["bars"]["dips"] = dips;

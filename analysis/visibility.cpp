@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analysis/window.h"
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/units.h"
-#include "analysis/window.h"
 #include "recon/method.h"
 #include "recon/synthetic.h"
 
@@ -36,7 +36,9 @@ Vec3 rotate_normal(const Vec3& n0, double psi_deg) {
 
 namespace {
 
-struct Frame { Vec3 n, t1, t2; };
+struct Frame {
+    Vec3 n, t1, t2;
+};
 
 Frame feature_frame(const Vec3& n0) {
     Frame f;
@@ -117,8 +119,8 @@ SpectralVisibility spectral_visibility(const Feature& f, const Layout& layout, c
     validate_layout(layout, "layout");
     validate_point(f.p, "feature point");
     if (!(o.window > 0) || f.p.z <= 0.5 * o.window)
-        throw InputError("--window", "window of side " + std::to_string(o.window) + " m around z = " +
-                                         std::to_string(f.p.z) + " m reaches the wall");
+        throw InputError("--window", "window of side " + std::to_string(o.window) +
+                                         " m around z = " + std::to_string(f.p.z) + " m reaches the wall");
     if (o.n < 8 || o.n > 256 || o.n % 2) throw InputError("--n", "voxels per side must be even, 8..256");
     if (!(o.nu_lo > 0) || !(o.nu_hi > o.nu_lo)) throw InputError("--band", "need 0 < nu_lo < nu_hi");
     if (!(f.size > 0) || f.size > o.window) throw InputError("--size", "feature size must be in (0, window]");
@@ -185,7 +187,8 @@ AngleCurve predicted_patch_curve(const Feature& patch, const Layout& layout, con
     return c;
 }
 
-AngleCurve recon_patch_curve(const Feature& patch, const ReconVisibilityOptions& o, const std::vector<double>& psi_deg) {
+AngleCurve recon_patch_curve(const Feature& patch, const ReconVisibilityOptions& o,
+                             const std::vector<double>& psi_deg) {
     validate_point(patch.p, "patch point");
     if (psi_deg.empty()) throw InputError("--psi", "need at least one rotation angle");
     if (o.wall_n < 2 || !(o.aperture > 0)) throw InputError("--wall-n", "need a wall grid of at least 2 x 2");
@@ -239,7 +242,10 @@ double box_band_energy(const Volume& v, const Vec3& p, double box, double f_lo, 
         lo = a.size();
         hi = 0;
         for (std::size_t i = 0; i < a.size(); ++i)
-            if (std::abs(a[i] - c) <= box + 1e-9) { lo = std::min(lo, i); hi = std::max(hi, i + 1); }
+            if (std::abs(a[i] - c) <= box + 1e-9) {
+                lo = std::min(lo, i);
+                hi = std::max(hi, i + 1);
+            }
         if (hi < lo + 2) throw InputError("--box", "the box around the point holds fewer than 2 voxels along an axis");
     };
     std::size_t x0, x1, y0, y1, z0, z1;

@@ -36,15 +36,15 @@ struct Feature {
 Vec3 rotate_normal(const Vec3& n0, double psi_deg);
 
 struct SpectralOptions {
-    double window = 0.25;     // cube side around p (metres)
-    std::size_t n = 48;       // voxels per side
+    double window = 0.25;           // cube side around p (metres)
+    std::size_t n = 48;             // voxels per side
     double nu_lo = 20, nu_hi = 45;  // path-frequency band of the signal, cycles per metre of path
 };
 
 struct SpectralVisibility {
-    double fraction = 0;       // energy inside the sampled cone / energy in the band's shell
+    double fraction = 0;                  // energy inside the sampled cone / energy in the band's shell
     double band_f_lo = 0, band_f_hi = 0;  // spatial-frequency shell considered (cycles/m)
-    bool normal_visible = false;  // the normal criterion: n lies among the sampled directions
+    bool normal_visible = false;          // the normal criterion: n lies among the sampled directions
     double normal_margin_deg = 0;
 };
 
@@ -57,7 +57,7 @@ SpectralVisibility spectral_visibility(const Feature& f, const Layout& layout, c
 struct AngleCurve {
     std::vector<double> psi_deg, value, relative;
     std::vector<double> total;  // reconstructions: the box's whole energy, every frequency
-    double psi_half_deg = -1;  // -1: never halves within the sweep
+    double psi_half_deg = -1;   // -1: never halves within the sweep
 };
 // Linear interpolation of the first crossing of relative = 0.5.
 void finish_curve(AngleCurve& c);
@@ -68,17 +68,17 @@ AngleCurve predicted_patch_curve(const Feature& patch, const Layout& layout, con
 
 struct ReconVisibilityOptions {
     std::string method = "bp";
-    std::size_t wall_n = 32;     // sensor grid per side (square aperture of side `aperture`)
+    std::size_t wall_n = 32;  // sensor grid per side (square aperture of side `aperture`)
     double aperture = 1.0;
-    bool confocal = true;        // else one laser at `laser`
+    bool confocal = true;  // else one laser at `laser`
     Vec3 laser{0, 0, 0};
     double point_spacing = 0.005;  // spacing of the point cloud sampling the patch (metres)
-    std::size_t bins = 0;        // 0: enough for the patch's farthest path
+    std::size_t bins = 0;          // 0: enough for the patch's farthest path
     double delta_t = 0.005;
-    double pulse_fwhm = 0.01;    // metres of path
-    double voxel = 0.01;         // reconstruction voxel
-    double box = 0;              // half-side of the measurement box around p (0: 0.75 patch size)
-    double f_lo = 10, f_hi = 25; // spatial-frequency band scored (cycles/m)
+    double pulse_fwhm = 0.01;     // metres of path
+    double voxel = 0.01;          // reconstruction voxel
+    double box = 0;               // half-side of the measurement box around p (0: 0.75 patch size)
+    double f_lo = 10, f_hi = 25;  // spatial-frequency band scored (cycles/m)
 };
 
 // Renderer-free reconstruction experiment: the patch sampled by point scatterers

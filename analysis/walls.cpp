@@ -15,7 +15,10 @@ void wall_direction(double theta_deg, double& dx, double& dy) {
     double t = theta_deg * kPi / 180;
     dx = std::sin(t);
     dy = std::cos(t);
-    if (dy < 0) { dx = -dx; dy = -dy; }
+    if (dy < 0) {
+        dx = -dx;
+        dy = -dy;
+    }
 }
 
 void check(const std::vector<double>& x0, std::size_t bins, double delta_t) {

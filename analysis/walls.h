@@ -11,10 +11,10 @@ namespace nlos::analysis {
 
 struct WallData {
     double theta_deg = 0;
-    std::vector<double> x0;     // sensor positions (metres)
+    std::vector<double> x0;  // sensor positions (metres)
     std::size_t bins = 0;
-    double delta_t = 0;         // bin width, metres of round-trip path (bin i: R = (i + 0.5) delta_t / 2)
-    std::vector<double> g;      // g[s * bins + i]
+    double delta_t = 0;     // bin width, metres of round-trip path (bin i: R = (i + 0.5) delta_t / 2)
+    std::vector<double> g;  // g[s * bins + i]
 };
 
 // Eq. (5.5) read as the thesis does: the number (0, 1 or 2) of wall points at distance R_i from the

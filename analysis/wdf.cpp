@@ -47,7 +47,7 @@ Wdf wigner(const Field1& f, const Grid1& g) {
         }
         plan.execute(buf.data(), buf.data());
         for (std::size_t m = 0; m < n; ++m) {
-            std::size_t src = (m + n / 2) % n;  // shift: bin m holds mu index m - n/2
+            std::size_t src = (m + n / 2) % n;                      // shift: bin m holds mu index m - n/2
             out.w[i * n + m] = double(buf[src].real()) * 2 * g.dx;  // lag step tau = 2 dx
         }
     });

@@ -22,8 +22,8 @@ Grid1 centred_grid(std::size_t n, double dx);
 struct Wdf {
     Grid1 grid;
     std::size_t nmu = 0;
-    double dmu = 0;              // mu_m = (m - nmu/2) dmu, cycles/m; dmu = 1 / (2 nmu dx)
-    std::vector<double> w;       // w[i * nmu + m] (real)
+    double dmu = 0;         // mu_m = (m - nmu/2) dmu, cycles/m; dmu = 1 / (2 nmu dx)
+    std::vector<double> w;  // w[i * nmu + m] (real)
     double mu(std::size_t m) const { return (double(m) - 0.5 * double(nmu)) * dmu; }
     double max_abs() const;
 };

@@ -12,16 +12,26 @@ namespace {
 using namespace nlos::analysis;
 
 void add_layout(CLI::App* s, LayoutSpec& l) {
-    s->add_option("--layout", l.type, "Measurement layout: confocal | laser | exhaustive | capture")->capture_default_str();
+    s->add_option("--layout", l.type, "Measurement layout: confocal | laser | exhaustive | capture")
+        ->capture_default_str();
     s->add_option("--aperture", l.aperture, "Sensor aperture w,h (metres), centred on the wall")
-        ->delimiter(',')->expected(2)->capture_default_str();
-    s->add_option("--grid", l.grid, "Sensor points nx,ny (cell centres)")->delimiter(',')->expected(2)->capture_default_str();
+        ->delimiter(',')
+        ->expected(2)
+        ->capture_default_str();
+    s->add_option("--grid", l.grid, "Sensor points nx,ny (cell centres)")
+        ->delimiter(',')
+        ->expected(2)
+        ->capture_default_str();
     s->add_option("--laser", l.lasers, "laser layout: laser points x,y[,x,y...] on the wall")
-        ->delimiter(',')->capture_default_str();
+        ->delimiter(',')
+        ->capture_default_str();
     s->add_option("--laser-grid", l.laser_grid, "exhaustive layout: laser points nx,ny")
-        ->delimiter(',')->expected(2)->capture_default_str();
+        ->delimiter(',')
+        ->expected(2)
+        ->capture_default_str();
     s->add_option("--laser-aperture", l.laser_aperture, "exhaustive layout: laser aperture w,h (default: --aperture)")
-        ->delimiter(',')->expected(2);
+        ->delimiter(',')
+        ->expected(2);
     s->add_option("--capture", l.capture, "capture layout: a capture file whose grids give the layout");
 }
 
@@ -42,7 +52,9 @@ Report add_cone(CLI::App& app) {
     CLI::App* c = app.add_subcommand("cone", "Local Fourier cone at a point: analytic half-angles and numerical MTF");
     add_layout(c, o->layout);
     c->add_option("--point", o->point, "Point p = x,y,z in the wall frame (z > 0)")
-        ->delimiter(',')->expected(3)->capture_default_str();
+        ->delimiter(',')
+        ->expected(3)
+        ->capture_default_str();
     c->add_option("--azimuths", o->azimuths, "Azimuth samples of the cone boundary")->capture_default_str();
     c->add_flag("!--analytic-only", o->numerical, "Skip the numerical MTF");
     c->add_option("--model", *model, "Numerical model: planar | spherical | elliptical")->capture_default_str();
@@ -54,14 +66,15 @@ Report add_cone(CLI::App& app) {
     c->add_option("--threads", o->mtf.threads, "FFT threads (0: all)")->capture_default_str();
     c->add_option("--out", o->out, "Output prefix")->capture_default_str();
     return {c, [o, model] {
-        o->mtf.model = mtf_model_from_string(*model);
-        nlohmann::json j = run_cone_report(*o);
-        std::printf("cone at (%g, %g, %g): half-angle %.2f deg along x, %.2f deg along the diagonal, tilt %.2f deg\n",
+                o->mtf.model = mtf_model_from_string(*model);
+                nlohmann::json j = run_cone_report(*o);
+                std::printf(
+                    "cone at (%g, %g, %g): half-angle %.2f deg along x, %.2f deg along the diagonal, tilt %.2f deg\n",
                     o->point[0], o->point[1], o->point[2], j["analytic"]["half_angle_deg"][0].get<double>(),
                     j["analytic"]["half_angle_deg"][o->azimuths / 8].get<double>(),
                     j["analytic"]["tilt_deg"].get<double>());
-        return j;
-    }};
+                return j;
+            }};
 }
 
 // The options `nlos analyze visibility` reads as lists before they become VisibilityReportOptions.
@@ -94,25 +107,35 @@ nlohmann::json run_visibility(VisibilityArgs& a) {
 Report add_visibility(CLI::App& app) {
     auto a = std::make_shared<VisibilityArgs>();
     VisibilityReportOptions& o = a->o;
-    CLI::App* v = app.add_subcommand("visibility", "Feature visibility under rotation: cone prediction and reconstructions");
+    CLI::App* v =
+        app.add_subcommand("visibility", "Feature visibility under rotation: cone prediction and reconstructions");
     add_layout(v, o.layout);
     v->add_option("--feature", a->feature, "Feature: patch | edge | corner | gap | curved")->capture_default_str();
     v->add_option("--point", a->point, "Feature centre x,y,z")->delimiter(',')->expected(3)->capture_default_str();
-    v->add_option("--normal", a->normal, "Feature normal at psi = 0")->delimiter(',')->expected(3)->capture_default_str();
+    v->add_option("--normal", a->normal, "Feature normal at psi = 0")
+        ->delimiter(',')
+        ->expected(3)
+        ->capture_default_str();
     v->add_option("--size", o.feature.size, "Feature size (metres)")->capture_default_str();
     v->add_option("--corner-angle", o.feature.angle_deg, "Corner interior angle (deg)")->capture_default_str();
     v->add_option("--gap", o.feature.gap, "Gap width (metres)")->capture_default_str();
-    v->add_option("--radius", o.feature.radius, "Curved: sphere radius (> 0 convex toward the wall)")->capture_default_str();
+    v->add_option("--radius", o.feature.radius, "Curved: sphere radius (> 0 convex toward the wall)")
+        ->capture_default_str();
     v->add_option("--psi", o.psi, "Rotation angles about y (deg); default 0,5,...,60")->delimiter(',');
     v->add_option("--band", a->band, "Path-frequency band nu_lo,nu_hi (cycles/m) of the prediction")
-        ->delimiter(',')->expected(2)->capture_default_str();
-    v->add_option("--window", o.spectral.window, "Window side for the feature's spectrum (metres)")->capture_default_str();
+        ->delimiter(',')
+        ->expected(2)
+        ->capture_default_str();
+    v->add_option("--window", o.spectral.window, "Window side for the feature's spectrum (metres)")
+        ->capture_default_str();
     v->add_option("--n", o.spectral.n, "Voxels per window side")->capture_default_str();
     v->add_option("--method", o.method, "Also reconstruct synthetic captures of the rotated patch with this method");
     v->add_option("--voxel", o.recon.voxel, "Reconstruction voxel (metres)")->capture_default_str();
     v->add_option("--box", o.recon.box, "Half-side of the scored box (0: 0.75 x size)")->capture_default_str();
     v->add_option("--recon-band", a->recon_band, "Spatial band f_lo,f_hi (cycles/m) scored in reconstructions")
-        ->delimiter(',')->expected(2)->capture_default_str();
+        ->delimiter(',')
+        ->expected(2)
+        ->capture_default_str();
     v->add_option("--pulse-fwhm", o.recon.pulse_fwhm, "Synthetic pulse FWHM (metres of path)")->capture_default_str();
     v->add_option("--delta-t", o.recon.delta_t, "Synthetic bin width (metres of path)")->capture_default_str();
     v->add_option("--volumes", o.volumes, "Reconstructions of the rotated patch, one per --psi (e.g. rendered)")
@@ -140,12 +163,18 @@ Report add_psf(CLI::App& app) {
     auto o = std::make_shared<PsfReportOptions>();
     CLI::App* p = app.add_subcommand("psf", "RSD PSF of a finite aperture, resolution closed forms, Fresnel error map");
     p->add_option("--lambda", o->lambda, "Phasor-field wavelength (metres)")->capture_default_str();
-    p->add_option("--aperture", o->aperture, "Aperture half-widths wx,wy (metres)")->delimiter(',')->expected(2)->capture_default_str();
+    p->add_option("--aperture", o->aperture, "Aperture half-widths wx,wy (metres)")
+        ->delimiter(',')
+        ->expected(2)
+        ->capture_default_str();
     p->add_option("--spacing", o->spacing, "Wall sampling (metres)")->capture_default_str();
     p->add_option("--depths", o->depths, "Target depths (metres)")->delimiter(',')->capture_default_str();
-    p->add_option("--offsets", o->offsets, "Target lateral offsets along x (metres)")->delimiter(',')->capture_default_str();
+    p->add_option("--offsets", o->offsets, "Target lateral offsets along x (metres)")
+        ->delimiter(',')
+        ->capture_default_str();
     p->add_option("--illumination", o->illumination, "oneway | confocal (wave number doubled)")->capture_default_str();
-    p->add_option("--gamma", o->gamma, "Confocal pulse FWHM for the time-domain PSF (metres of path)")->capture_default_str();
+    p->add_option("--gamma", o->gamma, "Confocal pulse FWHM for the time-domain PSF (metres of path)")
+        ->capture_default_str();
     p->add_option("--image-n", o->image_n, "PSF image size (even)")->capture_default_str();
     p->add_option("--image-step", o->image_step, "PSF image pixel (metres)")->capture_default_str();
     p->add_option("--map-depths", o->map_depths, "Fresnel error map: depth samples")->capture_default_str();
@@ -162,7 +191,8 @@ Report add_wdf(CLI::App& app) {
     d->add_option("--dx", o->dx, "Sample spacing (metres, <= lambda/4)")->capture_default_str();
     d->add_option("--z", o->z, "Propagation distances (metres)")->delimiter(',')->capture_default_str();
     d->add_option("--sigma", o->sigma, "Gaussian source width (metres)")->capture_default_str();
-    d->add_option("--aperture", o->half_aperture, "Confocal illumination aperture half-width (metres)")->capture_default_str();
+    d->add_option("--aperture", o->half_aperture, "Confocal illumination aperture half-width (metres)")
+        ->capture_default_str();
     d->add_option("--laser-x", o->x_i, "Point illumination position x_i (metres)")->capture_default_str();
     d->add_option("--out", o->out, "Output prefix")->capture_default_str();
     return {d, [o] { return run_wdf_report(*o); }};
@@ -172,21 +202,26 @@ Report add_metrics(CLI::App& app) {
     auto o = std::make_shared<MetricsReportOptions>();
     CLI::App* m = app.add_subcommand("metrics", "Score a reconstructed volume against the renderer's ground truth");
     m->add_option("--volume", o->volume, "Reconstructed volume (HDF5)")->required();
-    m->add_option("--ground-truth", o->ground_truth, "Capture whose scene_info holds ground_truth, or a JSON file")->required();
-    m->add_option("--threshold", o->depth_threshold, "Depth mask: fraction of the global maximum")->capture_default_str();
+    m->add_option("--ground-truth", o->ground_truth, "Capture whose scene_info holds ground_truth, or a JSON file")
+        ->required();
+    m->add_option("--threshold", o->depth_threshold, "Depth mask: fraction of the global maximum")
+        ->capture_default_str();
     m->add_option("--bar-widths", o->bar_widths, "Bar chart group widths (metres), bars_scene layout")->delimiter(',');
     m->add_option("--bars", o->bars, "Bars per group")->capture_default_str();
     m->add_option("--bar-length", o->bar_length, "Bar length (metres)")->capture_default_str();
     m->add_option("--bar-gap", o->bar_gap, "Gap between groups (metres)")->capture_default_str();
-    m->add_option("--bar-center", o->bar_center, "Chart centre x,y in the wall frame")->delimiter(',')->expected(2)->capture_default_str();
+    m->add_option("--bar-center", o->bar_center, "Chart centre x,y in the wall frame")
+        ->delimiter(',')
+        ->expected(2)
+        ->capture_default_str();
     m->add_option("--out", o->out, "Output prefix")->capture_default_str();
     return {m, [o] {
-        nlohmann::json j = run_metrics_report(*o);
-        std::printf("depth RMSE %s m, MAE %s m, PSNR %s dB, SSIM %.4f\n", j["depth"]["rmse_m"].dump().c_str(),
-                    j["depth"]["mae_m"].dump().c_str(), j["front_projection"]["psnr_db"].dump().c_str(),
-                    j["front_projection"]["ssim"].get<double>());
-        return j;
-    }};
+                nlohmann::json j = run_metrics_report(*o);
+                std::printf("depth RMSE %s m, MAE %s m, PSNR %s dB, SSIM %.4f\n", j["depth"]["rmse_m"].dump().c_str(),
+                            j["depth"]["mae_m"].dump().c_str(), j["front_projection"]["psnr_db"].dump().c_str(),
+                            j["front_projection"]["ssim"].get<double>());
+                return j;
+            }};
 }
 
 std::function<int()> setup(CLI::App& app) {

@@ -18,9 +18,13 @@ std::function<int()> setup(CLI::App& app) {
     app.add_option("-o,--output", a->output, "Output tal HDF5 file")->required();
     app.add_option("--bin-width-ps", a->mat.bin_width_ps,
                    "Bin width of .mat captures in ps (default: 4 for LCT rect_data, 32 for f-k meas)");
-    app.add_option("--half-width", a->mat.half_width, "Half side of a .mat capture's scanned square, m (default: file's `width`, f-k: 1)");
-    app.add_option("--downsample-t", a->mat.downsample_t, "Sum this many bins of a .mat capture into one")->default_val(1)->check(CLI::PositiveNumber);
-    app.add_option("--max-bins", a->mat.max_bins, "Keep at most this many bins of a .mat capture (0: all)")->default_val(0);
+    app.add_option("--half-width", a->mat.half_width,
+                   "Half side of a .mat capture's scanned square, m (default: file's `width`, f-k: 1)");
+    app.add_option("--downsample-t", a->mat.downsample_t, "Sum this many bins of a .mat capture into one")
+        ->default_val(1)
+        ->check(CLI::PositiveNumber);
+    app.add_option("--max-bins", a->mat.max_bins, "Keep at most this many bins of a .mat capture (0: all)")
+        ->default_val(0);
     return std::function<int()>([a]() {
         nlos::Capture c = nlos::read_capture(a->input, a->mat);
         c.scene_info["converted_from"] = a->input;

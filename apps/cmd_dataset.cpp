@@ -78,7 +78,8 @@ std::function<int()> setup(CLI::App& app) {
     app.add_option("--limit", a->limit, "Render at most N items in this run (per process)");
     app.add_option("--threads", a->threads, "Worker threads per process (0: all cores); outputs do not depend on it")
         ->check(CLI::NonNegativeNumber);
-    app.add_flag("--split-points", a->split, "Under MPI: split each item's scan points over the ranks (large captures)");
+    app.add_flag("--split-points", a->split,
+                 "Under MPI: split each item's scan points over the ranks (large captures)");
     app.add_flag("--mpi", a->mpi, "Initialise MPI even if no MPI launcher is detected");
     app.add_flag("--force", a->force, "Redo items that are already complete");
     app.add_flag("--check", a->check, "Validate the config and draw every item's scene; render nothing");
@@ -87,10 +88,12 @@ std::function<int()> setup(CLI::App& app) {
     return std::function<int()>([a]() {
         using namespace nlos::dataset;
         if (!mpi_available() && launched_by_mpirun() && launcher_size() > 1)
-            throw nlos::InputError("mpirun", "started as " + std::to_string(launcher_size()) +
-                                                 " processes, but this nlos was built without MPI: each would render every "
-                                                 "item; use --shard k/n, or build with MPI");
-        std::unique_ptr<Comm> comm = (a->mpi || (launched_by_mpirun() && mpi_available())) ? make_mpi_comm() : make_serial_comm();
+            throw nlos::InputError("mpirun",
+                                   "started as " + std::to_string(launcher_size()) +
+                                       " processes, but this nlos was built without MPI: each would render every "
+                                       "item; use --shard k/n, or build with MPI");
+        std::unique_ptr<Comm> comm =
+            (a->mpi || (launched_by_mpirun() && mpi_available())) ? make_mpi_comm() : make_serial_comm();
         bool validated = false;
         if (comm->size() == 1) return run(*a, *comm, validated);
         // Under MPI every rank validates the same config and fails the same way (rank 0

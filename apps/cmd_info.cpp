@@ -12,7 +12,10 @@ namespace {
 void print_grid(const char* name, const nlos::WallGrid& g) {
     nlos::Vec3 lo(1e30, 1e30, 1e30), hi(-1e30, -1e30, -1e30);
     for (auto& p : g.xyz)
-        for (int k = 0; k < 3; ++k) { lo[k] = std::min(lo[k], p[k]); hi[k] = std::max(hi[k], p[k]); }
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], p[k]);
+            hi[k] = std::max(hi[k], p[k]);
+        }
     std::printf("%s grid: %s", name, g.format == nlos::GridFormat::X_Y_3 ? "X_Y_3" : "N_3");
     for (auto d : g.dims) std::printf(" %zu", d);
     std::printf(" points, x [%.4g, %.4g] y [%.4g, %.4g] z [%.4g, %.4g] m\n", lo.x, hi.x, lo.y, hi.y, lo.z, hi.z);
@@ -45,7 +48,10 @@ std::function<int()> setup(CLI::App& app) {
                 for (std::size_t i = 0; i < s; ++i) per_t[t] += c.H[t * s + i];
             for (std::size_t t = 0; t < c.nt(); ++t) {
                 sum += per_t[t];
-                if (per_t[t] > mx) { mx = per_t[t]; peak_t = t; }
+                if (per_t[t] > mx) {
+                    mx = per_t[t];
+                    peak_t = t;
+                }
             }
             std::printf("total: %.6g, mean per point: %.6g, peak bin %zu (t = %.6g m)\n", sum, sum / s, peak_t,
                         c.t_start + (peak_t + 0.5) * c.delta_t);

@@ -50,8 +50,9 @@ void add_volume_options(CLI::App& app, nlos::recon::VolumeSpec& v) {
     app.add_option("--z-min", v.z_min, "Volume depth start, m [default: auto, from the time window]");
     app.add_option("--z-max", v.z_max, "Volume depth end, m [default: auto, from the time window]");
     app.add_option("--voxel", v.voxel, "Lateral voxel size, m [default: auto, the wall spacing]");
-    app.add_option("--voxel-z", v.voxel_z,
-                   "Depth voxel size, m [default: auto; rsd*: max(wall spacing, wavelength / 4), others: half the bin width]");
+    app.add_option(
+        "--voxel-z", v.voxel_z,
+        "Depth voxel size, m [default: auto; rsd*: max(wall spacing, wavelength / 4), others: half the bin width]");
     app.add_option("--nx", v.nx, "Voxel count along x (0: from extent and voxel) [default: 0]");
     app.add_option("--ny", v.ny, "Voxel count along y [default: 0]");
     app.add_option("--nz", v.nz, "Voxel count along z [default: 0]");
@@ -83,10 +84,14 @@ void add_phasor_options(CLI::App& app, nlos::recon::Params& p, const nlos::recon
 // The baselines' parameters and those every method reads (background, falloff, memory).
 void add_baseline_options(CLI::App& app, ReconArgs& a, const nlos::recon::Params& d) {
     nlos::recon::Params& p = a.p;
-    app.add_option("--snr", p.snr, "LCT Wiener filter signal-to-noise ratio; the regulariser is 1/snr, as in the authors' code [default: " + num(d.snr) + "]");
+    app.add_option(
+        "--snr", p.snr,
+        "LCT Wiener filter signal-to-noise ratio; the regulariser is 1/snr, as in the authors' code [default: " +
+            num(d.snr) + "]");
     app.add_option("--filter", p.filter,
                    "fbp filter: auto (laplacian, or log on data with a background floor) | laplacian | log "
-                   "[default: " + d.filter + "]");
+                   "[default: " +
+                       d.filter + "]");
     app.add_option("--log-sigma", p.log_sigma, "fbp LoG sigma, m [default: auto, 1 voxel]");
     app.add_flag("--midpoint", p.midpoint, "Non-confocal data: midpoint approximation to confocal (LCT, f-k, bp, fbp)");
     app.add_flag("--direct", p.direct,
@@ -165,8 +170,8 @@ int run_recon(ReconArgs& a) {
         for (auto& s : nlos::write_volume_views(a.png, v)) written.push_back(s);
         if (!v.t.empty()) written.push_back(nlos::recon::write_transient_movie(a.png, v));
     }
-    std::printf("recon: %s, %zu x %zu x %zu voxels%s, %s (method %s), peak memory %s -> %s\n", p.method.c_str(),
-                v.nx(), v.ny(), v.nz(), v.t.empty() ? "" : (" x " + std::to_string(v.t.size()) + " frames").c_str(),
+    std::printf("recon: %s, %zu x %zu x %zu voxels%s, %s (method %s), peak memory %s -> %s\n", p.method.c_str(), v.nx(),
+                v.ny(), v.nz(), v.t.empty() ? "" : (" x " + std::to_string(v.t.size()) + " frames").c_str(),
                 nlos::format_seconds(timer.seconds()).c_str(),
                 v.info.contains("run_time_s") && v.info["run_time_s"].is_number()
                     ? nlos::format_seconds(v.info["run_time_s"].get<double>()).c_str()

@@ -48,10 +48,9 @@ std::function<int()> setup(CLI::App& app) {
         for (std::size_t i = 0; i < r.per_bounce.size(); ++i)
             nlos::write_capture(nlos::render::bounce_path(out, r.bounce_orders[i]), r.per_bounce[i]);
         double s = r.seconds > 0 ? r.seconds : 1e-9;
-        std::fprintf(stderr, "render: %s in %s (tracing %s): %.3g paths/s, %.3g rays/s, peak memory %s\n",
-                     out.c_str(), nlos::format_seconds(timer.seconds()).c_str(),
-                     nlos::format_seconds(r.seconds).c_str(), r.paths / s, r.rays / s,
-                     nlos::format_bytes(nlos::peak_memory_bytes()).c_str());
+        std::fprintf(stderr, "render: %s in %s (tracing %s): %.3g paths/s, %.3g rays/s, peak memory %s\n", out.c_str(),
+                     nlos::format_seconds(timer.seconds()).c_str(), nlos::format_seconds(r.seconds).c_str(),
+                     r.paths / s, r.rays / s, nlos::format_bytes(nlos::peak_memory_bytes()).c_str());
         return 0;
     });
 }

@@ -47,9 +47,10 @@ std::function<int()> setup(CLI::App& app) {
             std::size_t tris = 0;
             for (auto& m : s.meshes) tris += m.triangle_count();
             nlos::scenes::Bounds b = nlos::scenes::bounds_of(s);
-            std::printf("wrote %s: %zu nodes, %zu triangles, area %.6g m^2, bounds x [%.4g, %.4g] y [%.4g, %.4g] z [%.4g, %.4g] m\n",
-                        ko->output.c_str(), s.meshes.size(), tris, s.area(), b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z,
-                        b.hi.z);
+            std::printf(
+                "wrote %s: %zu nodes, %zu triangles, area %.6g m^2, bounds x [%.4g, %.4g] y [%.4g, %.4g] z [%.4g, "
+                "%.4g] m\n",
+                ko->output.c_str(), s.meshes.size(), tris, s.area(), b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z);
             return 0;
         }
         return 1;

@@ -166,7 +166,8 @@ static int run(int argc, char** argv) {
     double py = v.y[v.ny() / 2] + (v.y[iy] - v.y[v.ny() / 2]) * sc;
     double err = 1e30;
     for (auto& q : pts) {
-        double ex = (px - q.position.x) / (dx * sc), ey = (py - q.position.y) / (dx * sc), ez = (v.z[iz] - q.position.z) / dz;
+        double ex = (px - q.position.x) / (dx * sc), ey = (py - q.position.y) / (dx * sc),
+               ez = (v.z[iz] - q.position.z) / dz;
         err = std::min(err, std::sqrt(ex * ex + ey * ey + ez * ez));
     }
 
@@ -175,7 +176,8 @@ static int run(int argc, char** argv) {
     int N = static_cast<int>(n), T = static_cast<int>(bins);
     if (method == "lct" || method == "fk" || method == "pf-lct") {
         floor_s = time_r2c_pair(2 * T, 2 * N, 2 * N);
-        floor_desc = "r2c + c2r 3D FFT " + std::to_string(2 * T) + "x" + std::to_string(2 * N) + "x" + std::to_string(2 * N);
+        floor_desc =
+            "r2c + c2r 3D FFT " + std::to_string(2 * T) + "x" + std::to_string(2 * N) + "x" + std::to_string(2 * N);
     } else if (method.rfind("rsd", 0) == 0 && v.info.contains("frequencies") && v.info.contains("padded_grid")) {
         // The confocal gated cameras (rsd, rsd-fresnel, rsd-perspective) sum frequencies in the
         // spectral domain: one inverse 2D FFT per plane and frequency block. rsd-photo and

@@ -13,8 +13,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include <CLI/CLI.hpp>
 #include <tbb/parallel_for.h>
+#include <CLI/CLI.hpp>
 
 #include "core/progress.h"
 #include "core/threads.h"
@@ -53,10 +53,21 @@ double raw_embree_rays_per_s(const Scene& scene, const ScanGeometry& scan, std::
                 d = cosine_direction(n, rng.uniform(), rng.uniform());
             }
             RTCRayHit rh;
-            rh.ray.org_x = float(o.x); rh.ray.org_y = float(o.y); rh.ray.org_z = float(o.z);
-            rh.ray.dir_x = float(d.x); rh.ray.dir_y = float(d.y); rh.ray.dir_z = float(d.z);
-            rh.ray.tnear = 0; rh.ray.tfar = 1e30f; rh.ray.time = 0; rh.ray.mask = 0xFFFFFFFFu; rh.ray.id = 0; rh.ray.flags = 0;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID; rh.hit.primID = RTC_INVALID_GEOMETRY_ID; rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            rh.ray.org_x = float(o.x);
+            rh.ray.org_y = float(o.y);
+            rh.ray.org_z = float(o.z);
+            rh.ray.dir_x = float(d.x);
+            rh.ray.dir_y = float(d.y);
+            rh.ray.dir_z = float(d.z);
+            rh.ray.tnear = 0;
+            rh.ray.tfar = 1e30f;
+            rh.ray.time = 0;
+            rh.ray.mask = 0xFFFFFFFFu;
+            rh.ray.id = 0;
+            rh.ray.flags = 0;
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
             rtcIntersect1(scene.rtc(), &ctx, &rh);
             h += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
         }
@@ -115,19 +126,26 @@ int main(int argc, char** argv) {
         std::printf("throughput on %s (%zu triangles), confocal 32x32, %zu spp, MIS:\n", scene_path.c_str(),
                     scene.hidden_triangle_count(), cfg.samples_per_point);
         std::printf("  renderer: %.3f s, %.3g paths/s, %.3g rays/s\n", r.seconds, r.paths / r.seconds, rr);
-        std::printf("  raw Embree rtcIntersect1 (cosine rays from the scan points, %.0f%% hit): %.3g rays/s before, %.3g after\n",
-                    100.0 * hits / (scan.laser_grid.size() * 4096.0), raw, raw2);
-        std::printf("  raw Embree rtcIntersect1 (rays towards area-sampled points of the object, %.0f%% hit): %.3g rays/s before, %.3g after\n",
-                    100.0 * thits / (scan.laser_grid.size() * 4096.0), traw, traw2);
+        std::printf(
+            "  raw Embree rtcIntersect1 (cosine rays from the scan points, %.0f%% hit): %.3g rays/s before, %.3g "
+            "after\n",
+            100.0 * hits / (scan.laser_grid.size() * 4096.0), raw, raw2);
+        std::printf(
+            "  raw Embree rtcIntersect1 (rays towards area-sampled points of the object, %.0f%% hit): %.3g rays/s "
+            "before, %.3g after\n",
+            100.0 * thits / (scan.laser_grid.size() * 4096.0), traw, traw2);
         std::printf("  renderer rays/s / raw: %.2f (cosine rays), %.2f (targeted rays)\n", rr / (0.5 * (raw + raw2)),
                     rr / (0.5 * (traw + traw2)));
-        if (out) std::fprintf(out, "throughput,mis,%zu,%.4f,%.4g,%.4g,\nraw_embree_cosine,,,,,%.4g,\nraw_embree_targeted,,,,,%.4g,\n", cfg.samples_per_point,
-                              r.seconds, r.paths / r.seconds, rr, 0.5 * (raw + raw2), 0.5 * (traw + traw2));
+        if (out)
+            std::fprintf(
+                out, "throughput,mis,%zu,%.4f,%.4g,%.4g,\nraw_embree_cosine,,,,,%.4g,\nraw_embree_targeted,,,,,%.4g,\n",
+                cfg.samples_per_point, r.seconds, r.paths / r.seconds, rr, 0.5 * (raw + raw2), 0.5 * (traw + traw2));
     }
 
     // 2. Time to 1% relative L2 noise on the 64x64 patch scan.
-    std::vector<Triangle> tris = {make_triangle(Vec3(-0.1, -0.1, 0.8), Vec3(-0.1, 0.1, 0.8), Vec3(0.1, 0.1, 0.8), 0, false),
-                                  make_triangle(Vec3(-0.1, -0.1, 0.8), Vec3(0.1, 0.1, 0.8), Vec3(0.1, -0.1, 0.8), 0, false)};
+    std::vector<Triangle> tris = {
+        make_triangle(Vec3(-0.1, -0.1, 0.8), Vec3(-0.1, 0.1, 0.8), Vec3(0.1, 0.1, 0.8), 0, false),
+        make_triangle(Vec3(-0.1, -0.1, 0.8), Vec3(0.1, 0.1, 0.8), Vec3(0.1, -0.1, 0.8), 0, false)};
     Material mat;
     mat.albedo = 0.8;
     Scene patch = Scene::from_triangles(tris, {mat}, {}, WallSpec{});
@@ -150,9 +168,11 @@ int main(int argc, char** argv) {
             RenderOutput b = render_scene(patch, cfg, {threads, true});
             double noise = l2_noise(a.capture.H, b.capture.H);
             double secs = 0.5 * (a.seconds + b.seconds);
-            std::printf("  spp %6zu: %.3f s per render, %.3g paths/s, %.3g rays/s, relative L2 noise %.3f%%\n", spp, secs,
-                        a.paths / a.seconds, a.rays / a.seconds, 100 * noise);
-            if (out) std::fprintf(out, "noise,%s,%zu,%.4f,%.4g,%.4g,%.5f\n", name, spp, secs, a.paths / a.seconds, a.rays / a.seconds, noise);
+            std::printf("  spp %6zu: %.3f s per render, %.3g paths/s, %.3g rays/s, relative L2 noise %.3f%%\n", spp,
+                        secs, a.paths / a.seconds, a.rays / a.seconds, 100 * noise);
+            if (out)
+                std::fprintf(out, "noise,%s,%zu,%.4f,%.4g,%.4g,%.5f\n", name, spp, secs, a.paths / a.seconds,
+                             a.rays / a.seconds, noise);
             std::fflush(stdout);
             if (noise <= 0.01) {
                 std::printf("  -> 1%% noise reached at %zu spp in %.2f s\n", spp, secs);

@@ -52,15 +52,14 @@ double number(const std::string& key, const std::string& v) {
         double x = std::stod(v, &used);
         if (used != v.size()) throw std::invalid_argument(v);
         return x;
-    } catch (const std::exception&) {
-        throw InputError("spec key " + key, "not a number: \"" + v + "\"");
-    }
+    } catch (const std::exception&) { throw InputError("spec key " + key, "not a number: \"" + v + "\""); }
 }
 
 Spec parse_spec(const std::string& s) {
     Spec out;
     auto eq = s.find('=');
-    if (eq == std::string::npos || eq == 0) throw InputError("spec \"" + s + "\"", "expected LABEL=METHOD[,key=value...]");
+    if (eq == std::string::npos || eq == 0)
+        throw InputError("spec \"" + s + "\"", "expected LABEL=METHOD[,key=value...]");
     out.label = s.substr(0, eq);
     std::stringstream rest(s.substr(eq + 1));
     std::string item;
@@ -76,28 +75,50 @@ Spec parse_spec(const std::string& s) {
         auto e = item.find('=');
         if (e == std::string::npos) throw InputError("spec \"" + s + "\"", "expected key=value, got \"" + item + "\"");
         std::string k = item.substr(0, e), val = item.substr(e + 1);
-        if (k == "wavelength") p.wavelength = number(k, val);
-        else if (k == "cycles") p.cycles = number(k, val);
-        else if (k == "allow_aliasing") p.allow_aliasing = number(k, val) != 0;
-        else if (k == "spectrum_threshold") p.spectrum_threshold = number(k, val);
-        else if (k == "filter") p.filter = val;
-        else if (k == "background") p.background = val;
-        else if (k == "log_sigma") p.log_sigma = number(k, val);
-        else if (k == "snr") p.snr = number(k, val);
-        else if (k == "midpoint") p.midpoint = number(k, val) != 0;
-        else if (k == "compensate_falloff") p.compensate_falloff = number(k, val) != 0;
-        else if (k == "sections") p.sections = static_cast<int>(number(k, val));
-        else if (k == "frequency_block") p.frequency_block = static_cast<int>(number(k, val));
-        else if (k == "perspective_alpha") p.perspective_alpha = number(k, val);
-        else if (k == "x_min") v.x_min = number(k, val);
-        else if (k == "x_max") v.x_max = number(k, val);
-        else if (k == "y_min") v.y_min = number(k, val);
-        else if (k == "y_max") v.y_max = number(k, val);
-        else if (k == "z_min") v.z_min = number(k, val);
-        else if (k == "z_max") v.z_max = number(k, val);
-        else if (k == "voxel") v.voxel = number(k, val);
-        else if (k == "voxel_z") v.voxel_z = number(k, val);
-        else throw InputError("spec \"" + s + "\"", "unknown key \"" + k + "\"");
+        if (k == "wavelength")
+            p.wavelength = number(k, val);
+        else if (k == "cycles")
+            p.cycles = number(k, val);
+        else if (k == "allow_aliasing")
+            p.allow_aliasing = number(k, val) != 0;
+        else if (k == "spectrum_threshold")
+            p.spectrum_threshold = number(k, val);
+        else if (k == "filter")
+            p.filter = val;
+        else if (k == "background")
+            p.background = val;
+        else if (k == "log_sigma")
+            p.log_sigma = number(k, val);
+        else if (k == "snr")
+            p.snr = number(k, val);
+        else if (k == "midpoint")
+            p.midpoint = number(k, val) != 0;
+        else if (k == "compensate_falloff")
+            p.compensate_falloff = number(k, val) != 0;
+        else if (k == "sections")
+            p.sections = static_cast<int>(number(k, val));
+        else if (k == "frequency_block")
+            p.frequency_block = static_cast<int>(number(k, val));
+        else if (k == "perspective_alpha")
+            p.perspective_alpha = number(k, val);
+        else if (k == "x_min")
+            v.x_min = number(k, val);
+        else if (k == "x_max")
+            v.x_max = number(k, val);
+        else if (k == "y_min")
+            v.y_min = number(k, val);
+        else if (k == "y_max")
+            v.y_max = number(k, val);
+        else if (k == "z_min")
+            v.z_min = number(k, val);
+        else if (k == "z_max")
+            v.z_max = number(k, val);
+        else if (k == "voxel")
+            v.voxel = number(k, val);
+        else if (k == "voxel_z")
+            v.voxel_z = number(k, val);
+        else
+            throw InputError("spec \"" + s + "\"", "unknown key \"" + k + "\"");
     }
     if (p.method.empty()) throw InputError("spec \"" + s + "\"", "no method");
     recon::find_method(p.method);  // InputError listing the known names

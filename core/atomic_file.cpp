@@ -22,9 +22,11 @@ void check_output_path(const std::string& path) {
     fs::path dir = p.parent_path();
     if (dir.empty()) dir = ".";
     std::error_code ec;
-    if (!fs::is_directory(dir, ec)) throw InputError(path, "cannot write: directory '" + dir.string() + "' does not exist");
+    if (!fs::is_directory(dir, ec))
+        throw InputError(path, "cannot write: directory '" + dir.string() + "' does not exist");
     if (fs::is_directory(p, ec)) throw InputError(path, "cannot write: is a directory");
-    if (access(dir.c_str(), W_OK) != 0) throw InputError(path, "cannot write: directory '" + dir.string() + "' is not writable");
+    if (access(dir.c_str(), W_OK) != 0)
+        throw InputError(path, "cannot write: directory '" + dir.string() + "' is not writable");
     if (fs::exists(p, ec) && access(p.c_str(), W_OK) != 0) throw InputError(path, "cannot write: file is not writable");
 }
 

@@ -16,14 +16,10 @@ struct HFormatInfo {
     bool grid;        // points on (X, Y) axes rather than one list axis
 };
 constexpr HFormatInfo kHFormats[] = {
-    {HFormat::T_Sx_Sy, "T_Sx_Sy", false, true},
-    {HFormat::T_Lx_Ly_Sx_Sy, "T_Lx_Ly_Sx_Sy", true, true},
-    {HFormat::T_Si, "T_Si", false, false},
-    {HFormat::T_Li_Si, "T_Li_Si", true, false},
-    {HFormat::F_Sx_Sy, "F_Sx_Sy", false, true},
-    {HFormat::F_Lx_Ly_Sx_Sy, "F_Lx_Ly_Sx_Sy", true, true},
-    {HFormat::F_Si, "F_Si", false, false},
-    {HFormat::F_Li_Si, "F_Li_Si", true, false},
+    {HFormat::T_Sx_Sy, "T_Sx_Sy", false, true}, {HFormat::T_Lx_Ly_Sx_Sy, "T_Lx_Ly_Sx_Sy", true, true},
+    {HFormat::T_Si, "T_Si", false, false},      {HFormat::T_Li_Si, "T_Li_Si", true, false},
+    {HFormat::F_Sx_Sy, "F_Sx_Sy", false, true}, {HFormat::F_Lx_Ly_Sx_Sy, "F_Lx_Ly_Sx_Sy", true, true},
+    {HFormat::F_Si, "F_Si", false, false},      {HFormat::F_Li_Si, "F_Li_Si", true, false},
 };
 
 const HFormatInfo* find_format(HFormat f) {
@@ -90,8 +86,8 @@ const char* to_string(ScanKind k) {
     return "?";
 }
 
-WallGrid WallGrid::regular(const Vec3& center, const Vec3& u, const Vec3& v, const Vec3& normal,
-                           double size_u, double size_v, std::size_t nx, std::size_t ny) {
+WallGrid WallGrid::regular(const Vec3& center, const Vec3& u, const Vec3& v, const Vec3& normal, double size_u,
+                           double size_v, std::size_t nx, std::size_t ny) {
     WallGrid g;
     g.format = GridFormat::X_Y_3;
     g.dims = {nx, ny};

@@ -69,25 +69,26 @@ struct WallGrid {
 
     // A regular grid centred at `center` spanning `size` (metres) along unit axes u (x) and v (y),
     // with nx*ny points at cell centres, normals all equal to `normal`.
-    static WallGrid regular(const Vec3& center, const Vec3& u, const Vec3& v, const Vec3& normal,
-                            double size_u, double size_v, std::size_t nx, std::size_t ny);
+    static WallGrid regular(const Vec3& center, const Vec3& u, const Vec3& v, const Vec3& normal, double size_u,
+                            double size_v, std::size_t nx, std::size_t ny);
     static WallGrid list(std::vector<Vec3> xyz, std::vector<Vec3> normals);
 };
 
 struct Capture {
     HFormat h_format = HFormat::Unknown;
-    std::vector<std::size_t> shape;         // shape of H, axis 0 = time bins (or frequencies)
-    std::vector<float> H;                   // real data (time formats)
-    std::vector<std::complex<float>> Hf;    // complex data (Fourier formats)
-    std::vector<double> frequencies;        // F_ formats: temporal frequency of each row, cycles per metre of path
-    Vec3 sensor_xyz, laser_xyz;             // device positions
+    std::vector<std::size_t> shape;       // shape of H, axis 0 = time bins (or frequencies)
+    std::vector<float> H;                 // real data (time formats)
+    std::vector<std::complex<float>> Hf;  // complex data (Fourier formats)
+    std::vector<double> frequencies;      // F_ formats: temporal frequency of each row, cycles per metre of path
+    Vec3 sensor_xyz, laser_xyz;           // device positions
     WallGrid sensor_grid, laser_grid;
-    int volume_format = 2;                  // tal's VolumeFormat (deprecated), X_Y_Z_3
-    double delta_t = 0;                     // bin width, metres of optical path
-    double t_start = 0;                     // time of bin 0, metres of optical path
+    int volume_format = 2;  // tal's VolumeFormat (deprecated), X_Y_Z_3
+    double delta_t = 0;     // bin width, metres of optical path
+    double t_start = 0;     // time of bin 0, metres of optical path
     bool t_accounts_first_and_last_bounces = false;
     nlohmann::json scene_info = nlohmann::json::object();  // YAML/JSON dictionary
-    std::string scene_info_text;            // scene_info as read, when it was block YAML (not JSON); written back with scene_info's keys appended
+    // scene_info as read, when it was block YAML (not JSON); written back with scene_info's keys appended
+    std::string scene_info_text;
 
     std::size_t nt() const { return shape.empty() ? 0 : shape[0]; }
     // Number of spatial samples per time bin (product of shape[1..]).

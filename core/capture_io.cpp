@@ -12,8 +12,8 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/memory.h"
 #include "core/hdf5_file.h"
+#include "core/memory.h"
 #include "core/units.h"
 #include "core/yaml_json.h"
 
@@ -85,17 +85,29 @@ Capture read_tal(const H5File& f) {
     const std::string& p = f.path();
     Capture c;
     for (auto& k : f.keys()) {
-        static const char* known[] = {"H", "H_format", "sensor_xyz", "sensor_grid_xyz", "sensor_grid_normals",
-                                      "sensor_grid_format", "laser_xyz", "laser_grid_xyz", "laser_grid_normals",
-                                      "laser_grid_format", "volume_format", "delta_t", "t_start",
-                                      "t_accounts_first_and_last_bounces", "scene_info"};
+        static const char* known[] = {"H",
+                                      "H_format",
+                                      "sensor_xyz",
+                                      "sensor_grid_xyz",
+                                      "sensor_grid_normals",
+                                      "sensor_grid_format",
+                                      "laser_xyz",
+                                      "laser_grid_xyz",
+                                      "laser_grid_normals",
+                                      "laser_grid_format",
+                                      "volume_format",
+                                      "delta_t",
+                                      "t_start",
+                                      "t_accounts_first_and_last_bounces",
+                                      "scene_info"};
         if (std::find_if(std::begin(known), std::end(known), [&](const char* s) { return k == s; }) == std::end(known))
             throw InputError(p + ": " + k, "unknown top-level key (tal's schema has no such field)");
     }
     c.h_format = hformat_from_int(f.read_int("H_format"), p + ": H_format");
     if (!f.has("H")) throw InputError(p + ": H", "missing dataset");
     c.shape = f.dims("H");
-    int sgf = f.has("sensor_grid_format") && !f.is_null("sensor_grid_format") ? (int)f.read_int("sensor_grid_format") : 0;
+    int sgf =
+        f.has("sensor_grid_format") && !f.is_null("sensor_grid_format") ? (int)f.read_int("sensor_grid_format") : 0;
     int lgf = f.has("laser_grid_format") && !f.is_null("laser_grid_format") ? (int)f.read_int("laser_grid_format") : 0;
     c.sensor_grid = read_grid(f, "sensor_grid_xyz", "sensor_grid_normals", sgf);
     c.laser_grid = read_grid(f, "laser_grid_xyz", "laser_grid_normals", lgf);
@@ -120,7 +132,8 @@ Capture read_tal(const H5File& f) {
     }
     if (is_fourier(c.h_format)) {
         auto& fr = c.scene_info["fourier"]["frequencies"];
-        if (!fr.is_array()) throw InputError(p + ": scene_info.fourier.frequencies", "missing for a Fourier-domain capture");
+        if (!fr.is_array())
+            throw InputError(p + ": scene_info.fourier.frequencies", "missing for a Fourier-domain capture");
         for (auto& v : fr) {
             if (!v.is_number()) throw InputError(p + ": scene_info.fourier.frequencies", "must be numbers");
             c.frequencies.push_back(v.get<double>());
@@ -132,8 +145,10 @@ Capture read_tal(const H5File& f) {
     for (auto d : c.shape) bytes *= static_cast<double>(d);
     check_fits_in_memory(bytes, p + ": H", "H");
     std::vector<std::size_t> read_shape;
-    if (is_fourier(c.h_format)) c.Hf = f.read_complex("H", &read_shape);
-    else c.H = f.read_float("H", &read_shape);
+    if (is_fourier(c.h_format))
+        c.Hf = f.read_complex("H", &read_shape);
+    else
+        c.H = f.read_float("H", &read_shape);
     if (read_shape != c.shape) throw InputError(p + ": H", "shape changed while reading");
     return c;
 }
@@ -178,15 +193,22 @@ Capture read_zaragoza(const H5File& f) {
     auto data = f.read_float("data", &d);
     std::vector<int> dest;
     if (d.size() == 7) {
-        if (d[4] == 6) dest = {4, 3, 6, 5, 1, 2, 0};
-        else if (d[2] == 6) dest = {0, 2, 1, 6, 5, 4, 3};
-        else throw InputError(p + ": data", "7-dimensional data in an unrecognised axis order");
+        if (d[4] == 6)
+            dest = {4, 3, 6, 5, 1, 2, 0};
+        else if (d[2] == 6)
+            dest = {0, 2, 1, 6, 5, 4, 3};
+        else
+            throw InputError(p + ": data", "7-dimensional data in an unrecognised axis order");
     } else if (d.size() == 5) {
-        if (d[0] == d[1]) dest = {3, 4, 1, 2, 0};
-        else if (d[3] == d[4]) dest = {0, 2, 1, 4, 3};
-        else throw InputError(p + ": data", "5-dimensional data in an unrecognised axis order");
+        if (d[0] == d[1])
+            dest = {3, 4, 1, 2, 0};
+        else if (d[3] == d[4])
+            dest = {0, 2, 1, 4, 3};
+        else
+            throw InputError(p + ": data", "5-dimensional data in an unrecognised axis order");
     } else {
-        throw InputError(p + ": data", "expected 5 (confocal) or 7 (exhaustive) dimensions, found " + std::to_string(d.size()));
+        throw InputError(p + ": data",
+                         "expected 5 (confocal) or 7 (exhaustive) dimensions, found " + std::to_string(d.size()));
     }
     c.H = move_and_sum(data, d, dest, c.shape);
     c.h_format = c.shape.size() == 3 ? HFormat::T_Sx_Sy : HFormat::T_Lx_Ly_Sx_Sy;
@@ -194,7 +216,8 @@ Capture read_zaragoza(const H5File& f) {
         std::vector<std::size_t> gd;
         auto v = f.read_double(name, &gd);
         if (gd.size() < 2 || (gd[0] != 3 && gd.back() != 3))
-            throw InputError(p + ": " + name, "expected points of 3 coordinates (an array of shape (3, ...) or (..., 3))");
+            throw InputError(p + ": " + name,
+                             "expected points of 3 coordinates (an array of shape (3, ...) or (..., 3))");
         if (gd[0] == 3) v = full_transpose(v, gd);
         WallGrid g;
         g.format = GridFormat::X_Y_3;
@@ -211,7 +234,10 @@ Capture read_zaragoza(const H5File& f) {
         } else {
             g.normals.assign(g.xyz.size(), Vec3(0, 0, 1));
         }
-        if (g.dims.size() != 2) { g.format = GridFormat::N_3; g.dims = {g.xyz.size()}; }
+        if (g.dims.size() != 2) {
+            g.format = GridFormat::N_3;
+            g.dims = {g.xyz.size()};
+        }
         return g;
     };
     c.sensor_grid = grid("cameraGridPositions", "cameraGridNormals");
@@ -248,7 +274,9 @@ struct MatFile {
 struct MatVar {
     matvar_t* v;
     explicit MatVar(matvar_t* x) : v(x) {}
-    ~MatVar() { if (v) Mat_VarFree(v); }
+    ~MatVar() {
+        if (v) Mat_VarFree(v);
+    }
 };
 
 std::vector<double> mat_to_double(matvar_t* v, const std::string& where) {
@@ -257,7 +285,9 @@ std::vector<double> mat_to_double(matvar_t* v, const std::string& where) {
     std::size_t n = 1;
     for (int i = 0; i < v->rank; ++i) n *= v->dims[i];
     std::vector<double> out(n);
-    auto conv = [&](auto* p) { for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<double>(p[i]); };
+    auto conv = [&](auto* p) {
+        for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<double>(p[i]);
+    };
     switch (v->data_type) {
         case MAT_T_DOUBLE: conv(static_cast<const double*>(v->data)); break;
         case MAT_T_SINGLE: conv(static_cast<const float*>(v->data)); break;
@@ -322,7 +352,8 @@ Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOpt
             auto t = mat_to_double(tg.v, path + ": tofgrid");
             if (t.size() != n0 * n1) throw InputError(path + ": tofgrid", "must have one entry per pixel");
             for (std::size_t k = 0; k < t.size(); ++k) {
-                if (!(std::abs(t[k]) < 1e12)) throw InputError(path + ": tofgrid", "holds a non-finite or absurd offset");
+                if (!(std::abs(t[k]) < 1e12))
+                    throw InputError(path + ": tofgrid", "holds a non-finite or absurd offset");
                 shift[k] = std::floor(t[k] / bin_ps);
             }
         }
@@ -372,8 +403,8 @@ Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOpt
 // Other versions (7.3 = HDF5) are left to their reader.
 // A MATLAB v5 32-bit word, in the file's byte order (`swap`: the other one).
 std::uint32_t mat_u32(const unsigned char* b, bool swap) {
-    std::uint32_t v = std::uint32_t(b[0]) | (std::uint32_t(b[1]) << 8) | (std::uint32_t(b[2]) << 16) |
-                      (std::uint32_t(b[3]) << 24);
+    std::uint32_t v =
+        std::uint32_t(b[0]) | (std::uint32_t(b[1]) << 8) | (std::uint32_t(b[2]) << 16) | (std::uint32_t(b[3]) << 24);
     return swap ? __builtin_bswap32(v) : v;
 }
 
@@ -407,10 +438,11 @@ void check_mat_matrix(const std::string& path, const std::string& where, const u
     sub(type, bytes, data);  // array flags
     if (type != 6 || bytes != 8 || data + 8 > avail) throw InputError(path, bad + " has damaged array flags");
     const unsigned cls = u32(e + data) & 0xff;
-    if (cls < 6 || cls > 15) return;  // cell, struct, object, char, sparse: not a capture's data
+    if (cls < 6 || cls > 15) return;    // cell, struct, object, char, sparse: not a capture's data
     if (u32(e + data) & 0x800) return;  // complex: two parts (matio's own checks)
-    sub(type, bytes, data);  // dimensions
-    if (type != 5 || bytes < 8 || bytes % 4 || data + bytes > avail) throw InputError(path, bad + " has damaged dimensions");
+    sub(type, bytes, data);             // dimensions
+    if (type != 5 || bytes < 8 || bytes % 4 || data + bytes > avail)
+        throw InputError(path, bad + " has damaged dimensions");
     double count = 1;
     std::string dims;
     for (std::uint64_t k = 0; k < bytes; k += 4) {
@@ -423,7 +455,8 @@ void check_mat_matrix(const std::string& path, const std::string& where, const u
     if (type != 1) throw InputError(path, bad + " has a damaged name");
     sub(type, bytes, data);  // real part
     static const int kSize[] = {0, 1, 1, 2, 2, 4, 4, 4, 0, 8, 0, 0, 8, 8};
-    if (type >= std::size(kSize) || kSize[type] == 0) throw InputError(path, bad + " has data of unknown type " + std::to_string(type));
+    if (type >= std::size(kSize) || kSize[type] == 0)
+        throw InputError(path, bad + " has data of unknown type " + std::to_string(type));
     if (static_cast<double>(bytes) != count * kSize[type] || data + bytes > total)
         throw InputError(path, bad + " claims " + dims + " elements but holds " + std::to_string(bytes / kSize[type]));
 }
@@ -437,9 +470,12 @@ void check_mat_v5(const std::string& path) {
     if (n < 128 || !in.read(reinterpret_cast<char*>(h), 128))
         throw InputError(path, "truncated MATLAB file: shorter than its 128-byte header");
     bool swap;
-    if (h[126] == 'I' && h[127] == 'M') swap = false;
-    else if (h[126] == 'M' && h[127] == 'I') swap = true;
-    else throw InputError(path, "damaged MATLAB file: no endian indicator in its header");
+    if (h[126] == 'I' && h[127] == 'M')
+        swap = false;
+    else if (h[126] == 'M' && h[127] == 'I')
+        swap = true;
+    else
+        throw InputError(path, "damaged MATLAB file: no endian indicator in its header");
     auto u32 = [swap](const unsigned char* b) { return mat_u32(b, swap); };
     unsigned version = swap ? (unsigned(h[124]) << 8 | h[125]) : (unsigned(h[125]) << 8 | h[124]);
     if (version != 0x0100) return;  // not level 5 (7.3 is HDF5 inside)
@@ -486,7 +522,8 @@ void check_mat_v5(const std::string& path) {
                 throw InputError(path, "damaged MATLAB file: the compressed " + where() +
                                            (rc == Z_BUF_ERROR || rc == Z_OK ? " ends before its zlib stream does"
                                                                             : " does not decompress (corrupt data)"));
-            if (head.size() >= 8 && u32(head.data()) == 14) check_mat_matrix(path, where(), head.data(), head.size(), inflated, swap);
+            if (head.size() >= 8 && u32(head.data()) == 14)
+                check_mat_matrix(path, where(), head.data(), head.size(), inflated, swap);
             at += 8 + static_cast<std::uint64_t>(count);
         } else {
             if (type == 14) {
@@ -511,7 +548,7 @@ bool has_mat_magic(const std::string& path) {
 CaptureFileKind hdf5_capture_kind(const H5File& f) {
     if (f.has("data")) return CaptureFileKind::ZaragozaHdf5;
     if (f.has("H")) return CaptureFileKind::TalHdf5;
-    if (f.has("rect_data")) return CaptureFileKind::LctMat;   // MATLAB v7.3 files are HDF5
+    if (f.has("rect_data")) return CaptureFileKind::LctMat;  // MATLAB v7.3 files are HDF5
     if (f.has("meas")) return CaptureFileKind::FkMat;
     throw InputError(f.path(), "unrecognised capture file: no `H` (tal) or `data` (Zaragoza) dataset");
 }
@@ -539,8 +576,10 @@ Capture read_capture(const std::string& path, const MatReadOptions& mat) {
     } else {
         H5File f(path, H5File::Mode::Read);  // opened (and probed) once
         CaptureFileKind kind = hdf5_capture_kind(f);
-        if (kind == CaptureFileKind::LctMat || kind == CaptureFileKind::FkMat) c = read_mat(path, kind, mat);
-        else c = kind == CaptureFileKind::TalHdf5 ? read_tal(f) : read_zaragoza(f);
+        if (kind == CaptureFileKind::LctMat || kind == CaptureFileKind::FkMat)
+            c = read_mat(path, kind, mat);
+        else
+            c = kind == CaptureFileKind::TalHdf5 ? read_tal(f) : read_zaragoza(f);
     }
     c.validate(path);
     return c;
@@ -551,8 +590,10 @@ void write_capture(const std::string& path, const Capture& c) {
     AtomicOutput out(path);
     {
         H5File f(out.temp_path(), H5File::Mode::Truncate);
-        if (is_fourier(c.h_format)) f.write_complex("H", c.Hf.data(), c.shape);
-        else f.write_float("H", c.H.data(), c.shape);
+        if (is_fourier(c.h_format))
+            f.write_complex("H", c.Hf.data(), c.shape);
+        else
+            f.write_float("H", c.H.data(), c.shape);
         f.write_enum("H_format", static_cast<int>(c.h_format), hformat_members());
         auto write_grid = [&](const WallGrid& g, const std::string& prefix) {
             std::vector<std::size_t> dims = g.dims;

@@ -11,7 +11,10 @@ namespace nlos {
 
 ConfigNode::ConfigNode(std::shared_ptr<const nlohmann::json> root, const nlohmann::json* j, std::string file,
                        std::string path)
-    : root_(std::move(root)), j_(j), file_(std::move(file)), path_(std::move(path)),
+    : root_(std::move(root)),
+      j_(j),
+      file_(std::move(file)),
+      path_(std::move(path)),
       used_(std::make_shared<std::set<std::string>>()) {}
 
 ConfigNode ConfigNode::load(const std::string& path) {
@@ -27,7 +30,11 @@ ConfigNode ConfigNode::load(const std::string& path) {
         std::string s = ss.str();
         std::size_t line = 1, col = 1;
         for (std::size_t i = 0; i + 1 < e.byte && i < s.size(); ++i) {
-            if (s[i] == '\n') { ++line; col = 1; } else ++col;
+            if (s[i] == '\n') {
+                ++line;
+                col = 1;
+            } else
+                ++col;
         }
         throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(col), "malformed JSON");
     } catch (const nlohmann::json::exception& e) {
@@ -81,7 +88,8 @@ long long ConfigNode::get_int(const std::string& key, long long def) {
         double d = v->get<double>();
         if (std::isfinite(d) && d == std::floor(d)) return static_cast<long long>(d);
     }
-    throw InputError(where(key), std::string("expected an integer, got ") + (v->is_number() ? v->dump() : type_name(*v)));
+    throw InputError(where(key),
+                     std::string("expected an integer, got ") + (v->is_number() ? v->dump() : type_name(*v)));
 }
 
 long long ConfigNode::require_int(const std::string& key) {
@@ -112,7 +120,8 @@ std::vector<double> ConfigNode::get_numbers(const std::string& key, const std::v
     auto v = lookup(key);
     if (!v) return def;
     if (!v->is_array()) throw InputError(where(key), std::string("expected an array of numbers, got ") + type_name(*v));
-    if (n && v->size() != n) throw InputError(where(key), "expected " + std::to_string(n) + " numbers, got " + std::to_string(v->size()));
+    if (n && v->size() != n)
+        throw InputError(where(key), "expected " + std::to_string(n) + " numbers, got " + std::to_string(v->size()));
     std::vector<double> out;
     for (auto& e : *v) {
         if (!e.is_number()) throw InputError(where(key), std::string("expected numbers, found ") + type_name(e));
@@ -126,13 +135,18 @@ std::vector<double> ConfigNode::get_numbers(const std::string& key, const std::v
 std::vector<long long> ConfigNode::get_ints(const std::string& key, const std::vector<long long>& def, std::size_t n) {
     auto v = lookup(key);
     if (!v) return def;
-    if (!v->is_array()) throw InputError(where(key), std::string("expected an array of integers, got ") + type_name(*v));
-    if (n && v->size() != n) throw InputError(where(key), "expected " + std::to_string(n) + " integers, got " + std::to_string(v->size()));
+    if (!v->is_array())
+        throw InputError(where(key), std::string("expected an array of integers, got ") + type_name(*v));
+    if (n && v->size() != n)
+        throw InputError(where(key), "expected " + std::to_string(n) + " integers, got " + std::to_string(v->size()));
     std::vector<long long> out;
     for (auto& e : *v) {
-        if (e.is_number_integer()) out.push_back(e.get<long long>());
-        else if (e.is_number_float() && e.get<double>() == std::floor(e.get<double>())) out.push_back((long long)e.get<double>());
-        else throw InputError(where(key), "expected integers, found " + e.dump());
+        if (e.is_number_integer())
+            out.push_back(e.get<long long>());
+        else if (e.is_number_float() && e.get<double>() == std::floor(e.get<double>()))
+            out.push_back((long long)e.get<double>());
+        else
+            throw InputError(where(key), "expected integers, found " + e.dump());
     }
     return out;
 }
@@ -155,7 +169,7 @@ const nlohmann::json& ConfigNode::raw(const std::string& key) {
 void ConfigNode::check_unused() const {
     // Walk this node's subtree; any key whose full path was never looked up is unknown.
     std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& j,
-                                                                               const std::string& p) {
+                                                                              const std::string& p) {
         if (!j.is_object()) return;
         for (auto it = j.begin(); it != j.end(); ++it) {
             std::string full = p.empty() ? it.key() : p + "." + it.key();

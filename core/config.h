@@ -27,8 +27,10 @@ public:
     bool get_bool(const std::string& key, bool def);
     std::string get_string(const std::string& key, const std::string& def);
     std::string require_string(const std::string& key);
-    std::vector<double> get_numbers(const std::string& key, const std::vector<double>& def, std::size_t expected_len = 0);
-    std::vector<long long> get_ints(const std::string& key, const std::vector<long long>& def, std::size_t expected_len = 0);
+    std::vector<double> get_numbers(const std::string& key, const std::vector<double>& def,
+                                    std::size_t expected_len = 0);
+    std::vector<long long> get_ints(const std::string& key, const std::vector<long long>& def,
+                                    std::size_t expected_len = 0);
     // A nested object (empty object when absent).
     ConfigNode child(const std::string& key);
     // Raw access, marks the key used.

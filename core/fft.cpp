@@ -106,8 +106,9 @@ fftwf_plan fft_make_plan(int threads, bool arrays_free, const std::function<fftw
     bool measured = false;
     auto announce = [&] {
         if (bytes > 256.0 * 1024 * 1024)
-            std::fprintf(stderr, "nlos: measuring FFT plans for a %.1f GiB transform, once per machine (kept in %s; "
-                                 "NLOS_FFT_PLANNER=estimate skips this)\n",
+            std::fprintf(stderr,
+                         "nlos: measuring FFT plans for a %.1f GiB transform, once per machine (kept in %s; "
+                         "NLOS_FFT_PLANNER=estimate skips this)\n",
                          bytes / (1024.0 * 1024 * 1024), pol.wisdom_file.empty() ? "memory" : pol.wisdom_file.c_str());
     };
     if (r == FFTW_ESTIMATE) {
@@ -134,8 +135,7 @@ fftwf_plan fft_make_plan(int threads, bool arrays_free, const std::function<fftw
     if (measured) save_wisdom(pol);
     double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     double cur = g_planning_s.load();
-    while (!g_planning_s.compare_exchange_weak(cur, cur + dt)) {
-    }
+    while (!g_planning_s.compare_exchange_weak(cur, cur + dt)) {}
     return p;
 }
 
@@ -160,17 +160,26 @@ FftBuffer::FftBuffer(std::size_t n) : n_(n) {
     p_ = reinterpret_cast<cfloat*>(fftwf_malloc(sizeof(cfloat) * (n ? n : 1)));
     if (!p_) throw Error("out of memory allocating an FFT buffer of " + std::to_string(n) + " complex values");
 }
-FftBuffer::~FftBuffer() { if (p_) fftwf_free(p_); }
-FftBuffer::FftBuffer(FftBuffer&& o) noexcept : p_(o.p_), n_(o.n_) { o.p_ = nullptr; o.n_ = 0; }
+FftBuffer::~FftBuffer() {
+    if (p_) fftwf_free(p_);
+}
+FftBuffer::FftBuffer(FftBuffer&& o) noexcept : p_(o.p_), n_(o.n_) {
+    o.p_ = nullptr;
+    o.n_ = 0;
+}
 FftBuffer& FftBuffer::operator=(FftBuffer&& o) noexcept {
     if (this != &o) {
         if (p_) fftwf_free(p_);
-        p_ = o.p_; n_ = o.n_;
-        o.p_ = nullptr; o.n_ = 0;
+        p_ = o.p_;
+        n_ = o.n_;
+        o.p_ = nullptr;
+        o.n_ = 0;
     }
     return *this;
 }
-void FftBuffer::zero() { for (std::size_t i = 0; i < n_; ++i) p_[i] = 0; }
+void FftBuffer::zero() {
+    for (std::size_t i = 0; i < n_; ++i) p_[i] = 0;
+}
 
 void zero_buffer(FftBuffer& b) {
     const std::size_t n = b.size(), chunk = std::size_t(1) << 20;
@@ -216,8 +225,9 @@ FftPlan::FftPlan(const std::vector<int>& dims, int howmany, cfloat* in, cfloat* 
                 FftBuffer a(n), b(in_place ? 0 : n);
                 return plan_on(a.data(), in_place ? a.data() : b.data(), f);
             };
-        plan_ = fft_make_plan(nthreads, (flags & kFftArraysFree) != 0,
-                              [&](unsigned f) { return plan_on(in, out, f); }, scratch, static_cast<double>(bytes));
+        plan_ = fft_make_plan(
+            nthreads, (flags & kFftArraysFree) != 0, [&](unsigned f) { return plan_on(in, out, f); }, scratch,
+            static_cast<double>(bytes));
     } else {
         std::lock_guard<std::mutex> lock(plan_mutex());
         fftwf_plan_with_nthreads(nthreads);

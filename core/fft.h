@@ -98,8 +98,8 @@ public:
     // flags: kFftPolicy (default; | kFftArraysFree when in/out hold no data yet) or explicit FFTW
     // flags. With the policy the arrays' contents survive planning: the planner measures on scratch
     // arrays (up to 512 MiB; larger transforms pass kFftArraysFree or fall back to FFTW_ESTIMATE).
-    FftPlan(const std::vector<int>& dims, int howmany, cfloat* in, cfloat* out, int sign,
-            unsigned flags = kFftPolicy, int threads = 0);
+    FftPlan(const std::vector<int>& dims, int howmany, cfloat* in, cfloat* out, int sign, unsigned flags = kFftPolicy,
+            int threads = 0);
     // Takes ownership of a plan made directly with FFTW (under fft_plan_mutex()); run it with
     // execute() on its planned arrays (any plan kind) or execute(in, out) for complex DFTs.
     explicit FftPlan(fftwf_plan adopted) : plan_(adopted) {}

@@ -9,16 +9,16 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cmath>
-#include <iterator>
-#include <sstream>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <tuple>
 
 #include "core/error.h"
@@ -36,7 +36,9 @@ struct Handle {
     hid_t id;
     herr_t (*close)(hid_t);
     Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
-    ~Handle() { if (id >= 0) close(id); }
+    ~Handle() {
+        if (id >= 0) close(id);
+    }
     Handle(const Handle&) = delete;
     operator hid_t() const { return id; }
 };
@@ -113,9 +115,11 @@ void check_written(hid_t d, const std::vector<std::size_t>& dims, const std::str
             total *= static_cast<double>((dims[k] + chunk[k] - 1) / chunk[k]);
         }
         hsize_t have = 0;
-        if (H5Dget_num_chunks(d, H5S_ALL, &have) < 0) throw InputError(where, "cannot read its chunk index (damaged file?)");
+        if (H5Dget_num_chunks(d, H5S_ALL, &have) < 0)
+            throw InputError(where, "cannot read its chunk index (damaged file?)");
         if (static_cast<double>(have) < total)
-            throw InputError(where, "only " + std::to_string(have) + " of its " + std::to_string(static_cast<long long>(total)) +
+            throw InputError(where, "only " + std::to_string(have) + " of its " +
+                                        std::to_string(static_cast<long long>(total)) +
                                         " chunks were ever written (an incomplete or damaged file)");
     } else if (layout == H5D_CONTIGUOUS) {
         // A contiguous dataset's storage lies in the file: one that claims more than the file holds
@@ -141,7 +145,9 @@ hid_t complex_type() {
 struct UntimedDcpl {
     hid_t id;
     UntimedDcpl() : id(H5Pcreate(H5P_DATASET_CREATE)) { H5Pset_obj_track_times(id, 0); }
-    ~UntimedDcpl() { if (id >= 0) H5Pclose(id); }
+    ~UntimedDcpl() {
+        if (id >= 0) H5Pclose(id);
+    }
     UntimedDcpl(const UntimedDcpl&) = delete;
     operator hid_t() const { return id; }
 };
@@ -179,9 +185,7 @@ int probe_child(const char* path) {
             if (vlen && n == 1) {
                 try {
                     check_vlen_heap(o, *static_cast<hid_t*>(file), "");
-                } catch (...) {
-                    heap_ok = false;
-                }
+                } catch (...) { heap_ok = false; }
             }
             if (heap_ok && vlen && t >= 0 && H5Tis_variable_str(t) > 0 && n > 0 && n <= 1024) {
                 hid_t mt = H5Tcopy(H5T_C_S1);
@@ -319,15 +323,15 @@ void probe_in_child(const std::string& path) {
     if (!wait_child(pid, st, 10.0)) {
         double cpu = cpu_seconds(pid);
         ::kill(pid, SIGKILL);
-        while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-        }
+        while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
         if (cpu >= 0 && cpu < 1.0) return;  // blocked, not parsing: no verdict
         throw InputError(path, "damaged HDF5 metadata: libhdf5 did not finish reading it within 10 s");
     }
     if (WIFSIGNALED(st)) {
         if (WTERMSIG(st) == SIGALRM)
             throw InputError(path, "damaged HDF5 metadata: libhdf5 did not finish reading it within 10 s");
-        throw InputError(path, std::string("damaged HDF5 metadata: libhdf5 crashed reading it (") + strsignal(WTERMSIG(st)) + ")");
+        throw InputError(
+            path, std::string("damaged HDF5 metadata: libhdf5 crashed reading it (") + strsignal(WTERMSIG(st)) + ")");
     }
     // The child ends with 0 whatever libhdf5 reported; anything else is an abnormal end (under
     // AddressSanitizer, a memory error inside libhdf5 exits with 1).
@@ -364,9 +368,7 @@ H5File::~H5File() {
     if (id_ >= 0) H5Fclose(id_);
 }
 
-bool H5File::has(const std::string& name) const {
-    return H5Lexists(id_, name.c_str(), H5P_DEFAULT) > 0;
-}
+bool H5File::has(const std::string& name) const { return H5Lexists(id_, name.c_str(), H5P_DEFAULT) > 0; }
 
 std::vector<std::string> H5File::keys() const {
     std::vector<std::string> out;
@@ -407,7 +409,6 @@ bool H5File::is_string(const std::string& name) const {
     return H5Tget_class(t) == H5T_STRING;
 }
 
-
 namespace {
 // A variable-length string lives in a global heap collection ("GCOL"), which libhdf5 1.10 walks
 // object by object when it reads one, trusting each object's stored size: a damaged size of 0
@@ -434,7 +435,8 @@ void check_vlen_heap(hid_t d, hid_t file, const std::string& where) {
     in.seekg(0, std::ios::end);
     const auto file_size = static_cast<std::uint64_t>(in.tellg());
     auto read_at = [&](std::uint64_t at, void* out, std::size_t n) {
-        if (at > file_size || n > file_size - at) throw InputError(where, "points past the end of the file (a damaged file)");
+        if (at > file_size || n > file_size - at)
+            throw InputError(where, "points past the end of the file (a damaged file)");
         in.seekg(static_cast<std::streamoff>(at));
         in.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
         if (!in) throw InputError(where, "cannot be read (a damaged file)");
@@ -453,7 +455,8 @@ void check_vlen_heap(hid_t d, hid_t file, const std::string& where) {
     read_at(userblock + addr, head, 16);
     std::uint64_t size = 0;
     std::memcpy(&size, head + 8, 8);
-    if (std::memcmp(head, "GCOL", 4) != 0 || size < 16 || size > file_size - (userblock + addr)) throw InputError(where, bad);
+    if (std::memcmp(head, "GCOL", 4) != 0 || size < 16 || size > file_size - (userblock + addr))
+        throw InputError(where, bad);
     std::vector<unsigned char> heap(static_cast<std::size_t>(size));
     read_at(userblock + addr, heap.data(), heap.size());
     bool found = false;
@@ -481,8 +484,7 @@ static std::vector<T> read_numeric(hid_t file, const std::string& name, const st
     Handle t(H5Dget_type(d), H5Tclose);
     auto dims = space_dims(s);
     H5T_class_t c = H5Tget_class(t);
-    if (c != H5T_FLOAT && c != H5T_INTEGER && c != H5T_ENUM)
-        throw InputError(where, "expected a numeric dataset");
+    if (c != H5T_FLOAT && c != H5T_INTEGER && c != H5T_ENUM) throw InputError(where, "expected a numeric dataset");
     check_ieee(t, where);
     if (expect_count && count_of(dims) != expect_count)
         throw InputError(where, "expected a single value, found " + std::to_string(count_of(dims)));
@@ -501,10 +503,21 @@ static std::vector<T> read_numeric(hid_t file, const std::string& name, const st
             bool sign = H5Tget_sign(base) == H5T_SGN_2;
             for (std::size_t i = 0; i < out.size(); ++i) {
                 long long v = 0;
-                if (sz == 1) v = sign ? static_cast<long long>(reinterpret_cast<int8_t*>(raw.data())[i]) : raw[i];
-                else if (sz == 2) { int16_t x; std::memcpy(&x, &raw[2 * i], 2); v = sign ? x : static_cast<uint16_t>(x); }
-                else if (sz == 4) { int32_t x; std::memcpy(&x, &raw[4 * i], 4); v = sign ? x : static_cast<uint32_t>(x); }
-                else { int64_t x; std::memcpy(&x, &raw[8 * i], 8); v = x; }
+                if (sz == 1)
+                    v = sign ? static_cast<long long>(reinterpret_cast<int8_t*>(raw.data())[i]) : raw[i];
+                else if (sz == 2) {
+                    int16_t x;
+                    std::memcpy(&x, &raw[2 * i], 2);
+                    v = sign ? x : static_cast<uint16_t>(x);
+                } else if (sz == 4) {
+                    int32_t x;
+                    std::memcpy(&x, &raw[4 * i], 4);
+                    v = sign ? x : static_cast<uint32_t>(x);
+                } else {
+                    int64_t x;
+                    std::memcpy(&x, &raw[8 * i], 8);
+                    v = x;
+                }
                 out[i] = static_cast<T>(v);
             }
         } else if (H5Dread(d, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
@@ -525,7 +538,8 @@ std::vector<double> H5File::read_double(const std::string& name, std::vector<std
     return read_numeric<double>(id_, name, where(name), H5T_NATIVE_DOUBLE, d);
 }
 
-std::vector<std::complex<float>> H5File::read_complex(const std::string& name, std::vector<std::size_t>* dims_out) const {
+std::vector<std::complex<float>> H5File::read_complex(const std::string& name,
+                                                      std::vector<std::size_t>* dims_out) const {
     Handle d(open_dataset(name), H5Dclose);
     Handle s(H5Dget_space(d), H5Sclose);
     Handle t(H5Dget_type(d), H5Tclose);
@@ -533,7 +547,8 @@ std::vector<std::complex<float>> H5File::read_complex(const std::string& name, s
         throw InputError(where(name), "expected a complex (compound r, i) dataset");
     for (unsigned k = 0; k < 2; ++k) {
         Handle m(H5Tget_member_type(t, k), H5Tclose);
-        if (m < 0 || H5Tget_class(m) != H5T_FLOAT) throw InputError(where(name), "expected a complex dataset of two floats");
+        if (m < 0 || H5Tget_class(m) != H5T_FLOAT)
+            throw InputError(where(name), "expected a complex dataset of two floats");
         check_ieee(m, where(name));
     }
     auto dims = space_dims(s);
@@ -583,7 +598,8 @@ std::string H5File::read_string(const std::string& name) const {
     std::size_t n = H5Tget_size(t);
     if (n == 0 || n > (std::size_t(1) << 30)) throw InputError(where(name), "a string of impossible size");
     std::string out(n, '\0');
-    if (H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) throw InputError(where(name), "cannot read string");
+    if (H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+        throw InputError(where(name), "cannot read string");
     out.resize(std::strlen(out.c_str()));
     return out;
 }
@@ -595,7 +611,8 @@ void H5File::write_float(const std::string& name, const float* data, const std::
         throw Error(where(name) + ": cannot write dataset");
 }
 
-void H5File::write_complex(const std::string& name, const std::complex<float>* data, const std::vector<std::size_t>& dims) {
+void H5File::write_complex(const std::string& name, const std::complex<float>* data,
+                           const std::vector<std::size_t>& dims) {
     Handle s(make_space(dims), H5Sclose);
     Handle ct(complex_type(), H5Tclose);
     Handle d(H5Dcreate2(id_, name.c_str(), ct, s, H5P_DEFAULT, UntimedDcpl(), H5P_DEFAULT), H5Dclose);

@@ -28,7 +28,8 @@ public:
 
     std::vector<float> read_float(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
     std::vector<double> read_double(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
-    std::vector<std::complex<float>> read_complex(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
+    std::vector<std::complex<float>> read_complex(const std::string& name,
+                                                  std::vector<std::size_t>* dims = nullptr) const;
     // Integer, enum or boolean (h5py's bool enum) or float scalar / one-element dataset.
     long long read_int(const std::string& name) const;
     double read_scalar(const std::string& name) const;

@@ -45,7 +45,8 @@ void write_image(const std::string& path, const std::vector<float>& pixels, std:
     bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
     if (normalize && !is_float) {
         float mx = 0;
-        for (float v : px) if (std::isfinite(v)) mx = std::max(mx, v);
+        for (float v : px)
+            if (std::isfinite(v)) mx = std::max(mx, v);
         for (float& v : px) v = (mx > 0 && std::isfinite(v)) ? std::clamp(v / mx, 0.0f, 1.0f) : 0.0f;
     }
     write_oiio(path, px, width, height, 1);
@@ -67,7 +68,10 @@ void front_projection(const Volume& v, std::vector<float>& maxv, std::vector<flo
             for (std::size_t iz = 0; iz < nz; ++iz) {
                 float s = 0;
                 for (std::size_t it = 0; it < nt; ++it) s += std::abs(v.data[it * nvox + (ix * ny + iy) * nz + iz]);
-                if (s > best) { best = s; bz = iz; }
+                if (s > best) {
+                    best = s;
+                    bz = iz;
+                }
             }
             maxv[ix * ny + iy] = best;
             depth[ix * ny + iy] = static_cast<float>(v.z[bz]);
@@ -94,7 +98,8 @@ std::vector<std::string> write_volume_views(const std::string& prefix, const Vol
             img[row * nx + ix] = front[ix * ny + iy];
             bool on = gmax > 0 && front[ix * ny + iy] >= depth_threshold * gmax;
             // depth map: near = bright, masked = black
-            dimg[row * nx + ix] = on && zmax > zmin ? static_cast<float>(0.1 + 0.9 * (zmax - depth[ix * ny + iy]) / (zmax - zmin)) : 0.0f;
+            dimg[row * nx + ix] =
+                on && zmax > zmin ? static_cast<float>(0.1 + 0.9 * (zmax - depth[ix * ny + iy]) / (zmax - zmin)) : 0.0f;
         }
     write_image(prefix + "_front.png", img, nx, ny);
     paths.push_back(prefix + "_front.png");

@@ -28,8 +28,8 @@ void Progress::advance(std::size_t n) {
     last_ = t;
     double frac = total_ ? static_cast<double>(d) / total_ : 1.0;
     double eta = frac > 0 ? t * (1 - frac) / frac : 0;
-    std::fprintf(stderr, "\r%s: %5.1f%%  %s elapsed, ~%s left   ", label_.c_str(), 100 * frac, format_seconds(t).c_str(),
-                 format_seconds(eta).c_str());
+    std::fprintf(stderr, "\r%s: %5.1f%%  %s elapsed, ~%s left   ", label_.c_str(), 100 * frac,
+                 format_seconds(t).c_str(), format_seconds(eta).c_str());
     std::fflush(stderr);
     printed_ = true;
 }
@@ -44,16 +44,21 @@ void Progress::finish() {
 
 std::string format_seconds(double s) {
     char b[32];
-    if (s < 1) std::snprintf(b, sizeof b, "%.0f ms", s * 1e3);
-    else if (s < 120) std::snprintf(b, sizeof b, "%.2f s", s);
-    else std::snprintf(b, sizeof b, "%.1f min", s / 60);
+    if (s < 1)
+        std::snprintf(b, sizeof b, "%.0f ms", s * 1e3);
+    else if (s < 120)
+        std::snprintf(b, sizeof b, "%.2f s", s);
+    else
+        std::snprintf(b, sizeof b, "%.1f min", s / 60);
     return b;
 }
 
 std::string format_bytes(double x) {
     char b[32];
-    if (x >= 1024.0 * 1024 * 1024) std::snprintf(b, sizeof b, "%.2f GiB", x / (1024.0 * 1024 * 1024));
-    else std::snprintf(b, sizeof b, "%.1f MiB", x / (1024.0 * 1024));
+    if (x >= 1024.0 * 1024 * 1024)
+        std::snprintf(b, sizeof b, "%.2f GiB", x / (1024.0 * 1024 * 1024));
+    else
+        std::snprintf(b, sizeof b, "%.1f MiB", x / (1024.0 * 1024));
     return b;
 }
 

@@ -10,9 +10,7 @@ namespace nlos {
 class Timer {
 public:
     Timer() : t0_(std::chrono::steady_clock::now()) {}
-    double seconds() const {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    }
+    double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
     void reset() { t0_ = std::chrono::steady_clock::now(); }
 
 private:

@@ -47,7 +47,10 @@ void write_volume(const std::string& path, const Volume& v) {
 Volume read_volume(const std::string& path) {
     H5File f(path, H5File::Mode::Read);
     Volume v;
-    auto ax = [&](const char* n) { auto a = f.read_double(n); return std::vector<double>(a.begin(), a.end()); };
+    auto ax = [&](const char* n) {
+        auto a = f.read_double(n);
+        return std::vector<double>(a.begin(), a.end());
+    };
     v.x = ax("x");
     v.y = ax("y");
     v.z = ax("z");

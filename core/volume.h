@@ -9,8 +9,8 @@
 namespace nlos {
 
 struct Volume {
-    std::vector<double> x, y, z;   // axes, metres
-    std::vector<double> t;         // time axis (metres of path) for 4D volumes; empty for 3D
+    std::vector<double> x, y, z;  // axes, metres
+    std::vector<double> t;        // time axis (metres of path) for 4D volumes; empty for 3D
     std::vector<float> data;
     nlohmann::json info = nlohmann::json::object();  // method, every parameter, input file, run time
 

@@ -8,7 +8,10 @@ namespace nlos {
 
 struct WallFrame {
     Vec3 center{0, 0, 0}, u{1, 0, 0}, v{0, 1, 0}, n{0, 0, 1};
-    Vec3 to_local(const Vec3& p) const { Vec3 d = p - center; return {dot(d, u), dot(d, v), dot(d, n)}; }
+    Vec3 to_local(const Vec3& p) const {
+        Vec3 d = p - center;
+        return {dot(d, u), dot(d, v), dot(d, n)};
+    }
     Vec3 to_world(const Vec3& l) const { return center + u * l.x + v * l.y + n * l.z; }
 };
 

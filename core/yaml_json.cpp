@@ -8,8 +8,14 @@
 namespace nlos {
 
 static void format_float(double v, std::string& out) {
-    if (std::isnan(v)) { out += ".nan"; return; }
-    if (std::isinf(v)) { out += v > 0 ? ".inf" : "-.inf"; return; }
+    if (std::isnan(v)) {
+        out += ".nan";
+        return;
+    }
+    if (std::isinf(v)) {
+        out += v > 0 ? ".inf" : "-.inf";
+        return;
+    }
     char buf[40];
     std::snprintf(buf, sizeof buf, "%.9g", v);
     std::string s = buf;
@@ -58,7 +64,10 @@ std::string to_yaml_flow(const nlohmann::json& j) {
 
 bool parse_yaml_flow(const std::string& text, nlohmann::json& out) {
     auto start = text.find_first_not_of(" \t\r\n");
-    if (start == std::string::npos) { out = nlohmann::json::object(); return true; }
+    if (start == std::string::npos) {
+        out = nlohmann::json::object();
+        return true;
+    }
     if (text[start] != '{' && text[start] != '[') return false;
     // YAML's special floats are not JSON: outside string literals, map them to null
     // (they only come from our own writer, for values that were not finite).
@@ -69,15 +78,26 @@ bool parse_yaml_flow(const std::string& text, nlohmann::json& out) {
         char c = text[i];
         if (in_str) {
             t += c;
-            if (c == '\\' && i + 1 < text.size()) t += text[++i];
-            else if (c == '"') in_str = false;
+            if (c == '\\' && i + 1 < text.size())
+                t += text[++i];
+            else if (c == '"')
+                in_str = false;
             continue;
         }
-        if (c == '"') { in_str = true; t += c; continue; }
+        if (c == '"') {
+            in_str = true;
+            t += c;
+            continue;
+        }
         bool matched = false;
         for (const char* tok : {"-.inf", ".inf", ".nan"}) {
             std::size_t n = std::strlen(tok);
-            if (text.compare(i, n, tok) == 0) { t += "null"; i += n - 1; matched = true; break; }
+            if (text.compare(i, n, tok) == 0) {
+                t += "null";
+                i += n - 1;
+                matched = true;
+                break;
+            }
         }
         if (!matched) t += c;
     }

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
-#include <thread>
 #include <limits>
+#include <thread>
 
 #include "core/error.h"
 
@@ -95,7 +95,8 @@ public:
         idle_wait(req);
         if (rank_ != 0) {
             for (std::size_t o = 0; o < mine.size(); o += kChunk) {
-                MPI_Isend(mine.data() + o, static_cast<int>(std::min(kChunk, mine.size() - o)), MPI_DOUBLE, 0, 7, MPI_COMM_WORLD, &req);
+                MPI_Isend(mine.data() + o, static_cast<int>(std::min(kChunk, mine.size() - o)), MPI_DOUBLE, 0, 7,
+                          MPI_COMM_WORLD, &req);
                 idle_wait(req);
             }
             return {};

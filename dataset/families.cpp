@@ -36,9 +36,15 @@ std::string num(double v) {
 
 // The placement parameters of the placed families (depth: the default depth).
 std::vector<FamilyParam> with_placement(std::vector<FamilyParam> own, double depth = 0.8) {
-    own.insert(own.end(), {{"x", 0, false},         {"y", 0, false},         {"depth", depth, false},
-                           {"yaw_deg", 0, false},   {"pitch_deg", 0, false}, {"roll_deg", 0, false},
-                           {"albedo", 0.8, false},  {"metallic", 0, false},  {"roughness", 1, false}});
+    own.insert(own.end(), {{"x", 0, false},
+                           {"y", 0, false},
+                           {"depth", depth, false},
+                           {"yaw_deg", 0, false},
+                           {"pitch_deg", 0, false},
+                           {"roll_deg", 0, false},
+                           {"albedo", 0.8, false},
+                           {"metallic", 0, false},
+                           {"roughness", 1, false}});
     return own;
 }
 
@@ -136,7 +142,8 @@ double parse_letters(ConfigNode& n, const std::string&, FamilySpec& f) {
         const auto& s = n.raw("strings");
         if (!s.is_array() || s.empty()) throw InputError(pw("strings"), "must be a non-empty list of strings");
         for (auto& e : s) {
-            if (!e.is_string() || e.get<std::string>().empty()) throw InputError(pw("strings"), "must be non-empty strings");
+            if (!e.is_string() || e.get<std::string>().empty())
+                throw InputError(pw("strings"), "must be non-empty strings");
             f.strings.push_back(e.get<std::string>());
         }
         if (n.has("charset")) throw InputError(pw("charset"), "give either strings or charset and length");
@@ -147,8 +154,9 @@ double parse_letters(ConfigNode& n, const std::string&, FamilySpec& f) {
     for (const std::string& s : f.strings.empty() ? std::vector<std::string>{f.charset} : f.strings)
         for (char c : s)
             if (!scenes::find_glyph(c))
-                throw InputError(pw(f.strings.empty() ? "charset" : "strings"),
-                                 std::string("no glyph for '") + c + "' (supported: " + scenes::supported_characters() + ")");
+                throw InputError(
+                    pw(f.strings.empty() ? "charset" : "strings"),
+                    std::string("no glyph for '") + c + "' (supported: " + scenes::supported_characters() + ")");
     require_within(f.p("length"), pw("length"), 1, 64);
     require_within(f.p("height"), pw("height"), 1e-3, 10);
     require_within(f.p("stroke_width"), pw("stroke_width"), 1e-4, 10);
@@ -199,7 +207,8 @@ double parse_room(ConfigNode& n, const std::string&, FamilySpec& f) {
         throw InputError(n.where("near"),
                          "the room cannot fit in front of the wall: near must be at least " + num(kWallGap) + " m");
     if (f.p("far").min() - f.p("near").max() < 1.2)
-        throw InputError(n.where("far"), "must be at least 1.2 m beyond near for every draw (far.min - near.max >= 1.2)");
+        throw InputError(n.where("far"),
+                         "must be at least 1.2 m beyond near for every draw (far.min - near.max >= 1.2)");
     return 0;
 }
 
@@ -230,7 +239,9 @@ void build_letters(const FamilySpec& f, const Draw& d, FamilyScene& out) {
     out.scene = scenes::text_scene(tp);
     set_material(out.scene, 0, m);
     obj["text"] = tp.text;
-    obj["size"] = {{"height", tp.height}, {"stroke_width", tp.stroke_width}, {"spacing", tp.spacing},
+    obj["size"] = {{"height", tp.height},
+                   {"stroke_width", tp.stroke_width},
+                   {"spacing", tp.spacing},
                    {"width", scenes::text_width(tp)}};
     out.objects.push_back(obj);
 }
@@ -346,8 +357,8 @@ void build_models(const FamilySpec& f, const Draw& d, FamilyScene& out) {
 const Registry<FamilyKind>& family_kinds() {
     static const Registry<FamilyKind> kinds({
         {"letters", "a string of stroke-font letters / digits as thin plates",
-         with_placement({{"height", 0.4, false}, {"stroke_width", 0.05, false}, {"spacing", 0.08, false},
-                         {"length", 1, true}}),
+         with_placement(
+             {{"height", 0.4, false}, {"stroke_width", 0.05, false}, {"spacing", 0.08, false}, {"length", 1, true}}),
          true, parse_letters, build_letters},
         {"patches", "planar rectangles, each with its own size, position and rotation",
          with_placement({{"count", 1, true}, {"width", 0.3, false}, {"height", 0.3, false}}), true, parse_patches,
@@ -412,7 +423,8 @@ FamilySpec parse_family(ConfigNode& n, const std::string& base_dir) {
         try {
             make_family_scene(f, Draw::extreme(high));
         } catch (const InputError& e) {
-            throw InputError(f.where, std::string("with every parameter at its ") + (high ? "highest" : "lowest") + ": " + e.what());
+            throw InputError(
+                f.where, std::string("with every parameter at its ") + (high ? "highest" : "lowest") + ": " + e.what());
         }
     }
     return f;

@@ -58,8 +58,8 @@ struct ModelMesh {  // a user model, centred on its bounding box and scaled to l
 
 struct FamilySpec {
     const FamilyKind* family = nullptr;  // its entry in family_kinds()
-    std::string name;   // the family's config name
-    std::string where;  // "file: families[i]" for messages
+    std::string name;                    // the family's config name
+    std::string where;                   // "file: families[i]" for messages
     double weight = 1;
     std::map<std::string, Param> params;
     std::vector<std::string> strings, kinds;  // letters' strings; composition's object kinds

@@ -37,7 +37,8 @@ void load_models(FamilySpec& f) {
         }
         Vec3 ext = hi - lo;
         double e = std::max({ext.x, ext.y, ext.z});
-        if (m.positions.empty() || !(e > 0)) throw InputError(file, "the model has no extent (no triangles or all in one point)");
+        if (m.positions.empty() || !(e > 0))
+            throw InputError(file, "the model has no extent (no triangles or all in one point)");
         Vec3 c = (lo + hi) * 0.5;
         for (Vec3& p : m.positions) p = (p - c) / e;
         f.models.push_back(std::move(m));

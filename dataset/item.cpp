@@ -36,7 +36,9 @@ ItemPaths item_paths(const DatasetSpec& s, std::size_t i, const nlohmann::json& 
 }
 
 ItemPlan plan_item(const DatasetSpec& s, std::size_t i) {
-    if (i >= s.items) throw InputError("--item", "item " + std::to_string(i) + " is beyond the dataset's " + std::to_string(s.items) + " items");
+    if (i >= s.items)
+        throw InputError(
+            "--item", "item " + std::to_string(i) + " is beyond the dataset's " + std::to_string(s.items) + " items");
     ItemPlan p;
     p.index = i;
     p.seed = item_seed(s.seed, i);
@@ -89,7 +91,6 @@ bool readable_json(const std::string& path, nlohmann::json* out = nullptr) {
     return true;
 }
 
-
 // Temporary files of an interrupted write of this item (".<name>.tmp<pid>").
 void remove_stale(const ItemPaths& p) {
     std::error_code ec;
@@ -135,9 +136,7 @@ bool item_complete(const DatasetSpec& s, const ItemPlan& plan) {
     for (const std::string& c : caps) {
         try {
             read_capture(c);  // validates the schema and the sizes
-        } catch (const std::exception&) {
-            return false;
-        }
+        } catch (const std::exception&) { return false; }
     }
     return true;
 }
@@ -163,7 +162,8 @@ nlohmann::json render_item(const DatasetSpec& s, const ItemPlan& p, const render
         std::size_t b = L * static_cast<std::size_t>(rank) / size, e = L * static_cast<std::size_t>(rank + 1) / size;
         render::IntegratorResult part = render::integrate_range(scene, plan, b, e);
         std::vector<double> mine;
-        if (part.F.empty()) mine = std::move(part.H);
+        if (part.F.empty())
+            mine = std::move(part.H);
         else {
             const double* f = reinterpret_cast<const double*>(part.F.data());
             mine.assign(f, f + 2 * part.F.size());
@@ -196,23 +196,27 @@ nlohmann::json render_item(const DatasetSpec& s, const ItemPlan& p, const render
     }
     const nlohmann::json& gt = out.capture.scene_info["ground_truth"];
     nlohmann::json side = drawn(s, p);
-    side.update({
-        {"item", p.index},
-        {"seed", p.seed},
-        {"dataset", s.name},
-        {"capture_config", p.capture},
-        {"files", {{"scene", rel(s, p.paths.scene)}, {"capture", rel(s, p.paths.capture)}, {"bounces", bounce_files}}},
-        {"totals",
-         {{"paths", out.paths},
-          {"rays", out.rays},
-          {"laser_points", L},
-          {"sensor_points", plan.scan.sensor_grid.size()},
-          {"bins", plan.cfg.bins},
-          {"h_entries", out.capture.H.size() + out.capture.Hf.size()},
-          {"hidden_triangles", scene.hidden_triangle_count()},
-          {"hidden_area", scene.hidden_area()},
-          {"gt_hit_fraction", gt.value("hit_fraction", 0.0)}}},
-        {"timing", {{"render_seconds", render_seconds}, {"item_seconds", timer.seconds()}, {"ranks", size}, {"threads", run.threads}}}});
+    side.update(
+        {{"item", p.index},
+         {"seed", p.seed},
+         {"dataset", s.name},
+         {"capture_config", p.capture},
+         {"files", {{"scene", rel(s, p.paths.scene)}, {"capture", rel(s, p.paths.capture)}, {"bounces", bounce_files}}},
+         {"totals",
+          {{"paths", out.paths},
+           {"rays", out.rays},
+           {"laser_points", L},
+           {"sensor_points", plan.scan.sensor_grid.size()},
+           {"bins", plan.cfg.bins},
+           {"h_entries", out.capture.H.size() + out.capture.Hf.size()},
+           {"hidden_triangles", scene.hidden_triangle_count()},
+           {"hidden_area", scene.hidden_area()},
+           {"gt_hit_fraction", gt.value("hit_fraction", 0.0)}}},
+         {"timing",
+          {{"render_seconds", render_seconds},
+           {"item_seconds", timer.seconds()},
+           {"ranks", size},
+           {"threads", run.threads}}}});
     write_text(p.paths.sidecar, side.dump(1) + "\n");
     return side;
 }

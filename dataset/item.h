@@ -24,18 +24,18 @@
 namespace nlos::dataset {
 
 struct ItemPaths {
-    std::string stem;                      // "item_000042"
-    std::string scene, capture, sidecar;   // absolute (under output_dir/items)
-    std::vector<std::string> bounces;      // per-bounce captures, if any
-    std::string failed;                    // "<stem>.failed.json": the last error, if any
+    std::string stem;                     // "item_000042"
+    std::string scene, capture, sidecar;  // absolute (under output_dir/items)
+    std::vector<std::string> bounces;     // per-bounce captures, if any
+    std::string failed;                   // "<stem>.failed.json": the last error, if any
 };
 
 struct ItemPlan {
     std::size_t index = 0;
     std::uint64_t seed = 0;
-    std::size_t family = 0;       // index into DatasetSpec::families
+    std::size_t family = 0;  // index into DatasetSpec::families
     FamilyScene scene;
-    nlohmann::json capture;       // the item's capture config (scene relative to the items folder)
+    nlohmann::json capture;  // the item's capture config (scene relative to the items folder)
     ItemPaths paths;
 };
 
@@ -49,7 +49,8 @@ bool item_complete(const DatasetSpec& s, const ItemPlan& plan);
 // Renders the item and writes its files; returns the sidecar. Removes stale temporary files of
 // the item first. With `comm` of several ranks every rank must call it: each traces a range of
 // the laser points and rank 0 gathers them and writes the files (others return null).
-nlohmann::json render_item(const DatasetSpec& s, const ItemPlan& plan, const render::RenderRun& run, Comm* comm = nullptr);
+nlohmann::json render_item(const DatasetSpec& s, const ItemPlan& plan, const render::RenderRun& run,
+                           Comm* comm = nullptr);
 
 // Writes `text` to `path` atomically (temporary file, then rename); Error naming the path on failure.
 void write_text(const std::string& path, const std::string& text);

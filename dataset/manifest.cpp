@@ -50,7 +50,8 @@ nlohmann::json rebuild_manifest(const DatasetSpec& s, const nlohmann::json& last
             continue;
         }
         nlohmann::json fail;
-        if (parse_file(p.failed, fail)) failures.push_back(fail);
+        if (parse_file(p.failed, fail))
+            failures.push_back(fail);
         else {
             ++missing;
             if (first_missing.size() < 20) first_missing.push_back(i);

@@ -40,7 +40,8 @@ Param parse_param(ConfigNode& n, const std::string& key, double def, bool intege
     const nlohmann::json& j = n.raw(key);
     const std::string where = n.where(key);
     auto number = [&](const nlohmann::json& v, const std::string& w) {
-        if (!v.is_number()) throw InputError(w, "must be a number, [lo, hi], {\"range\": [lo, hi]} or {\"choice\": [...]}");
+        if (!v.is_number())
+            throw InputError(w, "must be a number, [lo, hi], {\"range\": [lo, hi]} or {\"choice\": [...]}");
         double x = v.get<double>();
         if (!std::isfinite(x)) throw InputError(w, "must be finite");
         if (integer && !is_int_value(x)) throw InputError(w, "must be an integer, got " + num(x));
@@ -169,12 +170,14 @@ nlohmann::json resolve_template(const nlohmann::json& t, const Draw& d, const st
     }
     if (t.is_object()) {
         nlohmann::json out = nlohmann::json::object();
-        for (auto it = t.begin(); it != t.end(); ++it) out[it.key()] = resolve_template(it.value(), d, path + "." + it.key());
+        for (auto it = t.begin(); it != t.end(); ++it)
+            out[it.key()] = resolve_template(it.value(), d, path + "." + it.key());
         return out;
     }
     if (t.is_array()) {
         nlohmann::json out = nlohmann::json::array();
-        for (std::size_t i = 0; i < t.size(); ++i) out.push_back(resolve_template(t[i], d, path + "[" + std::to_string(i) + "]"));
+        for (std::size_t i = 0; i < t.size(); ++i)
+            out.push_back(resolve_template(t[i], d, path + "[" + std::to_string(i) + "]"));
         return out;
     }
     return t;
@@ -193,7 +196,8 @@ nlohmann::json extreme(const nlohmann::json& t, bool high, const std::string& pa
     }
     if (t.is_object()) {
         nlohmann::json out = nlohmann::json::object();
-        for (auto it = t.begin(); it != t.end(); ++it) out[it.key()] = extreme(it.value(), high, path + "." + it.key(), target, target_index);
+        for (auto it = t.begin(); it != t.end(); ++it)
+            out[it.key()] = extreme(it.value(), high, path + "." + it.key(), target, target_index);
         return out;
     }
     if (t.is_array()) {
@@ -204,7 +208,8 @@ nlohmann::json extreme(const nlohmann::json& t, bool high, const std::string& pa
     }
     return t;
 }
-void choice_paths(const nlohmann::json& t, const std::string& path, std::vector<std::pair<std::string, std::size_t>>& out) {
+void choice_paths(const nlohmann::json& t, const std::string& path,
+                  std::vector<std::pair<std::string, std::size_t>>& out) {
     if (is_range_node(t)) return;
     if (is_choice_node(t)) {
         out.push_back({path, t.at("choice").size()});

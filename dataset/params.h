@@ -19,8 +19,8 @@ namespace nlos::dataset {
 struct Param {
     enum class Kind { Fixed, Range, Choice };
     Kind kind = Kind::Fixed;
-    double lo = 0, hi = 0;          // Fixed: lo == hi
-    std::vector<double> choices;    // Choice
+    double lo = 0, hi = 0;        // Fixed: lo == hi
+    std::vector<double> choices;  // Choice
     bool integer = false;
     double min() const;
     double max() const;
@@ -44,7 +44,11 @@ public:
     // Every parameter at its lowest (mode Low) or highest (High) value: for validating a config's
     // extremes without drawing.
     enum class Mode { Random, Low, High };
-    static Draw extreme(bool high) { Draw d(0); d.mode_ = high ? Mode::High : Mode::Low; return d; }
+    static Draw extreme(bool high) {
+        Draw d(0);
+        d.mode_ = high ? Mode::High : Mode::Low;
+        return d;
+    }
 
     double uniform(const std::string& key) const;  // [0, 1), a pure function of (seed, key)
     double value(const Param& p, const std::string& key) const;
@@ -58,7 +62,7 @@ private:
     Mode mode_ = Mode::Random;
 };
 
-// The capture template: a capture config (DESIGN.md schema, without "scene" and "output") in
+// The capture template: a capture config (the README's schema, without "scene" and "output") in
 // which any value may be {"range": [lo, hi]} or {"choice": [...]} (choices may be any JSON).
 // check_template throws InputError ("<where>.<path>.range") for malformed nodes.
 void check_template(const nlohmann::json& t, const std::string& where, const std::string& path = "");

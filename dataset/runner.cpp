@@ -27,7 +27,8 @@ void parse_shard(const std::string& text, std::size_t& k, std::size_t& n) {
         if (slash == std::string::npos) throw std::invalid_argument("no slash");
         std::size_t a = 0, b = 0;
         long long kk = std::stoll(text.substr(0, slash), &a), nn = std::stoll(text.substr(slash + 1), &b);
-        if (a != slash || b != text.size() - slash - 1 || kk < 0 || nn < 1 || kk >= nn) throw std::invalid_argument("range");
+        if (a != slash || b != text.size() - slash - 1 || kk < 0 || nn < 1 || kk >= nn)
+            throw std::invalid_argument("range");
         k = static_cast<std::size_t>(kk);
         n = static_cast<std::size_t>(nn);
     } catch (const std::exception&) {
@@ -54,7 +55,9 @@ RunStats run_dataset(const DatasetSpec& s, const RunOptions& o, Comm& comm) {
     std::vector<std::size_t> list;
     if (!o.only.empty()) {
         for (std::size_t i : o.only)
-            if (i >= s.items) throw InputError("--item", "item " + std::to_string(i) + " is beyond the dataset's " + std::to_string(s.items) + " items");
+            if (i >= s.items)
+                throw InputError("--item", "item " + std::to_string(i) + " is beyond the dataset's " +
+                                               std::to_string(s.items) + " items");
         list = o.only;
     } else {
         for (std::size_t i = o.shard; i < s.items; i += o.shards) list.push_back(i);
@@ -62,7 +65,8 @@ RunStats run_dataset(const DatasetSpec& s, const RunOptions& o, Comm& comm) {
     const bool split = o.split_points && comm.size() > 1;
     std::vector<std::size_t> mine;
     for (std::size_t p = 0; p < list.size(); ++p)
-        if (split || p % static_cast<std::size_t>(comm.size()) == static_cast<std::size_t>(comm.rank())) mine.push_back(list[p]);
+        if (split || p % static_cast<std::size_t>(comm.size()) == static_cast<std::size_t>(comm.rank()))
+            mine.push_back(list[p]);
     if (comm.rank() == 0) {
         std::error_code ec;
         fs::create_directories(items_dir(s), ec);
@@ -97,8 +101,8 @@ RunStats run_dataset(const DatasetSpec& s, const RunOptions& o, Comm& comm) {
                 ++st.rendered;
                 if (!o.quiet)
                     std::fprintf(stderr, "dataset: %s (%s) in %s on %d ranks\n", plan.paths.stem.c_str(),
-                                 s.families[plan.family].name.c_str(), format_seconds(side["timing"]["item_seconds"].get<double>()).c_str(),
-                                 comm.size());
+                                 s.families[plan.family].name.c_str(),
+                                 format_seconds(side["timing"]["item_seconds"].get<double>()).c_str(), comm.size());
             }
             continue;
         }
@@ -118,7 +122,8 @@ RunStats run_dataset(const DatasetSpec& s, const RunOptions& o, Comm& comm) {
         }
     }
     comm.barrier();  // idle (not spinning) until every rank is done
-    std::vector<double> c = comm.sum({double(st.assigned), double(st.rendered), double(st.skipped), double(st.failed), double(st.left)});
+    std::vector<double> c =
+        comm.sum({double(st.assigned), double(st.rendered), double(st.skipped), double(st.failed), double(st.left)});
     st.assigned = static_cast<std::size_t>(c[0]);
     st.rendered = static_cast<std::size_t>(c[1]);
     st.skipped = static_cast<std::size_t>(c[2]);

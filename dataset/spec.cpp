@@ -64,7 +64,8 @@ DatasetSpec parse_dataset_spec(const nlohmann::json& j, const std::string& file,
 
     if (j.contains("capture")) {
         s.capture = j.at("capture");
-        if (!s.capture.is_object()) throw InputError(file + ": capture", "must be an object (a capture config template)");
+        if (!s.capture.is_object())
+            throw InputError(file + ": capture", "must be an object (a capture config template)");
     }
     const std::string cw = file + ": capture";
     for (const char* k : {"scene", "output"})

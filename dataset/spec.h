@@ -14,14 +14,14 @@
 namespace nlos::dataset {
 
 struct DatasetSpec {
-    std::string file;        // the config file (messages, manifest)
+    std::string file;  // the config file (messages, manifest)
     std::string name;
     std::uint64_t seed = 1;
     std::size_t items = 0;
     std::string output_dir;  // resolved against the config's directory (or the override)
     std::vector<FamilySpec> families;
     nlohmann::json capture = nlohmann::json::object();  // the capture template
-    nlohmann::json json;     // the config as given
+    nlohmann::json json;                                // the config as given
     // Hash of everything that determines the items (seed, families, capture template, and the
     // models' contents), so that an item made under another config is never taken as complete.
     std::string digest;

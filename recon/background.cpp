@@ -32,7 +32,8 @@ Background estimate_background(const Capture& c, const std::string& spec) {
         char* end = nullptr;
         double v = std::strtod(spec.c_str(), &end);
         if (spec.empty() || *end != 0 || !std::isfinite(v) || v < 0)
-            throw InputError("--background", "must be auto, none or a number of counts per bin >= 0 (got '" + spec + "')");
+            throw InputError("--background",
+                             "must be auto, none or a number of counts per bin >= 0 (got '" + spec + "')");
         b.mode = "value";
         b.mean = v;
         if (v > 0) b.floor.assign(P, static_cast<float>(v));

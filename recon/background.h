@@ -28,10 +28,10 @@
 namespace nlos::recon {
 
 struct Background {
-    std::string mode = "none";  // "auto", "none" or "value"
-    std::vector<float> floor;   // per spatial index of H (empty: nothing to subtract)
-    double mean = 0;            // mean floor, counts per bin
-    std::size_t quiet_bins = 0; // bins per scan point the estimate averaged (auto)
+    std::string mode = "none";   // "auto", "none" or "value"
+    std::vector<float> floor;    // per spatial index of H (empty: nothing to subtract)
+    double mean = 0;             // mean floor, counts per bin
+    std::size_t quiet_bins = 0;  // bins per scan point the estimate averaged (auto)
     // Wall-to-wall path (metres) where the last time segment holding signal ends (its mean above
     // the quiet segments' level by more than 5 standard errors); infinite when unknown (no floor,
     // or a given one).

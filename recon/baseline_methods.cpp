@@ -35,8 +35,9 @@ void require_time_domain(const Capture& c, const std::string& method) {
 nlohmann::json spec_json(const VolumeSpec& s) {
     auto val = [](double x) -> nlohmann::json { return std::isnan(x) ? nlohmann::json("auto") : nlohmann::json(x); };
     auto cnt = [](std::size_t n) -> nlohmann::json { return n ? nlohmann::json(n) : nlohmann::json("auto"); };
-    return {{"x", {val(s.x_min), val(s.x_max)}}, {"y", {val(s.y_min), val(s.y_max)}}, {"z", {val(s.z_min), val(s.z_max)}},
-            {"voxel", val(s.voxel)}, {"voxel_z", val(s.voxel_z)}, {"counts", {cnt(s.nx), cnt(s.ny), cnt(s.nz)}}};
+    return {{"x", {val(s.x_min), val(s.x_max)}}, {"y", {val(s.y_min), val(s.y_max)}},
+            {"z", {val(s.z_min), val(s.z_max)}}, {"voxel", val(s.voxel)},
+            {"voxel_z", val(s.voxel_z)},         {"counts", {cnt(s.nx), cnt(s.ny), cnt(s.nz)}}};
 }
 
 void record_common(Volume& v, const Capture& c, const Params& p, const Timer& t) {
@@ -49,8 +50,13 @@ void record_common(Volume& v, const Capture& c, const Params& p, const Timer& t)
 }
 
 void record_native(Volume& v, const NativeVolume& nv) {
-    v.info["native_grid"] = {{"x0", nv.x0}, {"y0", nv.y0}, {"z0", nv.z0}, {"dx", nv.dx}, {"dy", nv.dy},
-                             {"dz", nv.dz}, {"shape", {nv.nx, nv.ny, nv.nz}}};
+    v.info["native_grid"] = {{"x0", nv.x0},
+                             {"y0", nv.y0},
+                             {"z0", nv.z0},
+                             {"dx", nv.dx},
+                             {"dy", nv.dy},
+                             {"dz", nv.dz},
+                             {"shape", {nv.nx, nv.ny, nv.nz}}};
 }
 
 // The confocal cube for lct / fk / pf-lct: the capture itself, or its midpoint approximation.
@@ -80,9 +86,9 @@ ConfocalCube prepare_cube(const Capture& c, const Params& p, const Grid3& g, Ext
         n = static_cast<std::size_t>(cube_bytes / (4.0 * std::max<std::size_t>(1, nx * ny)));
     }
     double out_bytes = 4.0 * g.x.size() * g.y.size() * g.z.size();
-    check_method_memory(cube_bytes + extra(nx, ny, n) + out_bytes, p, m + " on a " + std::to_string(nx) + " x " +
-                                                                         std::to_string(ny) + " x " +
-                                                                         std::to_string(n) + " confocal cube");
+    check_method_memory(
+        cube_bytes + extra(nx, ny, n) + out_bytes, p,
+        m + " on a " + std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(n) + " confocal cube");
     v.info["midpoint"] = !confocal;
     if (!confocal)
         v.info["midpoint_approximation"] =
@@ -179,9 +185,12 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
     Volume v = make_volume(g, p);
     const bool light_cone = !p.direct && (c.is_confocal() || p.midpoint);
     if (light_cone) {
-        cube_to_grid(c, p, g, lct_bytes(false), [&](const ConfocalCube& cube, nlohmann::json& info) {
-            return lct_backproject(cube, p.compensate_falloff, info);
-        }, v);
+        cube_to_grid(
+            c, p, g, lct_bytes(false),
+            [&](const ConfocalCube& cube, nlohmann::json& info) {
+                return lct_backproject(cube, p.compensate_falloff, info);
+            },
+            v);
     } else {
         check_method_memory(bp_memory_bytes(c, g) * (filtered ? 1.5 : 1.0), p,
                             p.method + " of " + std::to_string(pair_count(c)) + " scan pairs");
@@ -190,16 +199,17 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
         backproject(c, g, p.compensate_falloff, p.quiet, v, v.info, &bg.floor, bg.signal_end);
         if (p.compensate_falloff && std::isfinite(bg.signal_end)) v.info["falloff_cap_path"] = bg.signal_end;
     }
-    v.info["backprojection"] = light_cone ? "light cone (confocal cube, t -> t^2, one 3D convolution)"
-                                          : "direct ellipsoidal integration";
+    v.info["backprojection"] =
+        light_cone ? "light cone (confocal cube, t -> t^2, one 3D convolution)" : "direct ellipsoidal integration";
     if (filtered) {
         double sigma = std::isnan(p.log_sigma) ? (g.x.size() > 1 ? g.x[1] - g.x[0] : g.z[1] - g.z[0]) : p.log_sigma;
         std::string filter = p.filter;
         if (filter == "auto") {
-            const bool noisy = v.info.contains("background") && v.info["background"].value("mean_counts_per_bin", 0.0) > 0;
+            const bool noisy =
+                v.info.contains("background") && v.info["background"].value("mean_counts_per_bin", 0.0) > 0;
             filter = noisy ? "log" : "laplacian";
-            v.info["filter_auto"] = noisy ? "log: the background model found a floor (counting noise)"
-                                          : "laplacian: no background floor";
+            v.info["filter_auto"] =
+                noisy ? "log: the background model found a floor (counting noise)" : "laplacian: no background floor";
         }
         fbp_filter(v, filter, sigma, v.info);
     }
@@ -211,11 +221,13 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
 
 std::vector<MethodInfo> baseline_methods() {
     return {
-        {"bp", "backprojection: confocal (and --midpoint) through the light cone, else (and --direct) direct "
-               "ellipsoidal integration, any scan geometry, O(voxels x pairs)",
+        {"bp",
+         "backprojection: confocal (and --midpoint) through the light cone, else (and --direct) direct "
+         "ellipsoidal integration, any scan geometry, O(voxels x pairs)",
          [](const Capture& c, const Params& p) { return run_bp_common(c, p, false); }},
-        {"fbp", "filtered backprojection: bp then a 3D Laplacian (--filter laplacian) or LoG (--filter log); "
-                "auto: LoG on data with a background floor",
+        {"fbp",
+         "filtered backprojection: bp then a 3D Laplacian (--filter laplacian) or LoG (--filter log); "
+         "auto: LoG on data with a background floor",
          [](const Capture& c, const Params& p) { return run_bp_common(c, p, true); }},
         {"lct", "light-cone transform with Wiener filter (O'Toole et al. 2018), confocal or --midpoint", run_lct},
         {"fk", "f-k migration with Stolt interpolation (Lindell et al. 2019), confocal or --midpoint", run_fk},

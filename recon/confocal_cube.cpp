@@ -51,8 +51,9 @@ void require_confocal(const Capture& c, const std::string& method) {
         throw InputError(method, "needs time-domain data; this capture is Fourier-domain (" +
                                      std::string(to_string(c.h_format)) + ")");
     if (!c.is_confocal() || c.h_format != HFormat::T_Sx_Sy)
-        throw InputError(method, "needs confocal data on a T_Sx_Sy grid; this capture is " + scan_type_name(c) +
-                                     " (" + to_string(c.h_format) + "); pass --midpoint to approximate confocal data "
+        throw InputError(method, "needs confocal data on a T_Sx_Sy grid; this capture is " + scan_type_name(c) + " (" +
+                                     to_string(c.h_format) +
+                                     "); pass --midpoint to approximate confocal data "
                                      "at the laser-sensor midpoints");
 }
 
@@ -71,7 +72,7 @@ double confocal_cube_bytes(const Capture& c, double max_path) {
 }
 
 ConfocalCube confocal_cube(const Capture& c, const std::string& method, double max_path,
-                          const std::vector<float>* floor) {
+                           const std::vector<float>* floor) {
     require_confocal(c, method);
     RegularAxes a = regular_axes(c, method);
     ConfocalCube q;
@@ -118,8 +119,10 @@ double max_confocal_path(const Capture& c, const Grid3& g) {
     double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
     for (auto& p : c.sensor_grid.xyz) {
         Vec3 l = g.frame.to_local(p);
-        lo_x = std::min(lo_x, l.x); hi_x = std::max(hi_x, l.x);
-        lo_y = std::min(lo_y, l.y); hi_y = std::max(hi_y, l.y);
+        lo_x = std::min(lo_x, l.x);
+        hi_x = std::max(hi_x, l.x);
+        lo_y = std::min(lo_y, l.y);
+        hi_y = std::max(hi_y, l.y);
     }
     double dx = std::max(std::abs(g.x.back() - lo_x), std::abs(hi_x - g.x.front()));
     double dy = std::max(std::abs(g.y.back() - lo_y), std::abs(hi_y - g.y.front()));

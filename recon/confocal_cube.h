@@ -34,7 +34,7 @@ struct ConfocalCube {
 // `floor`: per spatial index of H, subtracted from every bin first (the background model,
 // recon/background.h; nullptr: none).
 ConfocalCube confocal_cube(const Capture& c, const std::string& method, double max_path = 0,
-                          const std::vector<float>* floor = nullptr);
+                           const std::vector<float>* floor = nullptr);
 
 // Bytes confocal_cube would hold (for memory checks before the work).
 double confocal_cube_bytes(const Capture& c, double max_path);

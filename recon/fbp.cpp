@@ -21,7 +21,8 @@ void blur_axis(std::vector<float>& d, std::size_t n, double sigma_vox, const std
     long r = static_cast<long>(std::ceil(4 * sigma_vox));
     std::vector<float> k(2 * r + 1);
     double sum = 0;
-    for (long i = -r; i <= r; ++i) sum += k[i + r] = static_cast<float>(std::exp(-0.5 * i * i / (sigma_vox * sigma_vox)));
+    for (long i = -r; i <= r; ++i)
+        sum += k[i + r] = static_cast<float>(std::exp(-0.5 * i * i / (sigma_vox * sigma_vox)));
     for (auto& x : k) x = static_cast<float>(x / sum);
     tbb::parallel_for(std::size_t(0), starts.size(), [&](std::size_t li) {
         std::vector<float> line(n), out(n);

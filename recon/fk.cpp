@@ -57,7 +57,9 @@ FftPlan plan_inverse_xy(const PaddedShape& s, FftBuffer& buf) {
     fftwf_complex* p = reinterpret_cast<fftwf_complex*>(buf.data());
     fftwf_plan plan = fft_make_plan(
         0, true,
-        [&](unsigned flags) { return fftwf_plan_many_dft(2, n, h, p, nullptr, h, 1, p, nullptr, h, 1, FFTW_BACKWARD, flags); },
+        [&](unsigned flags) {
+            return fftwf_plan_many_dft(2, n, h, p, nullptr, h, 1, p, nullptr, h, 1, FFTW_BACKWARD, flags);
+        },
         {}, 8.0 * s.half_padded());
     if (!plan) throw Error("FFTW could not make the strided (kx, ky) plan");
     return FftPlan(plan);
@@ -72,7 +74,8 @@ NativeVolume fk_reconstruct(const ConfocalCube& cube, bool compensate_falloff, n
     FftPlan fwd = plan_real_3d(s, buf, true, true);
     FftPlan inv_xy = plan_inverse_xy(s, buf);
     FftBuffer probe(s.pn);
-    FftPlan inv_z({static_cast<int>(s.pn)}, 1, probe.data(), probe.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree, 1);
+    FftPlan inv_z({static_cast<int>(s.pn)}, 1, probe.data(), probe.data(), FFTW_BACKWARD, kFftPolicy | kFftArraysFree,
+                  1);
     zero_buffer(buf);
     float* r = reinterpret_cast<float*>(buf.data());
     tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {

@@ -38,7 +38,8 @@ FftPlan plan_real_3d(const PaddedShape& s, FftBuffer& b, bool forward, bool arra
     fftwf_plan p = fft_make_plan(
         0, arrays_free,
         [&](unsigned flags) {
-            return forward ? fftwf_plan_dft_r2c_3d(px, py, pn, r, c, flags) : fftwf_plan_dft_c2r_3d(px, py, pn, c, r, flags);
+            return forward ? fftwf_plan_dft_r2c_3d(px, py, pn, r, c, flags)
+                           : fftwf_plan_dft_c2r_3d(px, py, pn, c, r, flags);
         },
         {}, 8.0 * s.half_padded());
     if (!p) throw Error("FFTW could not make a real 3D plan");

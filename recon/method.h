@@ -21,8 +21,8 @@ constexpr double kAuto = std::numeric_limits<double>::quiet_NaN();
 // z over the depths the capture's time window can hold (model no more than the scene needs).
 struct VolumeSpec {
     double x_min = kAuto, x_max = kAuto, y_min = kAuto, y_max = kAuto, z_min = kAuto, z_max = kAuto;
-    double voxel = kAuto;          // lateral voxel size (metres); auto: the wall spacing
-    double voxel_z = kAuto;        // depth voxel size; auto: the bin width (confocal: half of it)
+    double voxel = kAuto;                // lateral voxel size (metres); auto: the wall spacing
+    double voxel_z = kAuto;              // depth voxel size; auto: the bin width (confocal: half of it)
     std::size_t nx = 0, ny = 0, nz = 0;  // override counts (0: from extent / voxel)
 };
 
@@ -51,21 +51,21 @@ struct Params {
     // rsd-transient: number of output frames (0: every bin of the time window).
     int frames = 0;
     // LCT / f-k / FBP
-    double snr = 0.1;                 // LCT Wiener filter: signal-to-noise ratio (regulariser 1/snr, as in the LCT code)
+    double snr = 0.1;  // LCT Wiener filter: signal-to-noise ratio (regulariser 1/snr, as in the LCT code)
     // fbp: laplacian | log | auto (the Laplacian on noiseless data, the Laplacian of Gaussian when
     // the background model finds a floor: a bare second difference only amplifies counting noise)
     std::string filter = "auto";
-    double log_sigma = kAuto;         // fbp LoG sigma (metres; auto: 1 voxel)
-    bool midpoint = false;            // non-confocal data -> midpoint confocal approximation
-    bool direct = false;              // bp / fbp: direct ellipsoidal integration even for confocal data
-    bool compensate_falloff = true;   // LCT / f-k radiometric (r^2 / r^4) correction
+    double log_sigma = kAuto;        // fbp LoG sigma (metres; auto: 1 voxel)
+    bool midpoint = false;           // non-confocal data -> midpoint confocal approximation
+    bool direct = false;             // bp / fbp: direct ellipsoidal integration even for confocal data
+    bool compensate_falloff = true;  // LCT / f-k radiometric (r^2 / r^4) correction
     // The capture's constant floor (ambient + dark counts) removed before any method reads it:
     // "auto" (estimated from the capture, recon/background.h), "none", or counts per bin.
     std::string background = "auto";
-    int threads = 0;                  // 0: all cores
+    int threads = 0;  // 0: all cores
     bool quiet = false;
-    double max_memory_bytes = 0;      // 0: the machine's available memory
-    std::string input_path;           // recorded in Volume.info
+    double max_memory_bytes = 0;  // 0: the machine's available memory
+    std::string input_path;       // recorded in Volume.info
 };
 
 // One entry of the method table. Every method reads the fields of Params it documents (there is

@@ -20,8 +20,10 @@ ConfocalCube midpoint_grid(const Capture& c) {
     for (std::size_t p = 0; p < pair_count(c); ++p) {
         PairIndex q = pair_of(c, p);
         Vec3 m = g.frame.to_local(0.5 * (c.laser_grid.xyz[q.laser] + c.sensor_grid.xyz[q.sensor]));
-        lo_x = std::min(lo_x, m.x); hi_x = std::max(hi_x, m.x);
-        lo_y = std::min(lo_y, m.y); hi_y = std::max(hi_y, m.y);
+        lo_x = std::min(lo_x, m.x);
+        hi_x = std::max(hi_x, m.x);
+        lo_y = std::min(lo_y, m.y);
+        hi_y = std::max(hi_y, m.y);
     }
     const double h = wall_spacing(c) * (c.laser_grid.size() == 1 ? 0.5 : 1.0);
     g.dx = g.dy = h;
@@ -57,28 +59,36 @@ ConfocalCube midpoint_cube(const Capture& c, const std::string& method, double m
                            const std::vector<float>* floor) {
     require_non_confocal(c, method);
     ConfocalCube q = midpoint_grid(c);
-    if (q.nx < 2 || q.ny < 2)
-        throw InputError(method, "the laser-sensor midpoints span fewer than 2 x 2 grid points");
+    if (q.nx < 2 || q.ny < 2) throw InputError(method, "the laser-sensor midpoints span fewer than 2 x 2 grid points");
     const double h = q.dx;
     q.dt = c.delta_t;
     q.nt = confocal_cube_bins(c, max_path);
     if (q.nt == 0) throw InputError(method, "the capture's time window ends before light returns to the wall");
     // Bilinear splat weights of each pair on the grid.
     const std::size_t P = pair_count(c);
-    struct Splat { std::size_t node[4]; float w[4]; double shift, d2; };
+    struct Splat {
+        std::size_t node[4];
+        float w[4];
+        double shift, d2;
+    };
     std::vector<Splat> sp(P);
     std::vector<double> weight(q.nx * q.ny, 0.0);
     for (std::size_t p = 0; p < P; ++p) {
         PairIndex pi = pair_of(c, p);
         Vec3 m = q.frame.to_local(0.5 * (c.laser_grid.xyz[pi.laser] + c.sensor_grid.xyz[pi.sensor]));
         double fx = std::clamp((m.x - q.x0) / h, 0.0, q.nx - 1.0), fy = std::clamp((m.y - q.y0) / h, 0.0, q.ny - 1.0);
-        std::size_t ix = std::min(static_cast<std::size_t>(fx), q.nx - 2), iy = std::min(static_cast<std::size_t>(fy), q.ny - 2);
+        std::size_t ix = std::min(static_cast<std::size_t>(fx), q.nx - 2),
+                    iy = std::min(static_cast<std::size_t>(fy), q.ny - 2);
         double ax = fx - ix, ay = fy - iy;
         Splat& s = sp[p];
-        s.node[0] = ix * q.ny + iy; s.w[0] = static_cast<float>((1 - ax) * (1 - ay));
-        s.node[1] = ix * q.ny + iy + 1; s.w[1] = static_cast<float>((1 - ax) * ay);
-        s.node[2] = (ix + 1) * q.ny + iy; s.w[2] = static_cast<float>(ax * (1 - ay));
-        s.node[3] = (ix + 1) * q.ny + iy + 1; s.w[3] = static_cast<float>(ax * ay);
+        s.node[0] = ix * q.ny + iy;
+        s.w[0] = static_cast<float>((1 - ax) * (1 - ay));
+        s.node[1] = ix * q.ny + iy + 1;
+        s.w[1] = static_cast<float>((1 - ax) * ay);
+        s.node[2] = (ix + 1) * q.ny + iy;
+        s.w[2] = static_cast<float>(ax * (1 - ay));
+        s.node[3] = (ix + 1) * q.ny + iy + 1;
+        s.w[3] = static_cast<float>(ax * ay);
         s.shift = path_offset(c, p) / c.delta_t;
         s.d2 = moveout ? length_sq(c.laser_grid.xyz[pi.laser] - c.sensor_grid.xyz[pi.sensor]) : 0.0;
         for (int k = 0; k < 4; ++k) weight[s.node[k]] += s.w[k];

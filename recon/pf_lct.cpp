@@ -78,7 +78,8 @@ NativeVolume pf_lct_reconstruct(const ConfocalCube& cube, const PfLctOptions& o,
     info["kernel_taps"] = K.size();
     info["compensate_falloff"] = o.compensate_falloff;
     info["radiometric_scale"] = o.compensate_falloff ? "t^4 (diffuse 1/r^4)" : "none";
-    info["backprojection"] = "LCT light-cone convolution conj(F); magnitude taken in the u = t^2 domain, then resampled to z";
+    info["backprojection"] =
+        "LCT light-cone convolution conj(F); magnitude taken in the u = t^2 domain, then resampled to z";
     return nv;
 }
 

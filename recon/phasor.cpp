@@ -34,7 +34,8 @@ PhasorPulse make_pulse(const Capture& c, const Params& p) {
         // The bin width must also resolve the pulse (Sec. 2.2): keep the band's upper edge
         // Omega_c + sqrt(-2 ln thr) / sigma below 95% of the Nyquist frequency pi / dt.
         if (!is_fourier(c.h_format) && c.delta_t > 0) {
-            double lam_t = c.delta_t * (2.0 + 6.0 * std::sqrt(-2.0 * std::log(p.spectrum_threshold)) / (kPi * p.cycles)) / 0.95;
+            double lam_t =
+                c.delta_t * (2.0 + 6.0 * std::sqrt(-2.0 * std::log(p.spectrum_threshold)) / (kPi * p.cycles)) / 0.95;
             if (lam_t > pulse.wavelength) {
                 pulse.wavelength = lam_t;
                 pulse.limited_by_bin_width = true;
@@ -66,8 +67,8 @@ SpectralBand select_band(const PhasorPulse& pulse, std::size_t n_fft, double dt,
     auto m_lo = static_cast<long>(std::ceil(lo / b.d_omega)), m_hi = static_cast<long>(std::floor(hi / b.d_omega));
     m_lo = std::max(m_lo, 1L);
     if (2 * m_hi >= static_cast<long>(n_fft))
-        throw InputError("--wavelength", "the pulse spectrum (lambda_c " + std::to_string(pulse.wavelength) +
-                                             " m, " + std::to_string(pulse.cycles) +
+        throw InputError("--wavelength", "the pulse spectrum (lambda_c " + std::to_string(pulse.wavelength) + " m, " +
+                                             std::to_string(pulse.cycles) +
                                              " cycles) reaches the Nyquist frequency of the bin width " +
                                              std::to_string(dt) + " m: use a longer wavelength or more cycles");
     for (long m = m_lo; m <= m_hi; ++m) {
@@ -187,8 +188,7 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
     std::vector<double> legs(ns, 0.0);
     if (c.t_accounts_first_and_last_bounces) {
         for (std::size_t s = 0; s < ns; ++s) {
-            Vec3 xl = c.is_exhaustive() ? c.laser_grid.xyz[laser]
-                                        : c.laser_grid.xyz[c.laser_grid.size() == ns ? s : 0];
+            Vec3 xl = c.is_exhaustive() ? c.laser_grid.xyz[laser] : c.laser_grid.xyz[c.laser_grid.size() == ns ? s : 0];
             legs[s] = length(xl - c.laser_xyz) + length(c.sensor_grid.xyz[s] - c.sensor_xyz);
         }
     }

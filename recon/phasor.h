@@ -23,7 +23,7 @@ namespace nlos::recon {
 struct PhasorPulse {
     double wavelength = 0;  // lambda_c, metres
     double cycles = 4;
-    double sigma = 0;       // metres of path
+    double sigma = 0;                   // metres of path
     bool limited_by_bin_width = false;  // auto wavelength raised above 4x spacing by the bin width
     bool undersampled = false;          // below twice the wall spacing (only with allow_aliasing)
 
@@ -44,13 +44,13 @@ PhasorPulse make_pulse(const Capture& c, const Params& p);
 // n_fft-point transform (uniform, step d_omega); for Fourier-domain captures, the rows `rows`
 // of Capture::Hf (uniform only if the file's frequencies are).
 struct SpectralBand {
-    std::vector<double> omega;     // radians per metre of path
-    std::vector<float> weight;     // P_F(omega)
-    std::vector<std::size_t> rows; // F_ data: row of Hf; T data: FFT bin
-    std::size_t n_fft = 0;         // 0 for F_ data
+    std::vector<double> omega;      // radians per metre of path
+    std::vector<float> weight;      // P_F(omega)
+    std::vector<std::size_t> rows;  // F_ data: row of Hf; T data: FFT bin
+    std::size_t n_fft = 0;          // 0 for F_ data
     bool uniform = false;
     double d_omega = 0;
-    double omega_max = 0;          // largest |omega| of the whole band, also when this is one block of it
+    double omega_max = 0;  // largest |omega| of the whole band, also when this is one block of it
     std::size_t size() const { return omega.size(); }
 };
 
@@ -71,7 +71,7 @@ SpectralBand select_band(const PhasorPulse& pulse, std::size_t n_fft, double dt,
 struct Wavefronts {
     SpectralBand band;
     std::size_t npoints = 0;
-    FftBuffer data;  // band.size() * npoints values (huge pages: big_buffer)
+    FftBuffer data;             // band.size() * npoints values (huge pages: big_buffer)
     std::size_t bins_used = 0;  // time bins inside the window (T data)
     // Quadrature weight dOmega / (2 pi) of the frequency integral of Eq. 2.15, already applied to
     // data, so results do not depend on the frequency spacing (i.e. on the time window's length).

@@ -23,13 +23,22 @@ void resample_to_grid(const NativeVolume& nv, const Grid3& g, Volume& v) {
         return;
     }
     // Per-axis interpolation weights, then a trilinear gather.
-    struct W { long i; float a; };  // i < 0: outside
+    struct W {
+        long i;
+        float a;
+    };  // i < 0: outside
     auto weights = [](const std::vector<double>& ax, double a0, double d, std::size_t n) {
         std::vector<W> w(ax.size());
         for (std::size_t k = 0; k < ax.size(); ++k) {
             double f = (ax[k] - a0) / d;
-            if (n == 1) { w[k] = {std::abs(f) < 0.5 ? 0L : -1L, 0.0f}; continue; }
-            if (f < -1e-6 || f > n - 1 + 1e-6) { w[k] = {-1, 0}; continue; }
+            if (n == 1) {
+                w[k] = {std::abs(f) < 0.5 ? 0L : -1L, 0.0f};
+                continue;
+            }
+            if (f < -1e-6 || f > n - 1 + 1e-6) {
+                w[k] = {-1, 0};
+                continue;
+            }
             f = std::clamp(f, 0.0, double(n - 1));
             long i = std::min(static_cast<long>(std::floor(f)), static_cast<long>(n) - 2);
             w[k] = {i, static_cast<float>(f - i)};
@@ -39,7 +48,9 @@ void resample_to_grid(const NativeVolume& nv, const Grid3& g, Volume& v) {
     auto wx = weights(g.x, nv.x0, nv.dx, nv.nx), wy = weights(g.y, nv.y0, nv.dy, nv.ny),
          wz = weights(g.z, nv.z0, nv.dz, nv.nz);
     const std::size_t NY = nv.ny, NZ = nv.nz;
-    auto at = [&](long i, long j, long k) { return nv.data[(std::size_t(i) * NY + std::size_t(j)) * NZ + std::size_t(k)]; };
+    auto at = [&](long i, long j, long k) {
+        return nv.data[(std::size_t(i) * NY + std::size_t(j)) * NZ + std::size_t(k)];
+    };
     tbb::parallel_for(std::size_t(0), g.x.size(), [&](std::size_t a) {
         if (wx[a].i < 0) return;
         long i = wx[a].i;

@@ -55,10 +55,9 @@ Lattice wall_lattice(const Capture& c, const WallFrame& f, const std::string& me
             Vec3 l = f.to_local(g.xyz[ix * L.ny + iy]);
             if (std::abs(l.x - (p00.x + ix * dx)) > tol || std::abs(l.y - (p00.y + iy * dy)) > tol ||
                 std::abs(l.z) > tol)
-                throw InputError("sensor_grid_xyz", "method '" + method +
-                                                        "' needs a planar, regular sensor grid; point (" +
-                                                        std::to_string(ix) + ", " + std::to_string(iy) +
-                                                        ") is off the lattice");
+                throw InputError("sensor_grid_xyz",
+                                 "method '" + method + "' needs a planar, regular sensor grid; point (" +
+                                     std::to_string(ix) + ", " + std::to_string(iy) + ") is off the lattice");
         }
     L.flip_x = dx < 0;
     L.flip_y = dy < 0;
@@ -170,14 +169,20 @@ void make_planes(const RsdOptions& o, Setup& s) {
     if (!o.perspective) {
         double vy = s.nyo > 1 ? grid.y[1] - grid.y[0] : L.dy;
         if ((s.nxo > 1 && std::abs(s.vox - L.dx) > 1e-3 * L.dx) || (s.nyo > 1 && std::abs(vy - L.dy) > 1e-3 * L.dy))
-            throw InputError("--voxel", "method '" + s.method + "' computes on the wall lattice: the lateral voxel must "
-                                        "equal the wall spacing (" + std::to_string(L.dx) + " x " +
-                                        std::to_string(L.dy) + " m); use rsd-perspective for other spacings");
+            throw InputError("--voxel", "method '" + s.method +
+                                            "' computes on the wall lattice: the lateral voxel must "
+                                            "equal the wall spacing (" +
+                                            std::to_string(L.dx) + " x " + std::to_string(L.dy) +
+                                            " m); use rsd-perspective for other spacings");
         PlaneGeometry g;
-        g.nx_in = L.nx; g.ny_in = L.ny; g.nx_out = s.nxo; g.ny_out = s.nyo;
+        g.nx_in = L.nx;
+        g.ny_in = L.ny;
+        g.nx_out = s.nxo;
+        g.ny_out = s.nyo;
         g.ox = lattice_offset(grid.x[0], L.x0, L.dx, "x", s.method);
         g.oy = lattice_offset(grid.y[0], L.y0, L.dy, "y", s.method);
-        g.dx = L.dx; g.dy = L.dy;
+        g.dx = L.dx;
+        g.dy = L.dy;
         s.plane = std::make_unique<SpectralPlane>(SpectralPlane::equal(g, o.kernel));
         s.out = make_equal_output(*s.plane, g);
         return;
@@ -211,7 +216,8 @@ void resolve_windows(const Capture& c, const RsdOptions& o, Setup& s) {
         for (std::size_t l = 0; l < s.nsrc; ++l) {
             std::size_t a = s.za(sec), b = s.zb(sec) - 1;
             double smax = *std::max_element(s.scale.begin() + a, s.scale.begin() + b + 1);
-            double hx = 0.5 * (grid.x.back() - grid.x.front()) * smax, hy = 0.5 * (grid.y.back() - grid.y.front()) * smax;
+            double hx = 0.5 * (grid.x.back() - grid.x.front()) * smax,
+                   hy = 0.5 * (grid.y.back() - grid.y.front()) * smax;
             double mx = 0.5 * (grid.x.back() + grid.x.front()), my = 0.5 * (grid.y.back() + grid.y.front());
             auto lateral = [&](double px, double py) {  // farthest volume corner from a wall point
                 return std::hypot(std::abs(px - mx) + hx, std::abs(py - my) + hy);
@@ -288,8 +294,8 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
 
     // Memory plan. The spectra kept for a block are measured by building the engine's layout for
     // the largest section's first block (cheap: no data).
-    const double budget = p.max_memory_bytes > 0 ? std::min(p.max_memory_bytes, available_memory_bytes())
-                                                 : available_memory_bytes();
+    const double budget =
+        p.max_memory_bytes > 0 ? std::min(p.max_memory_bytes, available_memory_bytes()) : available_memory_bytes();
     const double plane_bytes = 8.0 * s.plane->plane();
     auto estimate = [&](std::size_t fblock, std::size_t run, bool accumulate) {
         const SpectralBand& b = bands[sec_max];
@@ -306,8 +312,10 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
         }
         double camera = 0;
         if (!s.summed) {
-            if (o.camera == RsdCamera::Transient) camera = 8.0 * run * omega.size() * nout + 8.0 * s.threads * s.nyo * s.n_tr;
-            else camera = (o.camera == RsdCamera::Photo ? 4.0 : 8.0) * (s.threads + 1) * run * nout;
+            if (o.camera == RsdCamera::Transient)
+                camera = 8.0 * run * omega.size() * nout + 8.0 * s.threads * s.nyo * s.n_tr;
+            else
+                camera = (o.camera == RsdCamera::Photo ? 4.0 : 8.0) * (s.threads + 1) * run * nout;
         }
         const double wave = 8.0 * omega.size() * c.sensor_grid.size();
         const double volume = 4.0 * s.frames * nout * nz, acc = accumulate ? 8.0 * nout * nz : 0.0;
@@ -322,8 +330,10 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     mp.nf_max = nf_max;
     const std::size_t nf1 = std::max<std::size_t>(nf_max, 1);
     std::vector<std::size_t> blocks;
-    if (o.camera == RsdCamera::Transient) blocks = {nf1};
-    else if (p.frequency_block > 0) blocks = {std::min(nf1, static_cast<std::size_t>(p.frequency_block))};
+    if (o.camera == RsdCamera::Transient)
+        blocks = {nf1};
+    else if (p.frequency_block > 0)
+        blocks = {std::min(nf1, static_cast<std::size_t>(p.frequency_block))};
     else
         for (std::size_t b = nf1;; b = (b + 1) / 2) {
             blocks.push_back(b);
@@ -335,10 +345,12 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     // fields of every frequency of its run, so as many planes as fit a quarter of the budget).
     auto runs_for = [&](std::size_t fb) {
         std::size_t r;
-        if (s.summed) r = std::clamp<std::size_t>(static_cast<std::size_t>((128.0 * (1 << 20)) / plane_bytes), 8, 64);
+        if (s.summed)
+            r = std::clamp<std::size_t>(static_cast<std::size_t>((128.0 * (1 << 20)) / plane_bytes), 8, 64);
         else if (o.camera == RsdCamera::Transient)
             r = std::clamp<std::size_t>(static_cast<std::size_t>(0.25 * budget / (8.0 * fb * nout)), 1, 8);
-        else r = 8;
+        else
+            r = 8;
         return std::min(r, sec_planes);
     };
     bool fits = false;
@@ -362,8 +374,9 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                                                  shape + " volume, above the limit of " +
                                                  format_bytes(p.max_memory_bytes));
         if (o.camera == RsdCamera::Transient)
-            check_fits_in_memory(mp.bytes, "--frames", "method '" + s.method + "' writing " + std::to_string(s.frames) +
-                                                           " frames of a " + shape + " volume (ask for fewer --frames)");
+            check_fits_in_memory(mp.bytes, "--frames",
+                                 "method '" + s.method + "' writing " + std::to_string(s.frames) + " frames of a " +
+                                     shape + " volume (ask for fewer --frames)");
         else
             check_fits_in_memory(mp.bytes, "--volume", "method '" + s.method + "' on a " + shape + " volume");
     }
@@ -381,14 +394,21 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     };
 
     CameraGrid cg;
-    cg.nx = s.nxo; cg.ny = s.nyo; cg.nz = nz;
-    cg.x = s.grid.x; cg.y = s.grid.y; cg.z = s.grid.z;
+    cg.nx = s.nxo;
+    cg.ny = s.nyo;
+    cg.nz = nz;
+    cg.x = s.grid.x;
+    cg.y = s.grid.y;
+    cg.z = s.grid.z;
     cg.scale = s.scale;
     std::unique_ptr<FieldCamera> camera;
     if (!s.summed) {
-        if (o.camera == RsdCamera::Gated) camera = make_gated_camera(cg, v, mp.accumulate);
-        else if (o.camera == RsdCamera::Photo) camera = make_photo_camera(cg, v);
-        else camera = make_transient_camera(cg, v, s.frame_bins, s.n_tr, tau0, s.confocal);
+        if (o.camera == RsdCamera::Gated)
+            camera = make_gated_camera(cg, v, mp.accumulate);
+        else if (o.camera == RsdCamera::Photo)
+            camera = make_photo_camera(cg, v);
+        else
+            camera = make_transient_camera(cg, v, s.frame_bins, s.n_tr, tau0, s.confocal);
     }
 
     const double dz = nz > 1 ? s.grid.z[1] - s.grid.z[0] : 1.0;
@@ -407,8 +427,9 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                 flip_wavefronts(W, s.L);
                 if (l == 0 && fb0 == 0)
                     sec_info.push_back({{"z", {s.grid.z[za], s.grid.z[zb - 1]}},
-                                        {"window", {std::isfinite(win.lo) ? win.lo : c.t_start,
-                                                    std::isfinite(win.hi) ? win.hi : c.t_start + c.nt() * c.delta_t}},
+                                        {"window",
+                                         {std::isfinite(win.lo) ? win.lo : c.t_start,
+                                          std::isfinite(win.hi) ? win.hi : c.t_start + c.nt() * c.delta_t}},
                                         {"frequencies", nf_all},
                                         {"bins", W.bins_used}});
                 const double zs = s.grid.z[za];
@@ -429,7 +450,8 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                                 for (std::size_t q = 0; q < nout; ++q) cvol[iz * nout + q] += u[q];
                             else
                                 for (std::size_t q = 0; q < nout; ++q)
-                                    v.data[q * nz + iz] = std::sqrt(std::norm(u[q]));  // |u|, without hypot's care for overflow
+                                    v.data[q * nz + iz] =
+                                        std::sqrt(std::norm(u[q]));  // |u|, without hypot's care for overflow
                             progress.advance();
                         });
                     }
@@ -443,9 +465,10 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                     for (std::size_t ja = za; ja < zb; ja += mp.run) {
                         const std::size_t jb = std::min(zb, ja + mp.run);
                         camera->begin(ja, jb, slots);
-                        prop.run(ja - za, jb - za, [&](std::size_t f, std::size_t j, const cfloat* u, std::size_t slot) {
-                            camera->add(f, za + j, u, slot);
-                        });
+                        prop.run(ja - za, jb - za,
+                                 [&](std::size_t f, std::size_t j, const cfloat* u, std::size_t slot) {
+                                     camera->add(f, za + j, u, slot);
+                                 });
                         camera->finish(ja, jb);
                         progress.advance(jb - ja);
                     }
@@ -464,24 +487,30 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     }
 
     // Record everything used.
-    const char* cam = o.camera == RsdCamera::Gated ? "time-gated (focused)"
-                      : o.camera == RsdCamera::Photo ? "photography" : "transient";
+    const char* cam = o.camera == RsdCamera::Gated   ? "time-gated (focused)"
+                      : o.camera == RsdCamera::Photo ? "photography"
+                                                     : "transient";
     v.info["camera"] = cam;
     v.info["kernel"] = o.kernel == KernelKind::Rsd ? "rsd" : "fresnel";
-    v.info["solver"] = std::string(o.perspective ? "fractional sampling (Eq. 3.7-3.10), scaled inverse DFT in chirp form"
-                                                 : "equal sampling (Eq. 3.5-3.6)") +
-                       ", band-limited angular-spectrum transfer function";
+    v.info["solver"] =
+        std::string(o.perspective ? "fractional sampling (Eq. 3.7-3.10), scaled inverse DFT in chirp form"
+                                  : "equal sampling (Eq. 3.5-3.6)") +
+        ", band-limited angular-spectrum transfer function";
     v.info["engine"] = s.summed ? "spectral sum over frequencies per pixel, one inverse transform per plane"
                                 : "field per frequency and plane, one pruned inverse transform each";
     v.info["scan"] = s.scan;
     v.info["value"] = o.camera == RsdCamera::Photo ? "sum over frequencies of |P_F|^2" : "|P| (magnitude, not squared)";
-    if (s.confocal) v.info["confocal_model"] = "RSD with doubled distances (Eq. 2.20), gate t = 0";
-    else if (c.is_exhaustive()) v.info["exhaustive_model"] = "coherent sum over laser points of each sub-capture's gated field";
-    else v.info["gate"] = "t = |x_v - x_ls| (Eq. 2.16)";
+    if (s.confocal)
+        v.info["confocal_model"] = "RSD with doubled distances (Eq. 2.20), gate t = 0";
+    else if (c.is_exhaustive())
+        v.info["exhaustive_model"] = "coherent sum over laser points of each sub-capture's gated field";
+    else
+        v.info["gate"] = "t = |x_v - x_ls| (Eq. 2.16)";
     v.info["wavelength"] = s.pulse.wavelength;
     v.info["wavelength_auto"] = std::isnan(p.wavelength);
     v.info["wavelength_undersampled"] = s.pulse.undersampled;
-    if (s.pulse.limited_by_bin_width) v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
+    if (s.pulse.limited_by_bin_width)
+        v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
     v.info["cycles"] = s.pulse.cycles;
     v.info["sigma"] = s.pulse.sigma;
     v.info["spectrum_threshold"] = p.spectrum_threshold;
@@ -494,11 +523,13 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     v.info["depth_step_auto"] = s.auto_dz;
     v.info["voxel"] = {s.vox, s.nyo > 1 ? s.grid.y[1] - s.grid.y[0] : s.L.dy, nz > 1 ? s.grid.z[1] - s.grid.z[0] : 0.0};
     v.info["time_convention"] = "H_F = sum H exp(-i Omega t); kernel exp(+i k r)/r";
-    v.info["band_limit"] = "terms kept where the stationary offset z kappa / kz lies on the kernel's window (rsd_spectral.h)";
+    v.info["band_limit"] =
+        "terms kept where the stationary offset z kappa / kz lies on the kernel's window (rsd_spectral.h)";
     if (o.perspective) {
         v.info["perspective_alpha"] = p.perspective_alpha;
-        v.info["perspective"] = {{"axes", "x, y are the nearest plane's; plane iz has x_iz[i] = x[nx/2] + "
-                                          "(x[i] - x[nx/2]) * scale[iz], likewise y"},
+        v.info["perspective"] = {{"axes",
+                                  "x, y are the nearest plane's; plane iz has x_iz[i] = x[nx/2] + "
+                                  "(x[i] - x[nx/2]) * scale[iz], likewise y"},
                                  {"scale", s.scale}};
     }
     if (o.camera == RsdCamera::Transient) {

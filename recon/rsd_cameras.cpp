@@ -63,8 +63,10 @@ public:
             for (std::size_t q = 0; q < n; ++q) {
                 cfloat s = 0;
                 for (const auto& sl : sums_) s += sl[r * n + q];
-                if (accumulate_) acc_[iz * n + q] += s;
-                else v_.data[q * nz + iz] = std::abs(s);
+                if (accumulate_)
+                    acc_[iz * n + q] += s;
+                else
+                    v_.data[q * nz + iz] = std::abs(s);
             }
         });
     }

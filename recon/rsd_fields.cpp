@@ -196,8 +196,10 @@ void FieldPropagator::run_frequency(std::size_t f, std::size_t slot, std::size_t
                 if (r.half) range(my - r.half, r.half, r.half + 1);
             }
         }
-        if (fresnel) steps<true>(w.kz.data(), k, z0_, dz_, first, Y, w.sr.data(), w.si.data(), F.count);
-        else steps<false>(w.kz.data(), k, z0_, dz_, first, Y, w.sr.data(), w.si.data(), F.count);
+        if (fresnel)
+            steps<true>(w.kz.data(), k, z0_, dz_, first, Y, w.sr.data(), w.si.data(), F.count);
+        else
+            steps<false>(w.kz.data(), k, z0_, dz_, first, Y, w.sr.data(), w.si.data(), F.count);
         for (std::size_t j = ja; j < jb; ++j) {
             for (std::size_t qx : w.dirty) std::fill(w.X.data() + qx * my, w.X.data() + (qx + 1) * my, cfloat(0));
             w.dirty.clear();

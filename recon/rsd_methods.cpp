@@ -21,9 +21,10 @@ std::vector<MethodInfo> rsd_methods() {
                   {RsdCamera::Gated, KernelKind::Rsd, false}),
         rsd_entry("rsd-fresnel", "phasor-field RSD with the Fresnel (paraxial) kernel (Fig. 2.9)",
                   {RsdCamera::Gated, KernelKind::Fresnel, false}),
-        rsd_entry("rsd-perspective",
-                  "phasor-field RSD, fractional sampling: lateral spacing grows with depth to voxel/alpha (Eq. 3.7-3.15)",
-                  {RsdCamera::Gated, KernelKind::Rsd, true}),
+        rsd_entry(
+            "rsd-perspective",
+            "phasor-field RSD, fractional sampling: lateral spacing grows with depth to voxel/alpha (Eq. 3.7-3.15)",
+            {RsdCamera::Gated, KernelKind::Rsd, true}),
         rsd_entry("rsd-photo", "phasor-field photography camera: frequency-wise intensities summed, no time gating",
                   {RsdCamera::Photo, KernelKind::Rsd, false}),
         rsd_entry("rsd-transient", "phasor-field transient camera: the 4D field |P(x_v, t)| (Eq. 2.15), a movie",

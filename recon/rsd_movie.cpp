@@ -28,8 +28,8 @@ std::string write_transient_movie(const std::string& prefix, const Volume& v, do
     write_image_file(path, [&](const std::string& tmp) {
         auto img = OIIO::ImageOutput::create(path);
         if (!img) throw Error(path + ": OpenImageIO has no GIF writer here");
-        std::vector<OIIO::ImageSpec> specs(nt, OIIO::ImageSpec(static_cast<int>(nx), static_cast<int>(ny), 3,
-                                                               OIIO::TypeDesc::UINT8));
+        std::vector<OIIO::ImageSpec> specs(
+            nt, OIIO::ImageSpec(static_cast<int>(nx), static_cast<int>(ny), 3, OIIO::TypeDesc::UINT8));
         int rate[2] = {static_cast<int>(std::lround(fps)), 1};
         for (auto& s : specs) {
             s.attribute("FramesPerSecond", OIIO::TypeRational, rate);

@@ -96,8 +96,8 @@ public:
         // One row, executed on each kept row: rows share the buffer's 64-byte alignment when a row is
         // a multiple of 8 values long, else the plan must not assume any.
         row_ = plan_lines(static_cast<int>(my), 1, 1, static_cast<int>(my), FFTW_BACKWARD, p.plane(), 0, my % 8 != 0);
-        col_ = plan_lines(static_cast<int>(mx), static_cast<int>(ny_), 1, static_cast<int>(mx), FFTW_BACKWARD,
-                          mx * ny_, 0);
+        col_ = plan_lines(static_cast<int>(mx), static_cast<int>(ny_), 1, static_cast<int>(mx), FFTW_BACKWARD, mx * ny_,
+                          0);
     }
     std::size_t nx() const override { return nx_; }
     std::size_t ny() const override { return ny_; }
@@ -132,7 +132,8 @@ public:
         for (std::size_t i0 = 0; i0 < nx_; i0 += T)
             for (std::size_t j0 = 0; j0 < ny_; j0 += T)
                 for (std::size_t i = i0; i < std::min(nx_, i0 + T); ++i)
-                    for (std::size_t j = j0; j < std::min(ny_, j0 + T); ++j) out[i * ny_ + j] = C[j * mx + cx_[i]] * scale;
+                    for (std::size_t j = j0; j < std::min(ny_, j0 + T); ++j)
+                        out[i * ny_ + j] = C[j * mx + cx_[i]] * scale;
     }
 
 private:
@@ -195,7 +196,9 @@ public:
         }
         // y pass on the kept rows (the others stay zero in Z), then the x pass per output column.
         std::fill(w.Z.begin(), w.Z.end(), cfloat(0));
-        auto row = [&](std::size_t qx) { line(w.y, X + qx * my, 1, my, py_, ny_, w.line_y, fy_, iy_, &w.Z[qx * ny_], 1); };
+        auto row = [&](std::size_t qx) {
+            line(w.y, X + qx * my, 1, my, py_, ny_, w.line_y, fy_, iy_, &w.Z[qx * ny_], 1);
+        };
         if (2 * row_half + 1 >= mx) {
             for (std::size_t qx = 0; qx < mx; ++qx) row(qx);
         } else {
@@ -203,7 +206,8 @@ public:
             for (std::size_t qx = mx - row_half; qx < mx; ++qx) row(qx);
         }
         const float scale = static_cast<float>(1.0 / p_->plane());
-        for (std::size_t j = 0; j < ny_; ++j) line(w.x, &w.Z[j], ny_, mx, px_, nx_, w.line_x, fx_, ix_, out + j, ny_, scale);
+        for (std::size_t j = 0; j < ny_; ++j)
+            line(w.x, &w.Z[j], ny_, mx, px_, nx_, w.line_x, fx_, ix_, out + j, ny_, scale);
     }
 
 private:
@@ -219,7 +223,8 @@ private:
             const double kappa = 2 * kPi * s / (m * delta);
             c.pre[u] = static_cast<cfloat>(std::polar(1.0, kappa * x0 + kPi * a * s * s / m));
         }
-        for (std::size_t i = 0; i < n; ++i) c.post[i] = static_cast<cfloat>(std::polar(1.0, kPi * a * double(i) * i / m));
+        for (std::size_t i = 0; i < n; ++i)
+            c.post[i] = static_cast<cfloat>(std::polar(1.0, kPi * a * double(i) * i / m));
         std::fill(c.H.data(), c.H.data() + P, cfloat(0));
         for (std::size_t v = 0; v + 1 < m + n; ++v) {
             const double t = static_cast<double>(static_cast<long>(v) - half + 1);
@@ -278,7 +283,8 @@ std::vector<std::complex<double>> spectral_propagate_reference(const SpectralPla
     for (std::size_t qx = 0; qx < mx; ++qx)
         for (std::size_t qy = 0; qy < my; ++qy) {
             std::complex<double> s = 0;
-            for (std::size_t a = 0; a < nx; ++a) s += A[a * my + qy] * std::polar(1.0, -2 * kPi * double(qx * a % mx) / mx);
+            for (std::size_t a = 0; a < nx; ++a)
+                s += A[a * my + qy] * std::polar(1.0, -2 * kPi * double(qx * a % mx) / mx);
             TfTerm t = tf_term(p.kind(), p.kx(qx), p.ky(qy), k, p.window());
             PlaneRange r = active_planes(t, z0, dz, j + 1);
             const bool on = r.lo <= static_cast<long>(j) && static_cast<long>(j) <= r.hi;

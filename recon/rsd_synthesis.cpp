@@ -49,19 +49,19 @@ NLOS_CLONES void run_chunk(Chunk& c, int j0, int j1, float* __restrict acc) {
         __builtin_memcpy(&ar, a, sizeof ar);
         __builtin_memcpy(&ai, a + L, sizeof ai);
         const vi jv = vi{} + j;
-#define NLOS_TERM(pr, pi, sr, si, lo, n)                  \
-    {                                                      \
-        if (Masked) {                                      \
-            const vi on = (vi)((vu)(jv - lo) <= n);        \
-            ar += (vf)((vi)pr & on);                       \
-            ai += (vf)((vi)pi & on);                       \
-        } else {                                           \
-            ar += pr;                                      \
-            ai += pi;                                      \
-        }                                                  \
-        const vf r = pr * sr - pi * si;                    \
-        pi = pr * si + pi * sr;                            \
-        pr = r;                                            \
+#define NLOS_TERM(pr, pi, sr, si, lo, n)            \
+    {                                               \
+        if (Masked) {                               \
+            const vi on = (vi)((vu)(jv - lo) <= n); \
+            ar += (vf)((vi)pr & on);                \
+            ai += (vf)((vi)pi & on);                \
+        } else {                                    \
+            ar += pr;                               \
+            ai += pi;                               \
+        }                                           \
+        const vf r = pr * sr - pi * si;             \
+        pi = pr * si + pi * sr;                     \
+        pr = r;                                     \
     }
         NLOS_TERM(pr0, pi0, sr0, si0, lo0, n0)
         NLOS_TERM(pr1, pi1, sr1, si1, lo1, n1)
@@ -179,57 +179,60 @@ void GatedSynthesis::synthesize(double z0, double dz, std::size_t ja, std::size_
     });
     const bool fresnel = p.kind() == KernelKind::Fresnel;
     const float* const store = reinterpret_cast<const float*>(store_.data());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, groups_.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
-        Work& w = works.local();
-        for (std::size_t gi = r.begin(); gi != r.end(); ++gi) {
-            const Group& g = groups_[gi];
-            std::fill(w.acc.begin(), w.acc.end(), 0.0f);
-            // Padded lanes and frequencies repeat a real one and are switched off after the decisions.
-            for (std::size_t i = 0; i < F * L; ++i) w.ky[i] = p.ky(g.qy0 + std::min(i % L, g.lanes - 1));
-            for (std::size_t f0 = g.f_lo; f0 < nf; f0 += F) {
-                const std::size_t fn = std::min(F, nf - f0);
-                const float* rows[F];
-                for (std::size_t c = 0; c < F; ++c) {
-                    w.kc[c] = kfactor_ * omega_[f0 + std::min(c, fn - 1)];
-                    for (std::size_t l = 0; l < L; ++l) w.k[c * L + l] = w.kc[c];
-                    rows[c] = store + g.offset + (f0 + std::min(c, fn - 1) - g.f_lo) * 2 * L;
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, groups_.size(), 16), [&](const tbb::blocked_range<std::size_t>& r) {
+            Work& w = works.local();
+            for (std::size_t gi = r.begin(); gi != r.end(); ++gi) {
+                const Group& g = groups_[gi];
+                std::fill(w.acc.begin(), w.acc.end(), 0.0f);
+                // Padded lanes and frequencies repeat a real one and are switched off after the decisions.
+                for (std::size_t i = 0; i < F * L; ++i) w.ky[i] = p.ky(g.qy0 + std::min(i % L, g.lanes - 1));
+                for (std::size_t f0 = g.f_lo; f0 < nf; f0 += F) {
+                    const std::size_t fn = std::min(F, nf - f0);
+                    const float* rows[F];
+                    for (std::size_t c = 0; c < F; ++c) {
+                        w.kc[c] = kfactor_ * omega_[f0 + std::min(c, fn - 1)];
+                        for (std::size_t l = 0; l < L; ++l) w.k[c * L + l] = w.kc[c];
+                        rows[c] = store + g.offset + (f0 + std::min(c, fn - 1) - g.f_lo) * 2 * L;
+                    }
+                    int* lo = reinterpret_cast<int*>(w.chunk.lo);
+                    int* len = reinterpret_cast<int*>(w.chunk.len);
+                    term_planes(p.kind(), w.k, p.kx(g.qx), w.ky, F * L, p.window(), za, dz, nj, w.kz, lo, len);
+                    if (fn < F || g.lanes < L)
+                        for (std::size_t i = 0; i < F * L; ++i)
+                            if (i / L >= fn || i % L >= g.lanes) {
+                                lo[i] = kInactivePlane;
+                                len[i] = 0;
+                            }
+                    int jmax = -1, lo_max = 0, hi_min = kInactivePlane;
+                    for (std::size_t i = 0; i < F * L; ++i) {
+                        const bool on = lo[i] != kInactivePlane;
+                        jmax = std::max(jmax, on ? lo[i] + len[i] : -1);
+                        lo_max = std::max(lo_max, on ? lo[i] : 0);
+                        hi_min = std::min(hi_min, on ? lo[i] + len[i] : kInactivePlane);
+                    }
+                    if (jmax < 0) continue;
+                    if (fresnel)
+                        chunk_phasors<true>(w.chunk, w.kz, w.kc, za, dz, rows);
+                    else
+                        chunk_phasors<false>(w.chunk, w.kz, w.kc, za, dz, rows);
+                    // Planes where every active term is on run without the mask.
+                    const int a = std::min(lo_max, jmax + 1), b = std::max(a, std::min(hi_min + 1, jmax + 1));
+                    if (a > 0) run_chunk<true>(w.chunk, 0, a, w.acc.data());
+                    if (b > a) run_chunk<false>(w.chunk, a, b, w.acc.data());
+                    if (jmax + 1 > b) run_chunk<true>(w.chunk, b, jmax + 1, w.acc.data());
                 }
-                int* lo = reinterpret_cast<int*>(w.chunk.lo);
-                int* len = reinterpret_cast<int*>(w.chunk.len);
-                term_planes(p.kind(), w.k, p.kx(g.qx), w.ky, F * L, p.window(), za, dz, nj, w.kz, lo, len);
-                if (fn < F || g.lanes < L)
-                    for (std::size_t i = 0; i < F * L; ++i)
-                        if (i / L >= fn || i % L >= g.lanes) {
-                            lo[i] = kInactivePlane;
-                            len[i] = 0;
-                        }
-                int jmax = -1, lo_max = 0, hi_min = kInactivePlane;
-                for (std::size_t i = 0; i < F * L; ++i) {
-                    const bool on = lo[i] != kInactivePlane;
-                    jmax = std::max(jmax, on ? lo[i] + len[i] : -1);
-                    lo_max = std::max(lo_max, on ? lo[i] : 0);
-                    hi_min = std::min(hi_min, on ? lo[i] + len[i] : kInactivePlane);
+                for (std::size_t j = 0; j < nj; ++j) {
+                    const float* ar = &w.acc[j * 2 * L];
+                    cfloat* o = out + j * plane + g.qx * my + g.qy0;
+                    for (std::size_t l = 0; l < g.lanes; ++l) o[l] = cfloat(ar[l], ar[L + l]);
                 }
-                if (jmax < 0) continue;
-                if (fresnel) chunk_phasors<true>(w.chunk, w.kz, w.kc, za, dz, rows);
-                else chunk_phasors<false>(w.chunk, w.kz, w.kc, za, dz, rows);
-                // Planes where every active term is on run without the mask.
-                const int a = std::min(lo_max, jmax + 1), b = std::max(a, std::min(hi_min + 1, jmax + 1));
-                if (a > 0) run_chunk<true>(w.chunk, 0, a, w.acc.data());
-                if (b > a) run_chunk<false>(w.chunk, a, b, w.acc.data());
-                if (jmax + 1 > b) run_chunk<true>(w.chunk, b, jmax + 1, w.acc.data());
             }
-            for (std::size_t j = 0; j < nj; ++j) {
-                const float* ar = &w.acc[j * 2 * L];
-                cfloat* o = out + j * plane + g.qx * my + g.qy0;
-                for (std::size_t l = 0; l < g.lanes; ++l) o[l] = cfloat(ar[l], ar[L + l]);
-            }
-        }
-    });
+        });
 }
 
-std::vector<std::complex<double>> gated_spectrum_reference(const SpectralPlane& p, const Wavefronts& w,
-                                                           double kfactor, double za, double dz, std::size_t j) {
+std::vector<std::complex<double>> gated_spectrum_reference(const SpectralPlane& p, const Wavefronts& w, double kfactor,
+                                                           double za, double dz, std::size_t j) {
     const double z = za + static_cast<double>(j) * dz;
     const std::size_t mx = p.mx(), my = p.my(), nx = p.nx_in(), ny = p.ny_in();
     std::vector<std::complex<double>> out(mx * my, 0.0);

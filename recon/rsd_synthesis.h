@@ -50,7 +50,7 @@ private:
 // Direct double-precision reference of synthesize() for plane j of a run starting at za (tests):
 // the sum over the band of DFT(u_f) T(kappa; kfactor Omega_f, za + j dz), from the wavefronts, with
 // the band limit decided per term as synthesize() decides it (active_planes from za).
-std::vector<std::complex<double>> gated_spectrum_reference(const SpectralPlane& p, const Wavefronts& w,
-                                                           double kfactor, double za, double dz, std::size_t j);
+std::vector<std::complex<double>> gated_spectrum_reference(const SpectralPlane& p, const Wavefronts& w, double kfactor,
+                                                           double za, double dz, std::size_t j);
 
 }  // namespace nlos::recon

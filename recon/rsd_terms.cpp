@@ -109,8 +109,10 @@ PlaneRange active_planes(const TfTerm& t, double z0, double dz, std::size_t nz) 
 
 void term_planes(KernelKind kind, const double* k, double kx, const double* ky, std::size_t n, const OffsetWindow& w,
                  double z0, double dz, std::size_t nz, double* kz, int* lo, int* len) {
-    if (kind == KernelKind::Fresnel) term_planes_impl<true>(k, kx, ky, n, w, z0, dz, nz, kz, lo, len);
-    else term_planes_impl<false>(k, kx, ky, n, w, z0, dz, nz, kz, lo, len);
+    if (kind == KernelKind::Fresnel)
+        term_planes_impl<true>(k, kx, ky, n, w, z0, dz, nz, kz, lo, len);
+    else
+        term_planes_impl<false>(k, kx, ky, n, w, z0, dz, nz, kz, lo, len);
 }
 
 }  // namespace nlos::recon

@@ -16,9 +16,13 @@ public:
     explicit SquareResampler(std::size_t n);
     std::size_t size() const { return n_; }
     template <class T>
-    void forward(const T* in, T* out) const { apply(fwd_, in, out); }
+    void forward(const T* in, T* out) const {
+        apply(fwd_, in, out);
+    }
     template <class T>
-    void inverse(const T* in, T* out) const { apply(inv_, in, out); }
+    void inverse(const T* in, T* out) const {
+        apply(inv_, in, out);
+    }
 
 private:
     struct Sparse {

@@ -17,11 +17,11 @@ struct PointTarget {
 
 struct SynthOptions {
     std::size_t bins = 256;
-    double delta_t = 0.01;        // metres of path
+    double delta_t = 0.01;  // metres of path
     double t_start = 0.0;
-    bool falloff = true;          // include 1/r^2 per leg
-    bool cosines = false;         // include cos at the wall points
-    double pulse_fwhm = 0.0;      // 0: linear splat between the two nearest bins
+    bool falloff = true;      // include 1/r^2 per leg
+    bool cosines = false;     // include cos at the wall points
+    double pulse_fwhm = 0.0;  // 0: linear splat between the two nearest bins
 };
 
 // Confocal capture over a regular nx x ny grid of side `size` on the plane z = 0.

@@ -32,8 +32,10 @@ Grid3 resolve_volume(const Capture& c, const VolumeSpec& s, std::size_t max_voxe
     double lo_x = 1e30, hi_x = -1e30, lo_y = 1e30, hi_y = -1e30;
     for (auto& p : c.sensor_grid.xyz) {
         Vec3 l = g.frame.to_local(p);
-        lo_x = std::min(lo_x, l.x); hi_x = std::max(hi_x, l.x);
-        lo_y = std::min(lo_y, l.y); hi_y = std::max(hi_y, l.y);
+        lo_x = std::min(lo_x, l.x);
+        hi_x = std::max(hi_x, l.x);
+        lo_y = std::min(lo_y, l.y);
+        hi_y = std::max(hi_y, l.y);
     }
     double h = wall_spacing(c);
     double vox = std::isnan(s.voxel) ? h : s.voxel;
@@ -59,7 +61,9 @@ Grid3 resolve_volume(const Capture& c, const VolumeSpec& s, std::size_t max_voxe
     double z1 = std::isnan(s.z_max) ? 0.5 * t1 : s.z_max;
     if (!(x1 > x0) && s.nx != 1) throw InputError("--x", "empty or inverted x range");
     if (!(y1 > y0) && s.ny != 1) throw InputError("--y", "empty or inverted y range");
-    if (!(z1 > z0)) throw InputError("--z", "empty or inverted depth range [" + std::to_string(z0) + ", " + std::to_string(z1) + "]");
+    if (!(z1 > z0))
+        throw InputError("--z",
+                         "empty or inverted depth range [" + std::to_string(z0) + ", " + std::to_string(z1) + "]");
     if (z0 <= 0) throw InputError("--z", "the volume must lie in front of the wall (z > 0)");
     auto count = [](double a, double b, double d) { return static_cast<std::size_t>(std::llround((b - a) / d)) + 1; };
     std::size_t nx = s.nx ? s.nx : count(x0, x1, vox);

@@ -27,7 +27,8 @@ std::string resolve(const std::string& p, const std::string& base) {
 std::size_t positive_count(ConfigNode& n, const std::string& key, long long def, long long max) {
     long long v = n.get_int(key, def);
     if (v <= 0) throw InputError(n.where(key), "must be a positive integer, got " + std::to_string(v));
-    if (v > max) throw InputError(n.where(key), "is too large (" + std::to_string(v) + " > " + std::to_string(max) + ")");
+    if (v > max)
+        throw InputError(n.where(key), "is too large (" + std::to_string(v) + " > " + std::to_string(max) + ")");
     return static_cast<std::size_t>(v);
 }
 
@@ -64,7 +65,8 @@ void parse_relay_wall(ConfigNode w, WallSpec& wall) {
 std::vector<Vec3> parse_laser_points(ConfigNode& scan) {
     std::vector<Vec3> points;
     const auto& lp = scan.raw("laser_points");
-    if (!lp.is_array() || lp.empty()) throw InputError(scan.where("laser_points"), "must be a non-empty list of [x, y, z]");
+    if (!lp.is_array() || lp.empty())
+        throw InputError(scan.where("laser_points"), "must be a non-empty list of [x, y, z]");
     for (auto& p : lp) {
         if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
             throw InputError(scan.where("laser_points"), "each point must be [x, y, z]");
@@ -78,13 +80,19 @@ std::vector<Vec3> parse_laser_points(ConfigNode& scan) {
 
 void parse_scan(ConfigNode scan, RenderConfig& c) {
     std::string type = scan.get_string("type", "confocal");
-    if (type == "confocal") c.scan_type = ScanType::Confocal;
-    else if (type == "single") c.scan_type = ScanType::Single;
-    else if (type == "exhaustive") c.scan_type = ScanType::Exhaustive;
-    else throw InputError(scan.where("type"), "must be confocal, single or exhaustive, got \"" + type + "\"");
+    if (type == "confocal")
+        c.scan_type = ScanType::Confocal;
+    else if (type == "single")
+        c.scan_type = ScanType::Single;
+    else if (type == "exhaustive")
+        c.scan_type = ScanType::Exhaustive;
+    else
+        throw InputError(scan.where("type"), "must be confocal, single or exhaustive, got \"" + type + "\"");
     grid2(scan, "sensor_grid", c.sensor_nx, c.sensor_ny, 32);
-    if (c.scan_type == ScanType::Exhaustive) grid2(scan, "laser_grid", c.laser_nx, c.laser_ny, 16);
-    else if (scan.has("laser_grid")) throw InputError(scan.where("laser_grid"), "only an exhaustive scan has a laser grid");
+    if (c.scan_type == ScanType::Exhaustive)
+        grid2(scan, "laser_grid", c.laser_nx, c.laser_ny, 16);
+    else if (scan.has("laser_grid"))
+        throw InputError(scan.where("laser_grid"), "only an exhaustive scan has a laser grid");
     if (c.scan_type == ScanType::Single) {
         if (scan.has("laser_points")) c.laser_points = parse_laser_points(scan);
     } else if (scan.has("laser_points")) {
@@ -125,10 +133,14 @@ void parse_render(ConfigNode r, RenderConfig& c) {
     if (seed < 0) throw InputError(r.where("seed"), "must be non-negative");
     c.seed = static_cast<std::uint64_t>(seed);
     std::string fv = r.get_string("first_vertex", "mis");
-    if (fv == "mis") c.first_vertex = FirstVertex::Mis;
-    else if (fv == "area") c.first_vertex = FirstVertex::Area;
-    else if (fv == "direction") c.first_vertex = FirstVertex::Direction;
-    else throw InputError(r.where("first_vertex"), "must be mis, area or direction, got \"" + fv + "\"");
+    if (fv == "mis")
+        c.first_vertex = FirstVertex::Mis;
+    else if (fv == "area")
+        c.first_vertex = FirstVertex::Area;
+    else if (fv == "direction")
+        c.first_vertex = FirstVertex::Direction;
+    else
+        throw InputError(r.where("first_vertex"), "must be mis, area or direction, got \"" + fv + "\"");
     c.area_fraction = r.get_number("area_fraction", 0.5);
     if (!(c.area_fraction > 0 && c.area_fraction < 1)) throw InputError(r.where("area_fraction"), "must be in (0, 1)");
     c.device_falloff = r.get_bool("device_falloff", false);
@@ -149,7 +161,8 @@ void parse_sensor(ConfigNode s, RenderConfig& c) {
     if (c.fourier_frequencies.size() > 65536) throw InputError(s.where("fourier_frequencies"), "too many frequencies");
     if (!c.fourier_frequencies.empty() &&
         (c.photons_per_point > 0 || c.dark_counts_per_bin > 0 || c.ambient_per_bin > 0 || c.jitter_fwhm_ps > 0))
-        throw InputError(s.where("fourier_frequencies"), "the Fourier-domain output takes no photon-count or jitter model");
+        throw InputError(s.where("fourier_frequencies"),
+                         "the Fourier-domain output takes no photon-count or jitter model");
     if ((c.dark_counts_per_bin > 0 || c.ambient_per_bin > 0) && c.photons_per_point <= 0)
         throw InputError(s.where("photons_per_point"), "dark counts and ambient light need a photon budget");
 }
@@ -179,7 +192,7 @@ RenderConfig parse_render_config(const nlohmann::json& j, const std::string& fil
 
 void check_h_size(const RenderConfig& c) {
     double sensors = double(c.sensor_nx) * double(c.sensor_ny);
-    double lasers = c.scan_type == ScanType::Confocal ? 1.0
+    double lasers = c.scan_type == ScanType::Confocal     ? 1.0
                     : c.scan_type == ScanType::Exhaustive ? double(c.laser_nx) * double(c.laser_ny)
                                                           : double(std::max<std::size_t>(1, c.laser_points.size()));
     double entries = sensors * lasers * double(c.fourier_frequencies.empty() ? c.bins : c.fourier_frequencies.size());
@@ -214,7 +227,8 @@ ScanGeometry make_scan(const RenderConfig& c, const WallSpec& wall) {
         std::vector<Vec3> pts = c.laser_points.empty() ? std::vector<Vec3>{wall.center} : c.laser_points;
         for (auto& p : pts) {
             double off = dot(p - wall.center, n);
-            if (std::abs(off) > 1e-6) throw InputError(c.file + ": scan.laser_points", "points must lie on the relay wall");
+            if (std::abs(off) > 1e-6)
+                throw InputError(c.file + ": scan.laser_points", "points must lie on the relay wall");
             p = p - n * off;
         }
         g.laser_grid = WallGrid::list(pts, std::vector<Vec3>(pts.size(), n));
@@ -241,8 +255,14 @@ void path_length_bounds(const Scene& s, const ScanGeometry& scan, int max_bounce
             }
             smin = smax = 0;
         } else {
-            for (auto& p : L) { lmin = std::min(lmin, b.min_distance(p)); lmax = std::max(lmax, b.max_distance(p)); }
-            for (auto& p : S) { smin = std::min(smin, b.min_distance(p)); smax = std::max(smax, b.max_distance(p)); }
+            for (auto& p : L) {
+                lmin = std::min(lmin, b.min_distance(p));
+                lmax = std::max(lmax, b.max_distance(p));
+            }
+            for (auto& p : S) {
+                smin = std::min(smin, b.min_distance(p));
+                smax = std::max(smax, b.max_distance(p));
+            }
         }
         lo = std::min(lo, lmin + smin);
         hi = std::max(hi, lmax + smax);
@@ -278,7 +298,8 @@ void resolve_time_window(RenderConfig& c, const Scene& s, const ScanGeometry& sc
         double n = std::ceil((hi - c.t_start) / c.bin_width);
         if (!(n >= 1)) n = 1;
         if (n > double(1 << 24))
-            throw InputError(c.file + ": time.bins", "the scene's path lengths need more than 2^24 bins; give time.bins");
+            throw InputError(c.file + ": time.bins",
+                             "the scene's path lengths need more than 2^24 bins; give time.bins");
         c.bins = static_cast<std::size_t>(n);
     }
     check_h_size(c);

@@ -1,4 +1,4 @@
-// The capture config (JSON, DESIGN.md "The capture config"), parsed strictly: unknown keys,
+// The capture config (JSON, README "The capture config"), parsed strictly: unknown keys,
 // wrong types and impossible values are InputErrors naming the file and the field.
 #pragma once
 #include <cstdint>
@@ -25,17 +25,17 @@ struct RenderConfig {
 
     ScanType scan_type = ScanType::Confocal;
     std::size_t sensor_nx = 32, sensor_ny = 32;
-    std::size_t laser_nx = 0, laser_ny = 0;  // exhaustive
-    std::vector<Vec3> laser_points;          // single (world positions on the wall; default its centre)
-    double scan_size_u = 0, scan_size_v = 0; // 0: the wall's size
-    Vec3 laser_position, sensor_position;    // devices (only used with include_wall_legs / device_falloff)
+    std::size_t laser_nx = 0, laser_ny = 0;   // exhaustive
+    std::vector<Vec3> laser_points;           // single (world positions on the wall; default its centre)
+    double scan_size_u = 0, scan_size_v = 0;  // 0: the wall's size
+    Vec3 laser_position, sensor_position;     // devices (only used with include_wall_legs / device_falloff)
     bool devices_given = false;
 
     // Time: bins == 0 / start not given -> derived from the scene's bounds.
     std::size_t bins = 0;
-    double bin_width = ps_to_m(32.0);         // metres of optical path
+    double bin_width = ps_to_m(32.0);  // metres of optical path
     bool start_given = false;
-    double t_start = 0;                       // metres
+    double t_start = 0;  // metres
     bool include_wall_legs = false;
 
     std::size_t samples_per_point = 1024;

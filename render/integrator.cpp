@@ -18,8 +18,8 @@ namespace nlos::render {
 
 namespace {
 
-constexpr double kSpawn = 1e-5;       // ray origin offset from a surface, metres
-constexpr double kShadowShrink = 1e-4; // shadow rays stop this fraction short of their target
+constexpr double kSpawn = 1e-5;         // ray origin offset from a surface, metres
+constexpr double kShadowShrink = 1e-4;  // shadow rays stop this fraction short of their target
 
 // Everything a path needs that is fixed for the whole render.
 struct Setup {
@@ -129,9 +129,9 @@ inline bool sample_first_vertex(const Setup& S, const Vec3& xp, const Vec3& np, 
 
 // Connects the vertex y (surface s, arriving direction wi, throughput beta, path length so far)
 // to every sensor point of laser point `l`, depositing the unoccluded contributions in `slot`.
-inline void connect_sensors(const Setup& S, std::size_t l, const Vec3& y, const Surface& s, const Vec3& wi,
-                            double beta, double path, std::size_t slot, std::vector<Deposit>* acc,
-                            std::complex<double>* facc, Counters& cnt) {
+inline void connect_sensors(const Setup& S, std::size_t l, const Vec3& y, const Surface& s, const Vec3& wi, double beta,
+                            double path, std::size_t slot, std::vector<Deposit>* acc, std::complex<double>* facc,
+                            Counters& cnt) {
     const IntegratorOptions& opt = S.opt;
     const std::size_t j0 = S.scan.type == ScanType::Confocal ? l : 0;
     const auto& sxyz = S.scan.sensor_grid.xyz;
@@ -244,9 +244,12 @@ IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const I
         device_leg(opt, opt.sensor_position, scan.sensor_grid.xyz[j], scan.sensor_grid.normals[j], S.sensor_leg[j],
                    S.sensor_fall[j]);
     const std::uint64_t N = opt.samples_per_point;
-    if (scene.hidden_area() <= 0 || opt.first_vertex == FirstVertex::Direction) S.n_area = 0;
-    else if (opt.first_vertex == FirstVertex::Area) S.n_area = N;
-    else S.n_area = std::min<std::uint64_t>(N, static_cast<std::uint64_t>(std::llround(opt.area_fraction * N)));
+    if (scene.hidden_area() <= 0 || opt.first_vertex == FirstVertex::Direction)
+        S.n_area = 0;
+    else if (opt.first_vertex == FirstVertex::Area)
+        S.n_area = N;
+    else
+        S.n_area = std::min<std::uint64_t>(N, static_cast<std::uint64_t>(std::llround(opt.area_fraction * N)));
     S.c_area = static_cast<double>(S.n_area) / static_cast<double>(N);
 
     IntegratorResult res;
@@ -260,8 +263,10 @@ IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const I
     res.sensors_per_laser = S.sensors_per_laser;
     res.bins = S.fourier ? S.nfreq : S.bins;
     const std::size_t per_point = S.slots * S.sensors_per_laser * res.bins;
-    if (S.fourier) res.F.assign(res.lasers * per_point, {0.0, 0.0});
-    else res.H.assign(res.lasers * per_point, 0.0);
+    if (S.fourier)
+        res.F.assign(res.lasers * per_point, {0.0, 0.0});
+    else
+        res.H.assign(res.lasers * per_point, 0.0);
 
     // Samples per block: fixed by the scan alone (never by the thread count). Paths that serve many
     // sensors get smaller blocks so that a single laser point still spreads over many tasks.

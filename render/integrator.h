@@ -1,7 +1,7 @@
-// The transient path tracer: estimates H (DESIGN.md "What H means") for every (laser, sensor)
+// The transient path tracer: estimates H (docs/design.md, "What H means") for every (laser, sensor)
 // pair of a scan, as bins of optical path length or as Fourier coefficients.
 //
-// Estimator (DESIGN.md "Estimating H"): paths start at the laser spot x_p. The first hidden vertex
+// Estimator (docs/design.md, "The renderer's estimator"): paths start at the laser spot x_p. The first hidden vertex
 // is sampled by area over the hidden triangles (pdf 1/A) for a share c of the samples and by a
 // cosine direction from x_p for the rest; each is weighted by the balance heuristic
 // f / (c p_area + (1 - c) p_dir) (Veach's multi-sample MIS with fixed sample counts). Both
@@ -32,15 +32,15 @@ struct IntegratorOptions {
     FirstVertex first_vertex = FirstVertex::Mis;
     double area_fraction = 0.5;
     std::size_t bins = 1;
-    double t_start = 0, delta_t = 1;      // metres of path
-    std::vector<double> frequencies;      // non-empty: accumulate sum w exp(-i 2 pi f t) instead of bins
-    bool per_bounce = false;              // one slot per bounce order 3..max_bounces
-    bool include_wall_legs = false;       // add |laser - x_p| and |x_c - sensor| to t
-    bool device_falloff = false;          // multiply by cos/d^2 of both device legs
+    double t_start = 0, delta_t = 1;  // metres of path
+    std::vector<double> frequencies;  // non-empty: accumulate sum w exp(-i 2 pi f t) instead of bins
+    bool per_bounce = false;          // one slot per bounce order 3..max_bounces
+    bool include_wall_legs = false;   // add |laser - x_p| and |x_c - sensor| to t
+    bool device_falloff = false;      // multiply by cos/d^2 of both device legs
     Vec3 laser_position, sensor_position;
     bool quiet = true;
-    std::size_t block_size = 256;         // samples per block (fixed: part of the output's definition;
-                                          // scans with more than 16 sensors per laser use fewer)
+    std::size_t block_size = 256;  // samples per block (fixed: part of the output's definition;
+                                   // scans with more than 16 sensors per laser use fewer)
     // Only laser points [laser_begin, laser_end) (laser_end 0: to the last). Each point's entries
     // are exactly those of the full render, so ranges rendered apart and concatenated in laser
     // order give the full result.
@@ -56,9 +56,7 @@ struct IntegratorResult {
     std::vector<std::complex<double>> F;
     std::uint64_t paths = 0, rays = 0;
     double seconds = 0;
-    double at(std::size_t slot, std::size_t l, std::size_t s, std::size_t b) const {
-        return H[index(slot, l, s, b)];
-    }
+    double at(std::size_t slot, std::size_t l, std::size_t s, std::size_t b) const { return H[index(slot, l, s, b)]; }
     std::size_t index(std::size_t slot, std::size_t l, std::size_t s, std::size_t b) const {
         return ((l * slots + slot) * sensors_per_laser + s) * bins + b;
     }

@@ -61,9 +61,7 @@ std::string bounce_path(const std::string& path, int order) {
 
 static nlohmann::json vec_json(const Vec3& v) { return {v.x, v.y, v.z}; }
 
-static nlohmann::json box_json(const Box& b) {
-    return {{"min", vec_json(b.lo)}, {"max", vec_json(b.hi)}};
-}
+static nlohmann::json box_json(const Box& b) { return {{"min", vec_json(b.lo)}, {"max", vec_json(b.hi)}}; }
 
 RenderOutput render_capture(RenderConfig cfg, const RenderRun& run) {
     Scene scene = Scene::load_gltf(cfg.scene_path, cfg.wall, cfg.wall_given);
@@ -202,9 +200,13 @@ static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, c
     nlohmann::json objs = nlohmann::json::array();
     for (auto& b : scene.object_boxes()) objs.push_back(box_json(b));
     info["scene_bounds"] = {{"hidden", box_json(hb)}, {"objects", objs}, {"all", box_json(scene.all_bounds())}};
-    info["relay_wall"] = {{"center", vec_json(w.center)}, {"normal", vec_json(w.normal)}, {"up", vec_json(w.up)},
-                          {"size", {w.size_u, w.size_v}}, {"albedo", w.albedo}};
-    info["H_units"] = "unit laser power; each time bin holds the integral of H over the bin; t in metres of optical path";
+    info["relay_wall"] = {{"center", vec_json(w.center)},
+                          {"normal", vec_json(w.normal)},
+                          {"up", vec_json(w.up)},
+                          {"size", {w.size_u, w.size_v}},
+                          {"albedo", w.albedo}};
+    info["H_units"] =
+        "unit laser power; each time bin holds the integral of H over the bin; t in metres of optical path";
     info["t_includes_wall_legs"] = cfg.include_wall_legs;
     info["device_legs"] = {{"laser_cos_dsqr", cfg.device_falloff}, {"sensor_cos_dsqr", cfg.device_falloff}};
     info["sensor_point"] = "point";
@@ -242,8 +244,10 @@ static void fill_h(Capture& c, bool fourier, const ScanGeometry& scan, const Int
                    int slot_hi) {
     const std::size_t L = scan.laser_grid.size(), P = R.sensors_per_laser, nb = R.bins;
     const std::size_t spatial = L * P;
-    if (fourier) c.Hf.assign(nb * spatial, {0.f, 0.f});
-    else c.H.assign(nb * spatial, 0.f);
+    if (fourier)
+        c.Hf.assign(nb * spatial, {0.f, 0.f});
+    else
+        c.H.assign(nb * spatial, 0.f);
     for (std::size_t l = 0; l < L; ++l)
         for (std::size_t s = 0; s < P; ++s) {
             std::size_t col = scan.type == ScanType::Confocal ? l : l * P + s;
@@ -252,7 +256,8 @@ static void fill_h(Capture& c, bool fourier, const ScanGeometry& scan, const Int
                     std::complex<double> v = 0;
                     for (int sl = slot_lo; sl <= slot_hi; ++sl)
                         v += R.F[R.index(static_cast<std::size_t>(sl), l, s, b)];
-                    c.Hf[b * spatial + col] = std::complex<float>(static_cast<float>(v.real()), static_cast<float>(v.imag()));
+                    c.Hf[b * spatial + col] =
+                        std::complex<float>(static_cast<float>(v.real()), static_cast<float>(v.imag()));
                 } else {
                     double v = 0;
                     for (int sl = slot_lo; sl <= slot_hi; ++sl) v += R.at(sl, l, s, b);
@@ -272,8 +277,10 @@ static Capture slot_capture(const Capture& base, const nlohmann::json& info, con
     Capture c = base;
     fill_h(c, fourier, plan.scan, R, slot_lo, slot_hi);
     nlohmann::json inf = info;
-    if (order > 0) inf["bounce_order"] = order;
-    else inf["bounce_orders"] = {3, cfg.max_bounces};
+    if (order > 0)
+        inf["bounce_order"] = order;
+    else
+        inf["bounce_orders"] = {3, cfg.max_bounces};
     if (!fourier) {
         std::size_t spatial = plan.scan.laser_grid.size() * R.sensors_per_laser;
         SensorResult sr = apply_sensor_model(c.H, R.bins, spatial, cfg.bin_width, sm);

@@ -20,8 +20,8 @@ struct RenderRun {
 };
 
 struct RenderOutput {
-    Capture capture;                   // all bounce orders asked for
-    std::vector<int> bounce_orders;    // with per_bounce: the order of each entry of `per_bounce`
+    Capture capture;                 // all bounce orders asked for
+    std::vector<int> bounce_orders;  // with per_bounce: the order of each entry of `per_bounce`
     std::vector<Capture> per_bounce;
     std::uint64_t paths = 0, rays = 0;
     double seconds = 0;

@@ -15,7 +15,9 @@ inline std::uint64_t mix64(std::uint64_t x) {  // splitmix64 finaliser
     x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
     return x ^ (x >> 31);
 }
-inline std::uint64_t hash_seed_point(std::uint64_t seed, std::uint64_t point) { return mix64(mix64(seed) ^ (point * 0xD1B54A32D192ED03ULL)); }
+inline std::uint64_t hash_seed_point(std::uint64_t seed, std::uint64_t point) {
+    return mix64(mix64(seed) ^ (point * 0xD1B54A32D192ED03ULL));
+}
 
 class Pcg32 {
 public:

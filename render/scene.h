@@ -26,10 +26,10 @@ struct WallSpec {
 // F0 = albedo. metallic = 0 is exactly the Lambertian surface of the measurement equation.
 struct Material {
     std::string name;
-    double albedo = 1.0;    // mean of baseColorFactor's rgb
-    double metallic = 0.0;  // weight of the glossy lobe
-    double alpha = 1.0;     // GGX alpha = roughness^2 (clamped away from 0)
-    bool two_sided = false; // glTF doubleSided: reflects on both faces; else the back face absorbs
+    double albedo = 1.0;     // mean of baseColorFactor's rgb
+    double metallic = 0.0;   // weight of the glossy lobe
+    double alpha = 1.0;      // GGX alpha = roughness^2 (clamped away from 0)
+    bool two_sided = false;  // glTF doubleSided: reflects on both faces; else the back face absorbs
 };
 
 struct Triangle {
@@ -98,11 +98,11 @@ public:
 
 private:
     Scene() = default;
-    void build();  // area CDF, Embree scene
+    void build();                 // area CDF, Embree scene
     std::vector<Triangle> tris_;  // hidden triangles first, then the wall's
     std::size_t hidden_count_ = 0;
-    std::vector<double> alias_p_;          // alias table: keep-probability of each slot
-    std::vector<std::uint32_t> alias_i_;   // and its alias
+    std::vector<double> alias_p_;         // alias table: keep-probability of each slot
+    std::vector<std::uint32_t> alias_i_;  // and its alias
     double hidden_area_ = 0;
     std::vector<Material> materials_;
     std::vector<Box> boxes_;

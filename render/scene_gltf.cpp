@@ -54,11 +54,28 @@ Mat4 local_matrix(const tinygltf::Node& n) {
     if (n.rotation.size() == 4) {
         double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
         double l = std::sqrt(x * x + y * y + z * z + w * w);
-        if (l > 0) { x /= l; y /= l; z /= l; w /= l; }
-        r = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),     0,
-             2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),     0,
-             2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y), 0,
-             0, 0, 0, 1};
+        if (l > 0) {
+            x /= l;
+            y /= l;
+            z /= l;
+            w /= l;
+        }
+        r = {1 - 2 * (y * y + z * z),
+             2 * (x * y + z * w),
+             2 * (x * z - y * w),
+             0,
+             2 * (x * y - z * w),
+             1 - 2 * (x * x + z * z),
+             2 * (y * z + x * w),
+             0,
+             2 * (x * z + y * w),
+             2 * (y * z - x * w),
+             1 - 2 * (x * x + y * y),
+             0,
+             0,
+             0,
+             0,
+             1};
     }
     if (n.scale.size() == 3) {
         s[0] = n.scale[0];
@@ -100,7 +117,8 @@ struct Loader {
         comp = a.componentType;
         std::size_t csize = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(comp));
         std::size_t ncomp = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
-        if (csize == static_cast<std::size_t>(-1) || ncomp == static_cast<std::size_t>(-1)) fail(field, "bad component type");
+        if (csize == static_cast<std::size_t>(-1) || ncomp == static_cast<std::size_t>(-1))
+            fail(field, "bad component type");
         std::size_t elem = csize * ncomp;
         stride = bv.byteStride ? bv.byteStride : elem;
         count = a.count;
@@ -122,7 +140,8 @@ struct Loader {
     void add_primitive(const tinygltf::Primitive& prim, const Mat4& m, bool is_wall, Box& box,
                        const std::string& where) {
         int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-        if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN)
+        if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+            mode != TINYGLTF_MODE_TRIANGLE_FAN)
             return;  // points and lines carry no area
         auto it = prim.attributes.find("POSITION");
         if (it == prim.attributes.end()) fail(where, "primitive has no POSITION attribute");
@@ -147,10 +166,16 @@ struct Loader {
             idx.resize(ni);
             for (std::size_t i = 0; i < ni; ++i) {
                 const unsigned char* q = ip + i * istride;
-                if (icomp == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) idx[i] = *q;
-                else if (icomp == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) { std::uint16_t s; std::memcpy(&s, q, 2); idx[i] = s; }
-                else if (icomp == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) std::memcpy(&idx[i], q, 4);
-                else fail(where, "indices must be unsigned integers");
+                if (icomp == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE)
+                    idx[i] = *q;
+                else if (icomp == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+                    std::uint16_t s;
+                    std::memcpy(&s, q, 2);
+                    idx[i] = s;
+                } else if (icomp == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+                    std::memcpy(&idx[i], q, 4);
+                else
+                    fail(where, "indices must be unsigned integers");
                 if (idx[i] >= nv) fail(where, "index " + std::to_string(idx[i]) + " out of range");
             }
         } else {
@@ -183,7 +208,8 @@ struct Loader {
     }
 
     void visit(int node, const Mat4& parent, bool is_wall, int depth) {
-        if (node < 0 || node >= static_cast<int>(model.nodes.size())) fail("nodes", "index " + std::to_string(node) + " out of range");
+        if (node < 0 || node >= static_cast<int>(model.nodes.size()))
+            fail("nodes", "index " + std::to_string(node) + " out of range");
         if (depth > 256) fail("nodes", "hierarchy is cyclic or too deep");
         const auto& n = model.nodes[node];
         Mat4 m = mul(parent, local_matrix(n));
@@ -191,7 +217,8 @@ struct Loader {
             if (!std::isfinite(m[k])) fail("nodes[" + std::to_string(node) + "]", "transform is not finite");
         bool w = is_wall || n.name == "relay_wall";
         if (n.mesh >= 0) {
-            if (n.mesh >= static_cast<int>(model.meshes.size())) fail("nodes[" + std::to_string(node) + "].mesh", "out of range");
+            if (n.mesh >= static_cast<int>(model.meshes.size()))
+                fail("nodes[" + std::to_string(node) + "].mesh", "out of range");
             Box box;
             std::string where = "meshes[" + std::to_string(n.mesh) + "]";
             for (auto& p : model.meshes[n.mesh].primitives) add_primitive(p, m, w, box, where);
@@ -200,7 +227,6 @@ struct Loader {
         for (int c : n.children) visit(c, m, w, depth + 1);
     }
 };
-
 
 // tinygltf keeps its default for a factor of the wrong JSON type (`"baseColorFactor": 0`, a nested
 // array in it): the factors' types are checked on the document itself, so such a file is refused
@@ -221,9 +247,10 @@ void check_material_types(const std::string& path, bool glb) {
     if (!mats.is_array()) throw InputError(path + ": materials", "must be an array");
     auto numbers = [&](const nlohmann::json& v, std::size_t n, const std::string& where) {
         if (n == 1 ? !v.is_number() : !(v.is_array() && v.size() == n && std::all_of(v.begin(), v.end(), [](auto& e) {
-                return e.is_number();
-            })))
-            throw InputError(where, n == 1 ? "must be a number" : "must be an array of " + std::to_string(n) + " numbers");
+                                            return e.is_number();
+                                        })))
+            throw InputError(where,
+                             n == 1 ? "must be a number" : "must be an array of " + std::to_string(n) + " numbers");
     };
     for (std::size_t i = 0; i < mats.size(); ++i) {
         const auto& m = mats[i];
@@ -257,10 +284,9 @@ tinygltf::Model read_model(const std::string& path, bool glb) {
     std::string err, warn;
     bool ok;
     try {
-        ok = glb ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
-    } catch (const std::exception& e) {
-        throw InputError(path, std::string("malformed glTF: ") + e.what());
-    }
+        ok = glb ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                 : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+    } catch (const std::exception& e) { throw InputError(path, std::string("malformed glTF: ") + e.what()); }
     // tinygltf reports some violations (a baseColorFactor without 4 values) in `err` and goes on
     // with the default: any error it reports fails the load.
     if (!ok || !err.empty()) {
@@ -276,7 +302,9 @@ tinygltf::Model read_model(const std::string& path, bool glb) {
 // without scenes, every node that is no other node's child.
 std::vector<int> root_nodes(const tinygltf::Model& model) {
     if (!model.scenes.empty()) {
-        int si = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size()) ? model.defaultScene : 0;
+        int si = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size())
+                     ? model.defaultScene
+                     : 0;
         return model.scenes[si].nodes;
     }
     std::vector<int> roots;
@@ -296,8 +324,8 @@ Material convert_material(const tinygltf::Material& gm, std::size_t mi, const st
     Material m;
     m.name = gm.name;
     const auto& pbr = gm.pbrMetallicRoughness;
-    const std::string where = path + ": materials[" + std::to_string(mi) + "]" +
-                              (gm.name.empty() ? "" : " \"" + gm.name + "\"");
+    const std::string where =
+        path + ": materials[" + std::to_string(mi) + "]" + (gm.name.empty() ? "" : " \"" + gm.name + "\"");
     auto unit = [&](double v, const std::string& factor) {
         if (!(v >= 0.0 && v <= 1.0))
             throw InputError(where + "." + factor, "value " + std::to_string(v) + " is outside [0, 1] (glTF 2.0)");

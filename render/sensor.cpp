@@ -60,7 +60,8 @@ SensorResult apply_sensor_model(std::vector<float>& H, std::size_t nt, std::size
         double sum = 0;
         for (float v : H) sum += v;
         double scale = m.counts_per_unit_H > 0 ? m.counts_per_unit_H
-                       : sum > 0 ? m.photons_per_point * static_cast<double>(spatial) / sum : 0.0;
+                       : sum > 0               ? m.photons_per_point * static_cast<double>(spatial) / sum
+                                               : 0.0;
         res.counts_per_unit_H = scale;
         double bg = m.dark_counts_per_bin + m.ambient_per_bin;
         tbb::parallel_for(std::size_t(0), spatial, [&](std::size_t p) {

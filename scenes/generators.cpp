@@ -66,8 +66,8 @@ void check_text(const TextParams& p) {
     if (p.text.empty()) throw InputError("scene text: text", "empty text");
     for (char c : p.text)
         if (!find_glyph(c))
-            throw InputError("scene text: text", std::string("no glyph for character '") + c + "' (supported: " +
-                                                     supported_characters() + ")");
+            throw InputError("scene text: text", std::string("no glyph for character '") + c +
+                                                     "' (supported: " + supported_characters() + ")");
     require_positive(k, "height", p.height);
     require_positive(k, "stroke_width", p.stroke_width);
     // Wider strokes close the counters of the glyphs (and the gap of the "i").
@@ -113,9 +113,12 @@ SceneModel text_scene(const TextParams& p) {
             for (const Trapezoid& t : fill_strokes(strokes, gm.pad, step.dy, step.tol)) {
                 Vec3 a = at(t.xl0, t.y0), b = at(t.xr0, t.y0), c = at(t.xr1, t.y1), d = at(t.xl1, t.y1);
                 double eps = 1e-9 * p.height;
-                if (t.xr1 - t.xl1 <= eps) m.add_triangle(a, b, c, at.normal());
-                else if (t.xr0 - t.xl0 <= eps) m.add_triangle(a, c, d, at.normal());
-                else m.add_quad(a, b, c, d, at.normal());
+                if (t.xr1 - t.xl1 <= eps)
+                    m.add_triangle(a, b, c, at.normal());
+                else if (t.xr0 - t.xl0 <= eps)
+                    m.add_triangle(a, c, d, at.normal());
+                else
+                    m.add_quad(a, b, c, d, at.normal());
             }
             m.weld();
             s.meshes.push_back(std::move(m));
@@ -166,7 +169,8 @@ SceneModel three_patches_scene(const ThreePatchesParams& p) {
     const std::string k = "three_patches";
     require_positive(k, "size", p.size);
     require_finite(k, "tilt_deg", p.tilt_deg);
-    if (std::abs(p.tilt_deg) >= 80) throw InputError("scene three_patches: tilt_deg", "must be within (-80, 80) degrees");
+    if (std::abs(p.tilt_deg) >= 80)
+        throw InputError("scene three_patches: tilt_deg", "must be within (-80, 80) degrees");
     require_finite(k, "offset", p.offset);
     require_positive(k, "depth", p.depth);
     require_positive(k, "depth_b", p.depth_b);

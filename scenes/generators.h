@@ -1,4 +1,4 @@
-// Parametric hidden scenes for the testbed, in the world frame of DESIGN.md: relay wall in the
+// Parametric hidden scenes for the testbed, in the world frame of docs/design.md: relay wall in the
 // plane z = 0, hidden scene at z > 0, y up, metres. Flat objects are modelled facing the wall
 // (front normal -z) and then rotated (see Rotation in scenes/mesh.h) and moved to `center`.
 // Every generator throws InputError ("scene <kind>: <param>") for a parameter it cannot honour.

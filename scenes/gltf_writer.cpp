@@ -34,8 +34,7 @@ void validate(const SceneModel& scene) {
         for (auto i : m.indices)
             if (i >= m.positions.size()) throw InputError(where, "triangle index out of range");
         for (std::size_t k = 0; k < m.positions.size(); ++k)
-            if (!is_finite(m.positions[k]) || !is_finite(m.normals[k]))
-                throw InputError(where, "non-finite vertex");
+            if (!is_finite(m.positions[k]) || !is_finite(m.normals[k])) throw InputError(where, "non-finite vertex");
     }
 }
 
@@ -140,17 +139,18 @@ std::string gltf_json(const SceneModel& scene) {
     }
     pad4(buf);
 
-    json doc = {{"asset", {{"version", "2.0"}, {"generator", scene.generator.empty() ? "nlos scene" : scene.generator}}},
-                {"scene", 0},
-                {"scenes", {{{"name", scene.name}, {"nodes", scene_nodes}}}},
-                {"nodes", nodes},
-                {"meshes", meshes},
-                {"materials", materials},
-                {"accessors", accessors},
-                {"bufferViews", views},
-                {"buffers",
-                 {{{"byteLength", buf.size()},
-                   {"uri", "data:application/octet-stream;base64," + base64_encode(buf.data(), buf.size())}}}}};
+    json doc = {
+        {"asset", {{"version", "2.0"}, {"generator", scene.generator.empty() ? "nlos scene" : scene.generator}}},
+        {"scene", 0},
+        {"scenes", {{{"name", scene.name}, {"nodes", scene_nodes}}}},
+        {"nodes", nodes},
+        {"meshes", meshes},
+        {"materials", materials},
+        {"accessors", accessors},
+        {"bufferViews", views},
+        {"buffers",
+         {{{"byteLength", buf.size()},
+           {"uri", "data:application/octet-stream;base64," + base64_encode(buf.data(), buf.size())}}}}};
     return doc.dump(1) + "\n";
 }
 

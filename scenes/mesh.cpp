@@ -47,8 +47,8 @@ void Mesh::weld() {
     std::vector<std::uint32_t> remap(positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i) {
         const Vec3 &p = positions[i], &n = normals[i];
-        auto [it, fresh] = seen.emplace(std::array<double, 6>{p.x, p.y, p.z, n.x, n.y, n.z},
-                                        static_cast<std::uint32_t>(pos.size()));
+        auto [it, fresh] =
+            seen.emplace(std::array<double, 6>{p.x, p.y, p.z, n.x, n.y, n.z}, static_cast<std::uint32_t>(pos.size()));
         if (fresh) {
             pos.push_back(p);
             nrm.push_back(n);

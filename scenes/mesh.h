@@ -16,7 +16,7 @@ struct Material {
     Vec3 base_color{0.8, 0.8, 0.8};  // linear RGB albedo (glTF baseColorFactor)
     double metallic = 0.0;
     double roughness = 1.0;
-    bool double_sided = true;         // thin plates reflect on both faces
+    bool double_sided = true;  // thin plates reflect on both faces
 };
 
 // One glTF mesh with one primitive, written as one node called `name`. Normals are per vertex;

@@ -100,10 +100,14 @@ SceneModel room_scene(const RoomParams& p) {
     auto z = [&](double f) { return p.near + f * D; };
     SceneModel s;
     s.name = "room";
-    s.meshes.push_back(plane_rect("floor", 1, y0, {-w, 0, p.near}, {w, 0, p.far}, {0, 1, 0}, diffuse("floor_diffuse", 0.5)));
-    s.meshes.push_back(plane_rect("back_wall", 2, p.far, {-w, y0, 0}, {w, y1, 0}, {0, 0, -1}, diffuse("back_wall_diffuse", 0.6)));
-    s.meshes.push_back(plane_rect("left_wall", 0, -w, {0, y0, p.near}, {0, y1, p.far}, {1, 0, 0}, diffuse("left_wall_diffuse", 0.6)));
-    s.meshes.push_back(plane_rect("right_wall", 0, w, {0, y0, p.near}, {0, y1, p.far}, {-1, 0, 0}, diffuse("right_wall_diffuse", 0.4)));
+    s.meshes.push_back(
+        plane_rect("floor", 1, y0, {-w, 0, p.near}, {w, 0, p.far}, {0, 1, 0}, diffuse("floor_diffuse", 0.5)));
+    s.meshes.push_back(
+        plane_rect("back_wall", 2, p.far, {-w, y0, 0}, {w, y1, 0}, {0, 0, -1}, diffuse("back_wall_diffuse", 0.6)));
+    s.meshes.push_back(
+        plane_rect("left_wall", 0, -w, {0, y0, p.near}, {0, y1, p.far}, {1, 0, 0}, diffuse("left_wall_diffuse", 0.6)));
+    s.meshes.push_back(plane_rect("right_wall", 0, w, {0, y0, p.near}, {0, y1, p.far}, {-1, 0, 0},
+                                  diffuse("right_wall_diffuse", 0.4)));
 
     PatchParams target;
     target.name = "near_target";
@@ -121,17 +125,19 @@ SceneModel room_scene(const RoomParams& p) {
     occ.albedo = 0.25;
     s.meshes.push_back(make_patch(occ, k));
     s.meshes.push_back(make_box("box", {-0.35, y0 + 0.2, z(0.5)}, {0.4, 0.4, 0.4}, diffuse("box_diffuse", 0.8, false)));
-    s.meshes.push_back(make_sphere("sphere", {0.45, y0 + 0.25, z(0.4)}, 0.25, 16,
-                                   glossy("sphere_glossy", 0.7, 0.5, 0.4, false)));
-    Mesh panel = make_patch([&] {
-        PatchParams q;
-        q.name = "glossy_panel";
-        q.width = 0.6;
-        q.height = 0.6;
-        q.center = {0.3, 0.1, z(0.75)};
-        q.rotation.yaw_deg = -20;
-        return q;
-    }(), k);
+    s.meshes.push_back(
+        make_sphere("sphere", {0.45, y0 + 0.25, z(0.4)}, 0.25, 16, glossy("sphere_glossy", 0.7, 0.5, 0.4, false)));
+    Mesh panel = make_patch(
+        [&] {
+            PatchParams q;
+            q.name = "glossy_panel";
+            q.width = 0.6;
+            q.height = 0.6;
+            q.center = {0.3, 0.1, z(0.75)};
+            q.rotation.yaw_deg = -20;
+            return q;
+        }(),
+        k);
     panel.material = glossy("glossy_panel_metal", 0.9, 1.0, 0.3, true);
     s.meshes.push_back(std::move(panel));
     return s;

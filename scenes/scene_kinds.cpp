@@ -136,7 +136,8 @@ const Registry<SceneKind>& scene_kinds() {
              read_numbers(a, p, {{"length", &P::length}, {"group_gap", &P::group_gap}});
              return bars_scene(placed(p, a));
          }},
-        {"three_patches", "the three patches of the thesis's Fig. 1.2: a and c parallel, c's normals miss the aperture",
+        {"three_patches",
+         "the three patches of the thesis's Fig. 1.2: a and c parallel, c's normals miss the aperture",
          {{"size", "0.3", "side of each square patch (m)"},
           {"tilt_deg", "30", "yaw of patches a and c (deg)"},
           {"offset", "0.35", "a at x = +offset, c at x = -offset (m)"},
@@ -147,12 +148,17 @@ const Registry<SceneKind>& scene_kinds() {
          [](const SceneArgs& a) {
              using P = ThreePatchesParams;
              P p;
-             return three_patches_scene(read_numbers(a, p, {{"size", &P::size}, {"tilt_deg", &P::tilt_deg},
-                                                            {"offset", &P::offset}, {"depth", &P::depth},
-                                                            {"depth_b", &P::depth_b}, {"aperture", &P::aperture},
-                                                            {"albedo", &P::albedo}}));
+             return three_patches_scene(read_numbers(a, p,
+                                                     {{"size", &P::size},
+                                                      {"tilt_deg", &P::tilt_deg},
+                                                      {"offset", &P::offset},
+                                                      {"depth", &P::depth},
+                                                      {"depth_b", &P::depth_b},
+                                                      {"aperture", &P::aperture},
+                                                      {"albedo", &P::albedo}}));
          }},
-        {"room", "floor, back and side walls, an occluder, diffuse and glossy objects from near to far",
+        {"room",
+         "floor, back and side walls, an occluder, diffuse and glossy objects from near to far",
          {{"width", "2.5", "room width along x (m)"},
           {"height", "2.2", "wall height above the floor (m)"},
           {"floor_y", "-1", "floor height (m)"},
@@ -161,10 +167,15 @@ const Registry<SceneKind>& scene_kinds() {
          [](const SceneArgs& a) {
              using P = RoomParams;
              P p;
-             return room_scene(read_numbers(a, p, {{"width", &P::width}, {"height", &P::height},
-                                                   {"floor_y", &P::floor_y}, {"near", &P::near}, {"far", &P::far}}));
+             return room_scene(read_numbers(a, p,
+                                            {{"width", &P::width},
+                                             {"height", &P::height},
+                                             {"floor_y", &P::floor_y},
+                                             {"near", &P::near},
+                                             {"far", &P::far}}));
          }},
-        {"shelf", "a shelf unit with boards holding boxes and plates at several depths",
+        {"shelf",
+         "a shelf unit with boards holding boxes and plates at several depths",
          {{"width", "1.2", "shelf width (m)"},
           {"depth", "0.4", "board depth (m)"},
           {"front", "0.8", "depth of the front edge (m)"},
@@ -174,8 +185,12 @@ const Registry<SceneKind>& scene_kinds() {
          [](const SceneArgs& a) {
              using P = ShelfParams;
              P p;
-             read_numbers(a, p, {{"width", &P::width}, {"depth", &P::depth}, {"front", &P::front},
-                                 {"floor_y", &P::floor_y}, {"level_gap", &P::level_gap}});
+             read_numbers(a, p,
+                          {{"width", &P::width},
+                           {"depth", &P::depth},
+                           {"front", &P::front},
+                           {"floor_y", &P::floor_y},
+                           {"level_gap", &P::level_gap}});
              p.levels = a.integer("levels");
              return shelf_scene(p);
          }},

@@ -32,7 +32,8 @@ public:
 
 private:
     Path& add(double x, double y) {
-        if (pts.empty() || std::abs(pts.back().x - x) > 1e-12 || std::abs(pts.back().y - y) > 1e-12) pts.push_back({x, y});
+        if (pts.empty() || std::abs(pts.back().x - x) > 1e-12 || std::abs(pts.back().y - y) > 1e-12)
+            pts.push_back({x, y});
         return *this;
     }
 };
@@ -62,8 +63,9 @@ std::map<char, Glyph> make_font() {
     G('8', 0.6, {P().arc(0.3, 0.77, 0.25, 0.23, 0, 360), P().arc(0.3, 0.27, 0.3, 0.27, 0, 360)});
     G('9', 0.6, {P().arc(0.3, 0.7, 0.3, 0.3, 0, 360), P().arc(0, 0.7, 0.6, 0.7, 0, -90)});
     G('A', 0.6, {P().m(0, 0).l(0.3, 1).l(0.6, 0), P().m(0.12, 0.35).l(0.48, 0.35)});
-    G('B', 0.6, {P().m(0, 0).l(0, 1).l(0.33, 1).arc(0.33, 0.75, 0.24, 0.25, 90, -90).l(0, 0.5),
-                 P().m(0, 0.5).l(0.36, 0.5).arc(0.36, 0.25, 0.24, 0.25, 90, -90).l(0, 0)});
+    G('B', 0.6,
+      {P().m(0, 0).l(0, 1).l(0.33, 1).arc(0.33, 0.75, 0.24, 0.25, 90, -90).l(0, 0.5),
+       P().m(0, 0.5).l(0.36, 0.5).arc(0.36, 0.25, 0.24, 0.25, 90, -90).l(0, 0)});
     G('C', 0.6, {P().arc(0.3, 0.5, 0.3, 0.5, 50, 310)});
     G('D', 0.6, {P().m(0, 0).l(0, 1).l(0.2, 1).arc(0.2, 0.5, 0.4, 0.5, 90, -90).l(0, 0)});
     G('E', 0.55, {P().m(0.55, 1).l(0, 1).l(0, 0).l(0.55, 0), P().m(0, 0.5).l(0.42, 0.5)});
@@ -79,8 +81,8 @@ std::map<char, Glyph> make_font() {
     G('O', 0.7, {P().arc(0.35, 0.5, 0.35, 0.5, 0, 360)});
     G('P', 0.6, {P().m(0, 0).l(0, 1).l(0.35, 1).arc(0.35, 0.75, 0.25, 0.25, 90, -90).l(0, 0.5)});
     G('Q', 0.7, {P().arc(0.35, 0.5, 0.35, 0.5, 0, 360), P().m(0.42, 0.28).l(0.7, 0)});
-    G('R', 0.6, {P().m(0, 0).l(0, 1).l(0.35, 1).arc(0.35, 0.75, 0.25, 0.25, 90, -90).l(0, 0.5),
-                 P().m(0.3, 0.5).l(0.6, 0)});
+    G('R', 0.6,
+      {P().m(0, 0).l(0, 1).l(0.35, 1).arc(0.35, 0.75, 0.25, 0.25, 90, -90).l(0, 0.5), P().m(0.3, 0.5).l(0.6, 0)});
     G('S', 0.6, {P().arc(0.3, 0.75, 0.3, 0.25, 20, 270).arc(0.3, 0.25, 0.3, 0.25, 90, -160)});
     G('T', 0.6, {P().m(0, 1).l(0.6, 1), P().m(0.3, 1).l(0.3, 0)});
     G('U', 0.6, {P().m(0, 1).l(0, 0.3).arc(0.3, 0.3, 0.3, 0.3, 180, 360).l(0.6, 1)});
@@ -148,8 +150,10 @@ std::vector<Interval> chords(const std::vector<Segment>& segs, double rad, doubl
     std::sort(iv.begin(), iv.end(), [](auto& p, auto& q) { return p.l < q.l; });
     std::vector<Interval> merged;
     for (auto& i : iv) {
-        if (!merged.empty() && i.l <= merged.back().r) merged.back().r = std::max(merged.back().r, i.r);
-        else merged.push_back(i);
+        if (!merged.empty() && i.l <= merged.back().r)
+            merged.back().r = std::max(merged.back().r, i.r);
+        else
+            merged.push_back(i);
     }
     return merged;
 }
@@ -186,8 +190,7 @@ FillStep fill_step(double height, double stroke_width) {
 
 std::string supported_characters() { return "A-Z, 0-9, i and space"; }
 
-std::vector<Trapezoid> fill_strokes(const std::vector<std::vector<P2>>& strokes, double radius, double dy,
-                                    double tol) {
+std::vector<Trapezoid> fill_strokes(const std::vector<std::vector<P2>>& strokes, double radius, double dy, double tol) {
     if (!(radius > 0) || !(dy > 0)) throw Error("fill_strokes: radius and dy must be positive");
     std::vector<Segment> segs;
     double ymin = 1e300, ymax = -1e300;
@@ -244,8 +247,10 @@ std::vector<Trapezoid> fill_strokes(const std::vector<std::vector<P2>>& strokes,
                      std::abs(mid[j].l - 0.5 * (below[j].l + above[j].l)) <= tol &&
                      std::abs(mid[j].r - 0.5 * (below[j].r + above[j].r)) <= tol;
             if (ok) {
-                if (!mid.empty()) emit_trapezoids(y0, below, y1, above);
-                else flush();
+                if (!mid.empty())
+                    emit_trapezoids(y0, below, y1, above);
+                else
+                    flush();
             } else if (depth < 6) {
                 band(y0, below, ym, mid, depth + 1);
                 band(ym, mid, y1, above, depth + 1);

@@ -17,8 +17,8 @@ struct P2 {
 };
 
 struct Glyph {
-    double width = 0;                          // centreline box width (height is 1)
-    std::vector<std::vector<P2>> strokes;      // a single-point stroke is a dot
+    double width = 0;                      // centreline box width (height is 1)
+    std::vector<std::vector<P2>> strokes;  // a single-point stroke is a dot
 };
 
 // The glyph of character c, or nullptr. Supported: A-Z, 0-9, i and space.
@@ -38,8 +38,7 @@ struct Trapezoid {
 // `tol` of a straight line are merged. Every output vertex lies on the true boundary and the
 // sides stay within about tol + dy^2 / (8 radius) of it, so the area differs from the exact
 // union's by at most about the perimeter times that.
-std::vector<Trapezoid> fill_strokes(const std::vector<std::vector<P2>>& strokes, double radius, double dy,
-                                    double tol);
+std::vector<Trapezoid> fill_strokes(const std::vector<std::vector<P2>>& strokes, double radius, double dy, double tol);
 
 // The sampling step and merge tolerance the text generator uses for letters of `height` with
 // strokes of `stroke_width`: dy = min(height / 400, stroke_width / 16), tol = dy / 20, far below

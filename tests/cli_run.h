@@ -1,13 +1,13 @@
 // Running the nlos executable (NLOS_EXE) from a test: a runner that returns the exit code with what
 // the command printed, and the check of a refused input (scratch folders for its files: test_files.h).
 #pragma once
-#include <catch2/catch.hpp>
 #include <sys/wait.h>
+#include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cstdlib>
-#include <initializer_list>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <string>
 
@@ -23,9 +23,9 @@ inline std::string slurp(const std::string& path) {
 }
 
 struct CliRun {
-    int code;          // exit code (-1 if the process did not exit normally)
-    std::string out;   // stdout
-    std::string err;   // stderr
+    int code;         // exit code (-1 if the process did not exit normally)
+    std::string out;  // stdout
+    std::string err;  // stderr
 };
 
 // Runs `nlos <args>` with stdout and stderr captured in files under `dir`.

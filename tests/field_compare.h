@@ -15,9 +15,14 @@ namespace nlos::test {
 // steps against it.
 inline recon::PlaneGeometry shifted_window_geometry() {
     recon::PlaneGeometry g;
-    g.nx_in = 12; g.ny_in = 10; g.nx_out = 9; g.ny_out = 11;
-    g.ox = 2; g.oy = -3;
-    g.dx = 0.01; g.dy = 0.012;
+    g.nx_in = 12;
+    g.ny_in = 10;
+    g.nx_out = 9;
+    g.ny_out = 11;
+    g.ox = 2;
+    g.oy = -3;
+    g.dx = 0.01;
+    g.dy = 0.012;
     return g;
 }
 

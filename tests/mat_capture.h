@@ -1,8 +1,8 @@
 // LCT / f-k captures as the authors' MATLAB code writes them, through matio (test_capture_io,
 // test_cli_fuzz; both link matio).
 #pragma once
-#include <catch2/catch.hpp>
 #include <matio.h>
+#include <catch2/catch.hpp>
 
 #include <cstddef>
 #include <filesystem>

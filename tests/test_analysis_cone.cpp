@@ -64,7 +64,7 @@ TEST_CASE("offset points tilt the cone; the normal criterion follows the cone", 
     Layout l = confocal_layout(1.0, 1.0, 16, 16);
     ConeAnalysis c = analytic_cone({0.8, 0, 1}, l, 36);
     CHECK(c.tilt_deg > 10);  // the mean direction points back toward the aperture
-    CHECK(c.axis.x > 0);  // outward normals of the tangent planes lean away from the aperture
+    CHECK(c.axis.x > 0);     // outward normals of the tangent planes lean away from the aperture
     // A patch facing the wall at the centre is visible, one tilted 60 deg is not.
     ConeAnalysis c0 = analytic_cone({0, 0, 1}, l, 36);
     CHECK(c0.contains_direction({0, 0, 1}));
@@ -94,7 +94,13 @@ TEST_CASE("bad layouts and points are input errors", "[cone]") {
 TEST_CASE("numerical MTF support matches the analytic cone within the FFT bin", "[cone][mtf]") {
     Layout conf = confocal_layout(1.0, 1.0, 24, 24);
     Layout ncon = laser_points_layout({Vec3(0, 0, 0)}, 1.0, 1.0, 24, 24);
-    struct Case { const char* name; Layout* l; MtfModel model; bool falloff; Vec3 p; };
+    struct Case {
+        const char* name;
+        Layout* l;
+        MtfModel model;
+        bool falloff;
+        Vec3 p;
+    };
     std::vector<Case> cases = {
         {"planar", &conf, MtfModel::Planar, false, {0, 0, 1}},
         {"spherical", &conf, MtfModel::Spherical, false, {0, 0, 1}},
@@ -122,10 +128,12 @@ TEST_CASE("numerical MTF support matches the analytic cone within the FFT bin", 
         if (cs.model != MtfModel::Planar) bound += (o.window / 4) / cs.p.z * kDeg;
         for (std::size_t i = 0; i < az.size(); ++i) {
             double an = cone.half_angle_at(az[i]);
-            std::printf("%-18s az %5.1f  analytic %6.2f  numerical %6.2f  bound %.2f\n", cs.name, az[i], an, meas[i], bound);
+            std::printf("%-18s az %5.1f  analytic %6.2f  numerical %6.2f  bound %.2f\n", cs.name, az[i], an, meas[i],
+                        bound);
             CHECK(std::abs(meas[i] - an) <= bound);
             // The bound discriminates: the single-laser cone is not mistaken for the confocal one.
-            if (cs.model == MtfModel::Elliptical) CHECK(std::abs(meas[i] - analytic_cone(cs.p, conf, 8).half_angle_at(az[i])) > bound);
+            if (cs.model == MtfModel::Elliptical)
+                CHECK(std::abs(meas[i] - analytic_cone(cs.p, conf, 8).half_angle_at(az[i])) > bound);
         }
     }
 }

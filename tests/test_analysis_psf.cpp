@@ -37,7 +37,8 @@ TEST_CASE("RSD PSF spectral support and lateral offsets", "[psf]") {
         double lo, hi;
         rsd_spectrum_bounds(lambda, 1.0, xt, 1.0, Illumination::OneWay, lo, hi);
         double df = 1 / (32 * 0.01);
-        std::printf("xt %.1f  support [%.2f, %.2f]  expected [%.2f, %.2f]  bin %.2f\n", xt, img.f_lo, img.f_hi, lo, hi, df);
+        std::printf("xt %.1f  support [%.2f, %.2f]  expected [%.2f, %.2f]  bin %.2f\n", xt, img.f_lo, img.f_hi, lo, hi,
+                    df);
         // The field's local frequency is the direction cosine to each wall sample over lambda; its
         // spectrum ends at the aperture's edges, read to within 2 FFT bins (the 10% threshold on a
         // sinc-like edge).

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 
-
 #include "analysis/report.h"
 #include "core/error.h"
 #include "test_files.h"

@@ -22,7 +22,8 @@ TEST_CASE("a patch facing the wall is visible, one rotated past the cone is not"
     std::vector<double> psi;
     for (double a = 0; a <= 60.01; a += 5) psi.push_back(a);
     AngleCurve c = predicted_patch_curve(f, l, o, psi);
-    for (std::size_t i = 0; i < psi.size(); ++i) std::printf("psi %4.0f  fraction %.4f  rel %.4f\n", psi[i], c.value[i], c.relative[i]);
+    for (std::size_t i = 0; i < psi.size(); ++i)
+        std::printf("psi %4.0f  fraction %.4f  rel %.4f\n", psi[i], c.value[i], c.relative[i]);
     std::printf("psi_half %.2f\n", c.psi_half_deg);
     ConeAnalysis cone = analytic_cone(f.p, l, 8);
     std::printf("cone half-angle along x %.2f\n", cone.half_angle_at(0));
@@ -124,7 +125,8 @@ TEST_CASE("rotating patch reconstructed: recovered energy halves near the cone's
         o.f_hi = 25;
         AngleCurve c = recon_patch_curve(f, o, psi);
         std::printf("%s:", name.c_str());
-        for (std::size_t i = 0; i < psi.size(); ++i) std::printf(" %g:%.3f(%.3f)", psi[i], c.relative[i], c.total[i] / c.total[0]);
+        for (std::size_t i = 0; i < psi.size(); ++i)
+            std::printf(" %g:%.3f(%.3f)", psi[i], c.relative[i], c.total[i] / c.total[0]);
         std::printf("  psi_half %.1f\n", c.psi_half_deg);
         CHECK(c.psi_half_deg > 0);
         CHECK(std::abs(c.psi_half_deg - pred.psi_half_deg) < tol);
@@ -132,7 +134,8 @@ TEST_CASE("rotating patch reconstructed: recovered energy halves near the cone's
     }
 }
 
-TEST_CASE("three patches (Fig. 5.1, 5.8): parallel patches, only the one whose normal meets the aperture is seen", "[visibility]") {
+TEST_CASE("three patches (Fig. 5.1, 5.8): parallel patches, only the one whose normal meets the aperture is seen",
+          "[visibility]") {
     // scenes/generators.h three_patches defaults: 0.3 m patches yawed 30 deg at (+-0.35, 0, 0.7),
     // front normal (-sin 30, 0, -cos 30), 1 m aperture.
     Layout l = confocal_layout(1.0, 1.0, 32, 32);
@@ -143,8 +146,8 @@ TEST_CASE("three patches (Fig. 5.1, 5.8): parallel patches, only the one whose n
     a.n = c.n = Vec3(-0.5, 0, -std::sqrt(0.75));
     a.size = c.size = 0.2;  // the local window holds 0.2 m of each patch
     SpectralVisibility va = spectral_visibility(a, l, o), vc = spectral_visibility(c, l, o);
-    std::printf("three patches: a %.3f (margin %.1f deg), c %.3f (margin %.1f deg)\n", va.fraction, va.normal_margin_deg,
-                vc.fraction, vc.normal_margin_deg);
+    std::printf("three patches: a %.3f (margin %.1f deg), c %.3f (margin %.1f deg)\n", va.fraction,
+                va.normal_margin_deg, vc.fraction, vc.normal_margin_deg);
     CHECK(va.normal_visible);
     CHECK_FALSE(vc.normal_visible);
     CHECK(va.fraction > 0.8);

@@ -146,11 +146,13 @@ TEST_CASE("missing and malformed input files name the file", "[io][errors]") {
     try {
         read_capture("/nonexistent/file.h5");
         FAIL("no throw");
-    } catch (const InputError& e) {
-        CHECK(std::string(e.what()).find("/nonexistent/file.h5") != std::string::npos);
-    }
+    } catch (const InputError& e) { CHECK(std::string(e.what()).find("/nonexistent/file.h5") != std::string::npos); }
     std::string p = tmp("garbage.h5");
-    { FILE* f = std::fopen(p.c_str(), "w"); std::fputs("not hdf5", f); std::fclose(f); }
+    {
+        FILE* f = std::fopen(p.c_str(), "w");
+        std::fputs("not hdf5", f);
+        std::fclose(f);
+    }
     CHECK_THROWS_AS(read_capture(p), InputError);
 }
 
@@ -164,9 +166,7 @@ using test::spit_bytes;
 std::string input_error(const std::string& path) {
     try {
         read_capture(path);
-    } catch (const InputError& e) {
-        return e.what();
-    }
+    } catch (const InputError& e) { return e.what(); }
     return "";
 }
 

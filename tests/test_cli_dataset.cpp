@@ -68,19 +68,24 @@ TEST_CASE("bad dataset configs fail with exit 2 before anything is rendered", "[
     std::vector<Case> cases = {
         {"inverted", R"([{"op": "replace", "path": "/families/1/width", "value": [0.3, 0.1]}])", "families[1]: width"},
         {"nofit", R"([{"op": "replace", "path": "/families/1/depth", "value": [0.1, 1.0]}])", "families[1]: depth"},
-        {"models", R"([{"op": "replace", "path": "/families/0", "value": {"family": "models", "folder": "empty_models"}}])",
+        {"models",
+         R"([{"op": "replace", "path": "/families/0", "value": {"family": "models", "folder": "empty_models"}}])",
          "families[0]: folder"},
         {"unknown", R"([{"op": "add", "path": "/families/0/colour", "value": 1}])", "families[0]: colour"},
-        {"capture_range", R"([{"op": "replace", "path": "/capture/sensor/photons_per_point", "value": {"range": [5, 1]}}])",
+        {"capture_range",
+         R"([{"op": "replace", "path": "/capture/sensor/photons_per_point", "value": {"range": [5, 1]}}])",
          "capture.sensor.photons_per_point.range"},
-        {"capture_extreme", R"([{"op": "replace", "path": "/capture/sensor/photons_per_point", "value": {"range": [-5, 1]}}])",
+        {"capture_extreme",
+         R"([{"op": "replace", "path": "/capture/sensor/photons_per_point", "value": {"range": [-5, 1]}}])",
          "capture: sensor.photons_per_point"},
         // Each end is valid alone; the combination drawn for some item is not (fixed seed).
-        {"combination", R"([{"op": "replace", "path": "/capture/sensor", "value": {"photons_per_point": {"choice": [0, 100]},
+        {"combination",
+         R"([{"op": "replace", "path": "/capture/sensor", "value": {"photons_per_point": {"choice": [0, 100]},
                                                                                   "ambient_per_bin": {"range": [0, 0.01]}}}])",
          "capture (item "},
         {"family", R"([{"op": "replace", "path": "/families/0/family", "value": "clouds"}])", "families[0]: family"},
-        {"room", R"([{"op": "replace", "path": "/families/0", "value": {"family": "room", "near": [0.5, 1.5], "far": 2.5}}])",
+        {"room",
+         R"([{"op": "replace", "path": "/families/0", "value": {"family": "room", "near": [0.5, 1.5], "far": 2.5}}])",
          "families[0]: far"},
     };
     for (const Case& c : cases) {
@@ -200,7 +205,8 @@ TEST_CASE("dataset runs are deterministic: shards, regeneration, resume, MPI", "
             if (pid == 0) {
                 std::string exe = NLOS_EXE, a1 = "dataset", a3 = "-o", a5 = "-q", a6 = "--threads", a7 = "1";
                 std::string c = cfg, o = K;
-                char* argv[] = {exe.data(), a1.data(), c.data(), a3.data(), o.data(), a5.data(), a6.data(), a7.data(), nullptr};
+                char* argv[] = {exe.data(), a1.data(), c.data(),  a3.data(), o.data(),
+                                a5.data(),  a6.data(), a7.data(), nullptr};
                 ::execv(exe.c_str(), argv);
                 ::_exit(127);
             }
@@ -226,8 +232,8 @@ TEST_CASE("dataset runs are deterministic: shards, regeneration, resume, MPI", "
     }
 #ifdef NLOS_MPIEXEC
     SECTION("2 MPI ranks, items over ranks and scan points over ranks, give the same bytes") {
-        const std::string mpi = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") + NLOS_MPIEXEC +
-                                " -np 2 " + NLOS_EXE;
+        const std::string mpi = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") +
+                                NLOS_MPIEXEC + " -np 2 " + NLOS_EXE;
         const std::string E = dir + "/E", F = dir + "/F";
         auto sh = [&](const std::string& args) {
             std::string cmd = mpi + " " + args + " > " + dir + "/mpi_out.txt 2> " + dir + "/mpi_err.txt";

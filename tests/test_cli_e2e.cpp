@@ -33,8 +33,8 @@ nlos::test::CliRun run_nlos(const std::string& args) { return nlos::test::run_cl
 TEST_CASE("scene -> render -> recon finds a patch at its depth", "[e2e]") {
     const double depth = 0.6, cx = 0.1, cy = -0.05;
     std::string scene = dir() + "/patch.gltf";
-    auto r = run_nlos("scene patch --width 0.3 --height 0.3 --center " + std::to_string(cx) + "," + std::to_string(cy) + "," +
-                  std::to_string(depth) + " -o " + scene);
+    auto r = run_nlos("scene patch --width 0.3 --height 0.3 --center " + std::to_string(cx) + "," + std::to_string(cy) +
+                      "," + std::to_string(depth) + " -o " + scene);
     REQUIRE(r.code == 0);
     std::ofstream(dir() + "/capture.json") << R"({
   "scene": "patch.gltf",
@@ -75,9 +75,9 @@ TEST_CASE("scene -> render -> recon finds a patch at its depth", "[e2e]") {
 
 TEST_CASE("the scene generator rejects bad parameters with exit code 2 and no file", "[e2e][errors]") {
     std::string out = dir() + "/bad.gltf";
-    for (const std::string& args : std::vector<std::string>{"scene patch --width -1 -o " + out, "scene patch --center 1,2 -o " + out,
-                             "scene bogus_kind -o " + out, "scene patch -o /nonexistent-dir/x.gltf",
-                             "scene text --text '#' -o " + out}) {
+    for (const std::string& args : std::vector<std::string>{
+             "scene patch --width -1 -o " + out, "scene patch --center 1,2 -o " + out, "scene bogus_kind -o " + out,
+             "scene patch -o /nonexistent-dir/x.gltf", "scene text --text '#' -o " + out}) {
         auto r = run_nlos(args);
         INFO(args << " -> " << r.err);
         CHECK(r.code == 2);

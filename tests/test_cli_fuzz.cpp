@@ -23,9 +23,9 @@
 // Budget: NLOS_FUZZ_MUTANTS (default 2400) within 120 s; NLOS_FUZZ_SEED varies the sequence.
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
 #include <hdf5.h>
 #include <matio.h>
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -53,9 +53,9 @@
 #include "core/units.h"
 #include "core/volume.h"
 #include "dataset/spec.h"
+#include "mat_capture.h"
 #include "render/config.h"
 #include "render/scene.h"
-#include "mat_capture.h"
 #include "test_captures.h"
 #include "test_files.h"
 
@@ -65,8 +65,21 @@ using Bytes = std::vector<char>;
 
 namespace {
 
-enum class Kind { TalTime, TalExhaustive, TalFourier, Zaragoza, LctMat, LctMatPlain, FkMat, Volume, Gltf, Glb,
-                  RenderJson, DatasetJson, TruthJson };
+enum class Kind {
+    TalTime,
+    TalExhaustive,
+    TalFourier,
+    Zaragoza,
+    LctMat,
+    LctMatPlain,
+    FkMat,
+    Volume,
+    Gltf,
+    Glb,
+    RenderJson,
+    DatasetJson,
+    TruthJson
+};
 
 struct Seed {
     std::string name;
@@ -79,7 +92,9 @@ bool is_hdf5(Kind k) {
     return k == Kind::TalTime || k == Kind::TalExhaustive || k == Kind::TalFourier || k == Kind::Zaragoza ||
            k == Kind::Volume;
 }
-bool is_json(Kind k) { return k == Kind::Gltf || k == Kind::RenderJson || k == Kind::DatasetJson || k == Kind::TruthJson; }
+bool is_json(Kind k) {
+    return k == Kind::Gltf || k == Kind::RenderJson || k == Kind::DatasetJson || k == Kind::TruthJson;
+}
 bool is_capture(Kind k) {
     return k == Kind::TalTime || k == Kind::TalExhaustive || k == Kind::TalFourier || k == Kind::Zaragoza ||
            k == Kind::LctMat || k == Kind::LctMatPlain || k == Kind::FkMat;
@@ -262,7 +277,8 @@ std::vector<Seed> make_seeds(const std::string& dir) {
         "time": {"bins": 64, "bin_width_ps": 64, "start_ps": 0},
         "render": {"samples_per_point": 16, "max_bounces": 3, "seed": 2},
         "sensor": {"jitter_fwhm_ps": 30, "photons_per_point": 100, "ambient_per_bin": 0.1},
-        "output": "out.h5"})").dump(1));
+        "output": "out.h5"})")
+                                   .dump(1));
     add("render.json", Kind::RenderJson);
     spit(dir + "/dataset.json", test::tiny_dataset_config("fuzz", 3).dump(1));
     add("dataset.json", Kind::DatasetJson);
@@ -294,8 +310,22 @@ struct Rng {
     bool coin(double p = 0.5) { return std::uniform_real_distribution<double>(0, 1)(g) < p; }
 };
 
-const std::int64_t kInteresting[] = {0, 1, -1, 2, 7, 255, 256, 65535, 65536, 0x7fffffff, -0x80000000LL, 0xffffffffLL,
-                                     1LL << 40, 1LL << 62, -(1LL << 62), 0x7fffffffffffffffLL};
+const std::int64_t kInteresting[] = {0,
+                                     1,
+                                     -1,
+                                     2,
+                                     7,
+                                     255,
+                                     256,
+                                     65535,
+                                     65536,
+                                     0x7fffffff,
+                                     -0x80000000LL,
+                                     0xffffffffLL,
+                                     1LL << 40,
+                                     1LL << 62,
+                                     -(1LL << 62),
+                                     0x7fffffffffffffffLL};
 
 std::string mutate_bytes(Bytes& b, Rng& r) {
     if (b.empty()) return "empty";
@@ -369,14 +399,17 @@ std::string mutate_json(std::string& text, Rng& r) {
         case 0: {
             auto parent = p.parent_pointer();
             auto& holder = j[parent];
-            if (holder.is_object()) holder.erase(p.back());
-            else if (holder.is_array()) holder.erase(static_cast<std::size_t>(std::stoul(p.back())));
+            if (holder.is_object())
+                holder.erase(p.back());
+            else if (holder.is_array())
+                holder.erase(static_cast<std::size_t>(std::stoul(p.back())));
             what += " deleted";
             break;
         }
         case 1: {
-            static const nlohmann::json kTypes[] = {"x", 7, -3.5, nlohmann::json::array({1, 2}), nlohmann::json::object(),
-                                                    nullptr, true, "", nlohmann::json::array()};
+            static const nlohmann::json kTypes[] = {
+                "x",     7,    -3.5, nlohmann::json::array({1, 2}), nlohmann::json::object(),
+                nullptr, true, "",   nlohmann::json::array()};
             j[p] = kTypes[r.below(std::size(kTypes))];
             what += " retyped to " + j[p].dump();
             break;
@@ -399,21 +432,27 @@ std::string mutate_json(std::string& text, Rng& r) {
             what += " = " + marker;
             break;
         case 5:
-            if (j[p].is_array()) std::reverse(j[p].begin(), j[p].end());
-            else j[p] = nlohmann::json::array({j[p], j[p]});
+            if (j[p].is_array())
+                std::reverse(j[p].begin(), j[p].end());
+            else
+                j[p] = nlohmann::json::array({j[p], j[p]});
             what += " reversed / doubled";
             break;
         case 6: {
             auto parent = p.parent_pointer();
             auto& holder = parent.empty() ? j : j[parent];
-            if (holder.is_object()) holder["fuzz_unknown_key"] = 1;
-            else holder.push_back(holder.empty() ? nlohmann::json(1) : holder[0]);
+            if (holder.is_object())
+                holder["fuzz_unknown_key"] = 1;
+            else
+                holder.push_back(holder.empty() ? nlohmann::json(1) : holder[0]);
             what += " sibling added";
             break;
         }
         default:
-            if (j[p].is_string()) j[p] = j[p].get<std::string>() + std::string(r.below(3) * 4000, 'a') + "/../\x01";
-            else j[p] = j[p].is_number() ? nlohmann::json(-j[p].get<double>()) : nlohmann::json(0);
+            if (j[p].is_string())
+                j[p] = j[p].get<std::string>() + std::string(r.below(3) * 4000, 'a') + "/../\x01";
+            else
+                j[p] = j[p].is_number() ? nlohmann::json(-j[p].get<double>()) : nlohmann::json(0);
             what += " string/sign changed";
     }
     text = j.dump(r.coin() ? -1 : 1);
@@ -470,7 +509,8 @@ std::string mutate_hdf5(const std::string& path, Rng& r) {
             H5Pset_chunk(pl, static_cast<int>(ch.size()), ch.data());
         }
         hid_t ds = H5Dcreate2(f, name.c_str(), type, s, H5P_DEFAULT, pl, H5P_DEFAULT);
-        if (ds >= 0 && data) H5Dwrite(ds, type == H5T_NATIVE_DOUBLE ? H5T_NATIVE_DOUBLE : type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+        if (ds >= 0 && data)
+            H5Dwrite(ds, type == H5T_NATIVE_DOUBLE ? H5T_NATIVE_DOUBLE : type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
         if (ds >= 0) H5Dclose(ds);
         H5Pclose(pl);
         H5Sclose(s);
@@ -526,8 +566,10 @@ std::string mutate_hdf5(const std::string& path, Rng& r) {
         case 6:
             if (numeric && dims.size() >= 2) {
                 auto d = dims;
-                if (r.coin()) std::reverse(d.begin(), d.end());
-                else std::swap(d[0], d[d.size() - 1 - r.below(d.size() - 1)]);
+                if (r.coin())
+                    std::reverse(d.begin(), d.end());
+                else
+                    std::swap(d[0], d[d.size() - 1 - r.below(d.size() - 1)]);
                 recreate(H5T_NATIVE_DOUBLE, d, vals.data(), false);
                 what += " axes swapped";
             } else if (numeric) {
@@ -595,7 +637,9 @@ std::vector<double> raw_h5(const std::string& path, const std::string& name, boo
     return out;
 }
 
-bool same_float(double raw, float loaded) { return static_cast<float>(raw) == loaded || (std::isnan(raw) && std::isnan(loaded)); }
+bool same_float(double raw, float loaded) {
+    return static_cast<float>(raw) == loaded || (std::isnan(raw) && std::isnan(loaded));
+}
 
 // The f-k seed's capture as read from the same file written without tofgrid (set before forking).
 Capture g_fk_without_tofgrid;
@@ -603,7 +647,9 @@ Capture g_fk_without_tofgrid;
 // What a child checks after a successful load; false = the loaded data differ from the file's.
 bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_capture) {
     switch (seed.kind) {
-        case Kind::TalTime: case Kind::TalExhaustive: case Kind::TalFourier: {
+        case Kind::TalTime:
+        case Kind::TalExhaustive:
+        case Kind::TalFourier: {
             Capture c = read_capture(path);
             bool fourier = seed.kind == Kind::TalFourier;
             auto raw = raw_h5(path, "H", fourier);
@@ -616,7 +662,8 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
             if (fourier) {
                 if (raw.size() != 2 * c.Hf.size()) return false;
                 for (std::size_t i = 0; i < c.Hf.size(); ++i)
-                    if (!same_float(raw[2 * i], c.Hf[i].real()) || !same_float(raw[2 * i + 1], c.Hf[i].imag())) return false;
+                    if (!same_float(raw[2 * i], c.Hf[i].real()) || !same_float(raw[2 * i + 1], c.Hf[i].imag()))
+                        return false;
             } else {
                 if (raw.size() != c.H.size()) return false;
                 for (std::size_t i = 0; i < c.H.size(); ++i)
@@ -633,7 +680,9 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
             for (float v : c.H) b += v;
             return std::abs(a - b) <= 1e-6 * scale + 1e-30;
         }
-        case Kind::LctMat: case Kind::FkMat: case Kind::LctMatPlain: {
+        case Kind::LctMat:
+        case Kind::FkMat:
+        case Kind::LctMatPlain: {
             Capture c = read_capture(path);
             if (seed.kind == Kind::FkMat) {
                 // A truncation at an element boundary leaves a valid file without tofgrid (MAT v5 does
@@ -645,7 +694,8 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
                 if (m) Mat_Close(m);
                 if (!has_tof) return c.H == g_fk_without_tofgrid.H && c.shape == g_fk_without_tofgrid.shape;
             }
-            if (seed.kind != Kind::LctMatPlain) return seed_capture && c.H == seed_capture->H && c.shape == seed_capture->shape;
+            if (seed.kind != Kind::LctMatPlain)
+                return seed_capture && c.H == seed_capture->H && c.shape == seed_capture->shape;
             // Uncompressed: any value may have changed; compare with matio's own read, in the loader's
             // documented axis convention (MATLAB (i, j) is wall point (N0-1-i, N1-1-j)).
             mat_t* m = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
@@ -693,7 +743,8 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
                 if (!same_float(raw[i], v.data[i])) return false;
             return true;
         }
-        case Kind::Gltf: case Kind::Glb: {
+        case Kind::Gltf:
+        case Kind::Glb: {
             render::WallSpec wall;
             render::Scene s = render::Scene::load_gltf(path, wall, false);
             nlohmann::json j = gltf_document(slurp_bytes(path), seed.kind == Kind::Glb);
@@ -716,7 +767,8 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
         case Kind::RenderJson: {
             render::RenderConfig cfg = render::load_render_config(path);
             auto j = nlohmann::json::parse(std::string(slurp_bytes(path).data(), slurp_bytes(path).size()));
-            if (j.contains("time") && j["time"].contains("bins") && cfg.bins != j["time"]["bins"].get<std::size_t>()) return false;
+            if (j.contains("time") && j["time"].contains("bins") && cfg.bins != j["time"]["bins"].get<std::size_t>())
+                return false;
             if (j.contains("render") && j["render"].contains("samples_per_point") &&
                 cfg.samples_per_point != j["render"]["samples_per_point"].get<std::size_t>())
                 return false;
@@ -747,8 +799,8 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
 }
 
 struct Result {
-    int outcome = -1;    // Outcome, or -1
-    int signal = 0;      // killed by this signal
+    int outcome = -1;  // Outcome, or -1
+    int signal = 0;    // killed by this signal
     bool timeout = false;
 };
 
@@ -765,9 +817,7 @@ Result run_child(const Seed& seed, const std::string& path, const Capture* seed_
         int code = kFailed;
         try {
             code = holds_file(seed, path, seed_capture) ? kLoaded : kMismatch;
-        } catch (const InputError&) {
-            code = kInputError;
-        } catch (...) {
+        } catch (const InputError&) { code = kInputError; } catch (...) {
             code = kFailed;
         }
         ::_exit(code);
@@ -775,7 +825,8 @@ Result run_child(const Seed& seed, const std::string& path, const Capture* seed_
     int st = 0;
     waitpid(pid, &st, 0);
     Result r;
-    if (WIFEXITED(st)) r.outcome = WEXITSTATUS(st);
+    if (WIFEXITED(st))
+        r.outcome = WEXITSTATUS(st);
     else if (WIFSIGNALED(st)) {
         r.signal = WTERMSIG(st);
         r.timeout = r.signal == SIGALRM;
@@ -869,22 +920,27 @@ TEST_CASE("mutants of every input kind load correctly or are refused as bad inpu
         Result r = run_child(s, mpath, &seed_caps[si], 20);
         ++done;
         ++tried[si];
-        if (r.outcome == kLoaded) ++loaded, ++kind_loaded[si];
-        else if (r.outcome == kInputError) ++refused;
+        if (r.outcome == kLoaded)
+            ++loaded, ++kind_loaded[si];
+        else if (r.outcome == kInputError)
+            ++refused;
         else {
             std::string keep = fail_dir + "/" + fs::path(mpath).filename().string();
             fs::copy_file(mpath, keep, fs::copy_options::overwrite_existing);
             failures.push_back(keep + " (" + what + "): " + describe(r));
         }
-        if (i % 40 == 0) cli_sample.push_back({si, mpath});
-        else fs::remove(mpath);
+        if (i % 40 == 0)
+            cli_sample.push_back({si, mpath});
+        else
+            fs::remove(mpath);
     }
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     WARN("fuzz: " << done << " mutants in " << secs << " s (seed " << seed << "): " << loaded << " loaded, " << refused
                   << " refused, " << failures.size() << " failed");
     std::string per_kind;
     for (std::size_t i = 0; i < seeds.size(); ++i)
-        per_kind += (i ? ", " : "") + seeds[i].name + " " + std::to_string(tried[i]) + " (" + std::to_string(kind_loaded[i]) + " loaded)";
+        per_kind += (i ? ", " : "") + seeds[i].name + " " + std::to_string(tried[i]) + " (" +
+                    std::to_string(kind_loaded[i]) + " loaded)";
     WARN("per seed: " << per_kind);
     for (auto& f : failures) UNSCOPED_INFO(f);
     CHECK(failures.empty());
@@ -911,7 +967,8 @@ TEST_CASE("mutants of every input kind load correctly or are refused as bad inpu
             CHECK(fs::exists(out) == (r.code == 0));
             fs::remove(out);
         }
-        for (auto& e : fs::directory_iterator(cdir)) CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+        for (auto& e : fs::directory_iterator(cdir))
+            CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
         fs::remove(mpath);
     }
     if (failures.empty()) fs::remove_all(dir);
@@ -927,15 +984,22 @@ TEST_CASE("minimised mutants that once failed are refused as bad input", "[fuzz]
         if (name == "README.md") continue;
         std::string ext = e.path().extension().string();
         std::string cmd;
-        if (ext == ".h5" || ext == ".hdf5" || ext == ".mat") cmd = "info " + e.path().string();
-        else if (ext == ".gltf" || ext == ".glb") cmd = "render " + dir + "/cfg_" + name + ".json -o " + dir + "/out.h5 -q";
-        else if (ext == ".json" && name.rfind("dataset", 0) == 0) cmd = "dataset " + e.path().string() + " --check";
-        else if (ext == ".json") cmd = "render " + e.path().string() + " -o " + dir + "/out.h5 -q";
-        else continue;
+        if (ext == ".h5" || ext == ".hdf5" || ext == ".mat")
+            cmd = "info " + e.path().string();
+        else if (ext == ".gltf" || ext == ".glb")
+            cmd = "render " + dir + "/cfg_" + name + ".json -o " + dir + "/out.h5 -q";
+        else if (ext == ".json" && name.rfind("dataset", 0) == 0)
+            cmd = "dataset " + e.path().string() + " --check";
+        else if (ext == ".json")
+            cmd = "render " + e.path().string() + " -o " + dir + "/out.h5 -q";
+        else
+            continue;
         if (ext == ".gltf" || ext == ".glb")
             spit(dir + "/cfg_" + name + ".json",
-                 nlohmann::json{{"scene", e.path().string()}, {"scan", {{"type", "confocal"}, {"sensor_grid", {4, 4}}}},
-                                {"time", {{"bins", 16}}}, {"render", {{"samples_per_point", 4}}}}
+                 nlohmann::json{{"scene", e.path().string()},
+                                {"scan", {{"type", "confocal"}, {"sensor_grid", {4, 4}}}},
+                                {"time", {{"bins", 16}}},
+                                {"render", {{"samples_per_point", 4}}}}
                      .dump());
         auto r = test::run_cli(cmd, dir);
         INFO(name << ": exit " << r.code << ": " << r.err);
@@ -965,9 +1029,7 @@ TEST_CASE("replay one mutant", "[.replay]") {
         g_fk_without_tofgrid = read_capture(dir + "/fk_without_tofgrid.mat");
         try {
             WARN("holds its file: " << holds_file(seeds[i], path, &seed_cap));
-        } catch (const InputError& e) {
-            WARN("InputError: " << e.what());
-        } catch (const std::exception& e) {
+        } catch (const InputError& e) { WARN("InputError: " << e.what()); } catch (const std::exception& e) {
             WARN("other exception: " << e.what());
         }
     }

@@ -1,10 +1,10 @@
 // `nlos recon` through the executable: a good run writes the volume and its views and ends with a
 // summary line; bad input (NaN in H, zero bins, inconsistent grids, an unknown method, a method
-// that cannot handle the scan type, a volume too large for memory, an unknown FFT planner) exits with code 2, prints one
-// "error: ..." line and writes nothing.
-#include <catch2/catch.hpp>
+// that cannot handle the scan type, a volume too large for memory, an unknown FFT planner) exits
+// with code 2, prints one "error: ..." line and writes nothing.
 #include <sys/wait.h>
 #include <unistd.h>
+#include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -68,7 +68,9 @@ void write_raw(const std::string& p, const Capture& c) {
 
 recon::SynthOptions opts(std::size_t bins = 128) { return test::synth_options(bins, 0.01); }
 
-Capture good(std::size_t bins = 128) { return recon::synth_confocal({{Vec3(0.02, -0.03, 0.4), 1.0}}, 12, 12, 0.4, opts(bins)); }
+Capture good(std::size_t bins = 128) {
+    return recon::synth_confocal({{Vec3(0.02, -0.03, 0.4), 1.0}}, 12, 12, 0.4, opts(bins));
+}
 
 // One error line naming `needle`, exit code 2, no output file.
 void expect_input_error(const Run& r, const std::string& needle, const std::string& out) {

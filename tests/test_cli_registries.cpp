@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "cli_run.h"
 #include "core/error.h"
 #include "core/registry.h"
 #include "dataset/families.h"
@@ -17,7 +18,6 @@
 #include "recon/synthetic.h"
 #include "scenes/gltf_writer.h"
 #include "scenes/scene_kinds.h"
-#include "cli_run.h"
 
 using namespace nlos;
 
@@ -30,9 +30,7 @@ struct Entry {
 std::string input_error(const std::function<void()>& f) {
     try {
         f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
+    } catch (const InputError& e) { return e.what(); }
     return "";
 }
 
@@ -99,8 +97,9 @@ TEST_CASE("the shelf and room families are their scene kinds with the parameters
             CHECK(f.params[i].integer == k.params[i].integer);
         }
         // At the defaults the family's scene is the kind's default scene, mesh for mesh.
-        auto j = nlohmann::json::parse(R"({"seed": 1, "items": 1, "output_dir": "out", "families": [{"family": ")" +
-                                       kind + R"("}], "capture": {"scan": {"sensor_grid": [4, 4]}, "time": {"bins": 16}}})");
+        auto j =
+            nlohmann::json::parse(R"({"seed": 1, "items": 1, "output_dir": "out", "families": [{"family": ")" + kind +
+                                  R"("}], "capture": {"scan": {"sensor_grid": [4, 4]}, "time": {"bins": 16}}})");
         dataset::DatasetSpec s = dataset::parse_dataset_spec(j, "cfg.json", "");
         scenes::SceneModel drawn = dataset::plan_item(s, 0).scene.scene;
         scenes::SceneModel made = scenes::build_scene(kind, {});

@@ -2,14 +2,14 @@
 // code 2 and a one-line "error: <file>: <field>: ..." on stderr, leaving no output file.
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "cli_run.h"
 #include "core/capture_io.h"
@@ -104,7 +104,8 @@ TEST_CASE("nlos render: bad input exits 2, names file and field, writes nothing"
     {  // zero and negative counts
         write("bad.json", config("", R"("bins": 0)"));
         expect_input_error(run_nlos("render " + dir() + "/bad.json"), "bad.json", "time.bins");
-        write("bad.json", std::string(R"({"scene": "quad.gltf", "scan": {"sensor_grid": [-4, 4]}, "output": "out.h5"})"));
+        write("bad.json",
+              std::string(R"({"scene": "quad.gltf", "scan": {"sensor_grid": [-4, 4]}, "output": "out.h5"})"));
         expect_input_error(run_nlos("render " + dir() + "/bad.json"), "bad.json", "scan.sensor_grid");
     }
     {  // missing and malformed glTF

@@ -96,8 +96,8 @@ TEST_CASE("interrupted nlos commands leave no output behind", "[signals][cli]") 
         CHECK(listing(dir) == std::vector<std::string>{"slow.json"});
     }
     SECTION("render, SIGTERM at a range of moments, including while the file is written") {
-        // A smaller render (about 1.2 s here, 0.3 s of it writing 32 MiB) killed at moments spread over its run: whatever
-        // the moment, the folder holds the complete output or nothing.
+        // A smaller render (about 1.2 s here, 0.3 s of it writing 32 MiB) killed at moments spread
+        // over its run: whatever the moment, the folder holds the complete output or nothing.
         std::string small = dir + "/small.json";
         std::ofstream(small) << R"({"scene": ")" << NLOS_SOURCE_DIR << R"(/scenes/stock/letter4.gltf",
             "scan": {"type": "confocal", "sensor_grid": [64, 64]}, "time": {"bins": 2048, "bin_width_ps": 8},

@@ -20,14 +20,13 @@ static std::string write_tmp(const std::string& name, const std::string& text) {
 static std::string message_of(const std::function<void()>& f) {
     try {
         f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
+    } catch (const InputError& e) { return e.what(); }
     return "";
 }
 
 TEST_CASE("typed getters read values and defaults", "[config]") {
-    auto c = ConfigNode::from_json(nlohmann::json::parse(R"({"a": 3, "b": {"c": [1, 2.5]}, "s": "x", "f": true})"), "cfg.json");
+    auto c = ConfigNode::from_json(nlohmann::json::parse(R"({"a": 3, "b": {"c": [1, 2.5]}, "s": "x", "f": true})"),
+                                   "cfg.json");
     CHECK(c.get_int("a", 0) == 3);
     CHECK(c.get_number("missing", 7.5) == 7.5);
     auto b = c.child("b");
@@ -47,7 +46,8 @@ TEST_CASE("an unknown key anywhere in the tree is reported with its path", "[con
 }
 
 TEST_CASE("wrong types name the key and the expected type", "[config][errors]") {
-    auto c = ConfigNode::from_json(nlohmann::json::parse(R"({"bins": "many", "grid": [1, 2, 3], "n": 2.5})"), "cap.json");
+    auto c =
+        ConfigNode::from_json(nlohmann::json::parse(R"({"bins": "many", "grid": [1, 2, 3], "n": 2.5})"), "cap.json");
     CHECK(message_of([&] { c.get_int("bins", 0); }) == "cap.json: bins: expected an integer, got string");
     CHECK(message_of([&] { c.get_ints("grid", {}, 2); }) == "cap.json: grid: expected 2 integers, got 3");
     CHECK(message_of([&] { c.get_int("n", 0); }).find("expected an integer") != std::string::npos);
@@ -59,5 +59,6 @@ TEST_CASE("malformed and missing files are reported with line and column", "[con
     std::string m = message_of([&] { ConfigNode::load(p); });
     CHECK(m.find(p + ":3:") == 0);
     CHECK(m.find("malformed JSON") != std::string::npos);
-    CHECK(message_of([&] { ConfigNode::load("/no/such/config.json"); }) == "/no/such/config.json: cannot open config file");
+    CHECK(message_of([&] { ConfigNode::load("/no/such/config.json"); }) ==
+          "/no/such/config.json: cannot open config file");
 }

@@ -35,9 +35,7 @@ double min_z(const scenes::SceneModel& s) {
 std::string error_of(const std::string& families, const std::string& dir = "") {
     try {
         spec_of(families, dir);
-    } catch (const InputError& e) {
-        return e.what();
-    }
+    } catch (const InputError& e) { return e.what(); }
     return "";
 }
 
@@ -74,10 +72,12 @@ TEST_CASE("configs whose objects cannot fit fail and name the field", "[dataset]
               .find("families[0]: depth") != std::string::npos);
     CHECK(error_of(R"([{"family": "letters", "strings": ["a"]}])").find("no glyph") != std::string::npos);
     CHECK(error_of(R"([{"family": "shelf", "front": [0, 1]}])").find("families[0]: front") != std::string::npos);
-    CHECK(error_of(R"([{"family": "patches", "albedo": [0.5, 1.5]}])").find("families[0]: albedo") != std::string::npos);
+    CHECK(error_of(R"([{"family": "patches", "albedo": [0.5, 1.5]}])").find("families[0]: albedo") !=
+          std::string::npos);
     CHECK(error_of(R"([{"family": "patches", "weight": 0}])").find("families[0]: weight") != std::string::npos);
     CHECK(error_of(R"([])").find("families") != std::string::npos);
-    CHECK(error_of(R"([{"family": "models", "folder": "/nonexistent/models"}])").find("not a directory") != std::string::npos);
+    CHECK(error_of(R"([{"family": "models", "folder": "/nonexistent/models"}])").find("not a directory") !=
+          std::string::npos);
     // A generator's own limit at one end of a range (the shelf holds at most 8 levels).
     CHECK(error_of(R"([{"family": "shelf", "levels": [2, 9]}])").find("levels") != std::string::npos);
 }
@@ -93,7 +93,8 @@ TEST_CASE("the models family places user models at the drawn pose and scale", "[
     box.meshes.push_back(scenes::make_box("box", Vec3(5, 5, 5), Vec3(2, 1, 0.5), scenes::diffuse("m", 0.5, false)));
     scenes::write_gltf(box, dir + "/models/box.gltf");
     DatasetSpec s = spec_of(R"([{"family": "models", "folder": "models", "size": [0.2, 0.4], "depth": [0.6, 0.8],
-                                 "x": [-0.2, 0.2], "albedo": [0.3, 0.6], "metallic": [0, 1], "roughness": [0.2, 0.8]}])", dir);
+                                 "x": [-0.2, 0.2], "albedo": [0.3, 0.6], "metallic": [0, 1], "roughness": [0.2, 0.8]}])",
+                            dir);
     for (std::size_t i = 0; i < 10; ++i) {
         ItemPlan p = plan_item(s, i);
         const auto& obj = p.scene.objects.at(0);
@@ -154,6 +155,7 @@ TEST_CASE("the stock dataset configs are valid", "[dataset]") {
         INFO(name);
         DatasetSpec s = load_dataset_spec(std::string(NLOS_SOURCE_DIR) + "/scenes/stock/" + name, "/tmp/unused");
         CHECK(s.output_dir == "/tmp/unused");
-        for (std::size_t i = 0; i < std::min<std::size_t>(s.items, 5); ++i) CHECK_FALSE(plan_item(s, i).scene.scene.meshes.empty());
+        for (std::size_t i = 0; i < std::min<std::size_t>(s.items, 5); ++i)
+            CHECK_FALSE(plan_item(s, i).scene.scene.meshes.empty());
     }
 }

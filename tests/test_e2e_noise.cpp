@@ -22,14 +22,17 @@ namespace {
 Capture render_letter(bool noisy) {
     nlohmann::json j = {
         {"scene", "letter4.gltf"},
-        {"relay_wall", {{"center", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"up", {0, 1, 0}}, {"size", {1, 1}}, {"albedo", 0.8}}},
+        {"relay_wall",
+         {{"center", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"up", {0, 1, 0}}, {"size", {1, 1}}, {"albedo", 0.8}}},
         {"scan", {{"type", "confocal"}, {"sensor_grid", {32, 32}}}},
         {"time", {{"bins", 512}, {"bin_width_ps", 32}, {"start_ps", 0}}},
         {"render", {{"samples_per_point", 2048}, {"max_bounces", 3}, {"seed", 1}}},
         {"sensor", {{"jitter_fwhm_ps", 60}}},
         {"output", "unused.h5"}};
     if (noisy)
-        j["sensor"] = {{"jitter_fwhm_ps", 60}, {"photons_per_point", 2000.0}, {"ambient_per_bin", 1.0},
+        j["sensor"] = {{"jitter_fwhm_ps", 60},
+                       {"photons_per_point", 2000.0},
+                       {"ambient_per_bin", 1.0},
                        {"dark_counts_per_bin", 0.1}};
     render::RenderConfig cfg = render::parse_render_config(j, "test", NLOS_SOURCE_DIR "/scenes/stock");
     return render::render_capture(cfg, {}).capture;

@@ -83,7 +83,8 @@ TEST_CASE("a confocal point target is found within one voxel by every baseline",
         CHECK(v.info.at("method") == m);
         CHECK(v.info.contains("run_time_s"));
         CHECK(v.info.contains("compensate_falloff"));
-        if (std::string(m) == "pf-lct") CHECK(v.info.at("wavelength").get<double>() == Approx(4.0 / 32));  // 4 x spacing
+        if (std::string(m) == "pf-lct")
+            CHECK(v.info.at("wavelength").get<double>() == Approx(4.0 / 32));  // 4 x spacing
         if (std::string(m) == "lct") CHECK(v.info.at("wiener_alpha").get<double>() == Approx(1 / Params().snr));
     }
     Volume b = run("bp", c, bp_params());
@@ -173,7 +174,10 @@ void front_view(const Volume& v, std::vector<double>& img, std::vector<std::size
 
 double pearson(const std::vector<double>& a, const std::vector<double>& b) {
     double ma = 0, mb = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) { ma += a[i]; mb += b[i]; }
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ma += a[i];
+        mb += b[i];
+    }
     ma /= a.size();
     mb /= b.size();
     double saa = 0, sbb = 0, sab = 0;
@@ -225,7 +229,8 @@ TEST_CASE("LCT and f-k agree on the depth of a tilted patch", "[recon][baselines
     std::vector<PointTarget> patch;
     auto wall_x = [](int k) { return -0.484375 + 0.03125 * k; };
     for (int i = -3; i <= 3; ++i)
-        for (int j = -3; j <= 3; ++j) patch.push_back({Vec3(wall_x(15 + 2 * i), wall_x(15 + 2 * j), 0.48 + 0.02 * i), 1.0});
+        for (int j = -3; j <= 3; ++j)
+            patch.push_back({Vec3(wall_x(15 + 2 * i), wall_x(15 + 2 * j), 0.48 + 0.02 * i), 1.0});
     Capture c = synth_confocal(patch, 32, 32, 1.0, synth_options());
     Volume l = run("lct", c, Params()), f = run("fk", c, Params());
     std::vector<double> il, ik;

@@ -46,8 +46,10 @@ TEST_CASE("t^2 resampling maps a delta to the bins covering [m^2, (m+1)^2)", "[r
         for (std::size_t k = 0; k < n; ++k) {
             bool overlaps = k * double(n) < hi && (k + 1) * double(n) > lo;
             INFO("m " << m << " k " << k);
-            if (overlaps) CHECK(y[k] > 0);
-            else CHECK(y[k] == 0);
+            if (overlaps)
+                CHECK(y[k] > 0);
+            else
+                CHECK(y[k] == 0);
             sum += y[k];
         }
         CHECK(sum == Approx(1.0).epsilon(1e-6));

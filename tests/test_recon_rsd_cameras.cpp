@@ -150,7 +150,10 @@ TEST_CASE("rsd-transient: the gated frame holds the target", "[rsd]") {
     std::size_t bf = 0;
     for (std::size_t f = 0; f < v.t.size(); ++f) {
         Peak pk = find_peak(v, f);
-        if (pk.value > best) { best = pk.value; bf = f; }
+        if (pk.value > best) {
+            best = pk.value;
+            bf = f;
+        }
     }
     Peak pk = find_peak(v, bf);
     std::printf("rsd-transient: frame %zu (t = %.3f m), peak z %.3f\n", bf, v.t[bf], v.z[pk.iz]);
@@ -220,7 +223,8 @@ TEST_CASE("rsd reads Fourier-domain (F_) captures", "[rsd]") {
     for (std::size_t i = 0; i < nf; ++i)
         for (std::size_t k = 0; k < t.nt(); ++k) {
             double tk = t.t_start + (k + 0.5) * t.delta_t;
-            std::complex<float> ph = static_cast<std::complex<float>>(std::polar(1.0, -2 * kPi * c.frequencies[i] * tk));
+            std::complex<float> ph =
+                static_cast<std::complex<float>>(std::polar(1.0, -2 * kPi * c.frequencies[i] * tk));
             for (std::size_t s = 0; s < S; ++s) c.Hf[i * S + s] += t.H[k * S + s] * ph;
         }
     c.H.clear();
@@ -257,7 +261,11 @@ TEST_CASE("frequency blocks give the volume of all frequencies at once", "[rsd][
     Capture conf = synth_confocal({{kTarget, 1.0}}, 24, 24, 0.5, synth_opts());
     Capture single = synth_single_laser({{kTarget, 1.0}}, Vec3(0.1, 0, 0), 24, 24, 0.5, synth_opts());
     // With depth sections the gated camera's complex accumulator spans one section at a time.
-    struct Case { const char* method; const Capture* c; int sections; };
+    struct Case {
+        const char* method;
+        const Capture* c;
+        int sections;
+    };
     for (Case k : {Case{"rsd", &conf, 1}, Case{"rsd", &single, 1}, Case{"rsd-photo", &conf, 1},
                    Case{"rsd-fresnel", &conf, 1}, Case{"rsd", &conf, 3}, Case{"rsd", &single, 3}}) {
         Params all = params(k.method);
@@ -286,7 +294,10 @@ TEST_CASE("rsd cameras give the same volume on every run", "[rsd]") {
     // by index, not by the scheduler, so two runs with the same thread count agree bit for bit.
     Capture single = synth_single_laser({{kTarget, 1.0}}, Vec3(0.1, 0, 0), 24, 24, 0.5, synth_opts());
     Capture conf = synth_confocal({{kTarget, 1.0}}, 24, 24, 0.5, synth_opts());
-    struct Case { const char* method; const Capture* c; };
+    struct Case {
+        const char* method;
+        const Capture* c;
+    };
     for (Case k : {Case{"rsd", &single}, Case{"rsd-photo", &conf}, Case{"rsd", &conf}}) {
         Params p = params(k.method);
         Volume a = find_method(k.method).run(*k.c, p), b = find_method(k.method).run(*k.c, p);

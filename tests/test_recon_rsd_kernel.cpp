@@ -1,5 +1,6 @@
-// The thesis's sampled-kernel RSD convolution (Sec. 3.3, the spectral engine's reference) against direct summation (FINUFFT's habit: every fast transform is
-// checked against the slow sum it replaces, with a tolerance per precision).
+// The thesis's sampled-kernel RSD convolution (Sec. 3.3, the spectral engine's reference) against
+// direct summation (FINUFFT's habit: every fast transform is checked against the slow sum it
+// replaces, with a tolerance per precision).
 //
 // Tolerance: the fast paths run in float32 (eps = 6e-8). A float FFT of N points has a relative
 // l2 error of order eps * log2(N) (each of the log2 N butterfly stages adds O(eps)); the
@@ -45,4 +46,3 @@ TEST_CASE("RSD FFT convolution equals the direct sum of Eq. 3.5 (2.14)", "[rsd]"
         }
     }
 }
-

@@ -135,7 +135,8 @@ TEST_CASE("per-frequency fields equal the double-precision band-limited sum", "[
         double worst = 0;
         for (std::size_t f = 0; f < 3; ++f)
             for (std::size_t j = 0; j < nz; ++j) {
-                auto ref = spectral_propagate_reference(sp, &w.data[f * w.npoints], kf * w.band.omega[f], z0, dz, j, xs, ys);
+                auto ref =
+                    spectral_propagate_reference(sp, &w.data[f * w.npoints], kf * w.band.omega[f], z0, dz, j, xs, ys);
                 worst = std::max(worst, rel_l2(got[f * nz + j], ref));
             }
         double tol = tolerance(double(sp.plane()), nz);
@@ -148,8 +149,10 @@ TEST_CASE("per-frequency fields equal the double-precision band-limited sum", "[
 TEST_CASE("the confocal spectral sum equals the double-precision band-limited sum", "[spectral]") {
     for (KernelKind kind : {KernelKind::Rsd, KernelKind::Fresnel}) {
         PlaneGeometry g;
-        g.nx_in = g.nx_out = 14; g.ny_in = g.ny_out = 11;  // 11: a lane group that is not full
-        g.dx = 0.01; g.dy = 0.011;
+        g.nx_in = g.nx_out = 14;
+        g.ny_in = g.ny_out = 11;  // 11: a lane group that is not full
+        g.dx = 0.01;
+        g.dy = 0.011;
         SpectralPlane sp = SpectralPlane::equal(g, kind);
         std::vector<double> omega;
         for (int f = 0; f < 9; ++f) omega.push_back(90.0 + 17.0 * f);  // 9: a chunk of 4 that is not full

@@ -36,13 +36,16 @@ void write_gltf(const std::string& path, const std::string& nodes, float vertex_
     b.write(reinterpret_cast<const char*>(pos), sizeof pos);
     b.write(reinterpret_cast<const char*>(idx), sizeof idx);
     b.close();
-    std::ofstream(path) << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": )" << nodes
-                        << R"(, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}],
+    std::ofstream(path)
+        << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": )" << nodes
+        << R"(, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}],
  "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.4, 0.6, 1], "metallicFactor": 0.25, "roughnessFactor": 0.5}, "doubleSided": true}],
- "buffers": [{"byteLength": 72, "uri": ")" << bin << R"("}],
+ "buffers": [{"byteLength": 72, "uri": ")"
+        << bin << R"("}],
  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 24}],
  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
-               {"bufferView": 1, "componentType": 5125, "count": )" << index_count << R"(, "type": "SCALAR"}]})";
+               {"bufferView": 1, "componentType": 5125, "count": )"
+        << index_count << R"(, "type": "SCALAR"}]})";
 }
 
 // Packs a .gltf with an external buffer into a .glb (JSON chunk + BIN chunk).
@@ -78,9 +81,7 @@ template <class F>
 std::string input_error(F f) {
     try {
         f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
+    } catch (const InputError& e) { return e.what(); }
     return "";
 }
 
@@ -185,7 +186,7 @@ TEST_CASE("bad scenes are InputErrors naming the file", "[render][scene][errors]
     CHECK(contains(e, "metallicFactor"));
     e = with_material("rgb.gltf", "[0.2, 0.4, 0.6, 1]", "[0.2, 0.4, 0.6]");
     CHECK(contains(e, "rgb.gltf"));
-    CHECK(contains(e, "must be 4"));  // tinygltf's words
+    CHECK(contains(e, "must be 4"));                                                // tinygltf's words
     CHECK(with_material("ok.gltf", "[0.2, 0.4, 0.6, 1]", "[1, 1, 1, 1]").empty());  // the bound itself is valid
 }
 

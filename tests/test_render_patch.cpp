@@ -1,4 +1,4 @@
-// The renderer against an independent quadrature of DESIGN.md's measurement equation, for a
+// The renderer against an independent quadrature of the measurement equation (docs/design.md), for a
 // single Lambertian patch (written here as a tiny glTF with a TRS node and indexed geometry), in
 // confocal, single and exhaustive scans; plus area vs direction sampling, direct-arrival bins,
 // thread-count invariance and where multibounce light may arrive.
@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -76,8 +76,8 @@ Patch write_patch_gltf(const std::string& path, const Vec3& c, double a, const s
  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-0.5, -0.5, 0], "max": [0.5, 0.5, 0]},
                {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}]
 })",
-                  c.x, c.y, c.z, q[0], q[1], q[2], q[3], a, a, albedo, albedo, albedo, metallic, roughness, two_sided ? "true" : "false",
-                  buf.size(), b64(buf).c_str());
+                  c.x, c.y, c.z, q[0], q[1], q[2], q[3], a, a, albedo, albedo, albedo, metallic, roughness,
+                  two_sided ? "true" : "false", buf.size(), b64(buf).c_str());
     std::ofstream(path) << json;
     Patch p;
     p.c = c;
@@ -89,7 +89,7 @@ Patch write_patch_gltf(const std::string& path, const Vec3& c, double a, const s
     return p;
 }
 
-// DESIGN.md's measurement equation integrated over the patch by an M x M midpoint rule, binned
+// The measurement equation (docs/design.md) integrated over the patch by an M x M midpoint rule, binned
 // like the capture (bin b holds t in [t0 + b dt, t0 + (b+1) dt)). Wall albedo rho_w, wall normal +z.
 // f(n, w_l, w_s): the patch's BRDF for light from the laser spot towards the sensor spot; the
 // default is Lambertian, albedo / pi.
@@ -219,7 +219,14 @@ TEST_CASE("third-bounce H of a rotated Lambertian patch matches quadrature", "[r
     auto run = [&](RenderConfig cfg, std::size_t cols) {
         cfg.samples_per_point = 4096;
         // Capture geometry for the quadrature.
-        Capture c0 = render_scene(scene, [&] { auto c = cfg; c.samples_per_point = 1; return c; }(), {}).capture;
+        Capture c0 = render_scene(scene,
+                                  [&] {
+                                      auto c = cfg;
+                                      c.samples_per_point = 1;
+                                      return c;
+                                  }(),
+                                  {})
+                         .capture;
         std::size_t nb = c0.nt();
         REQUIRE(c0.spatial_size() == cols);
         std::vector<std::vector<float>> runs;
@@ -232,8 +239,12 @@ TEST_CASE("third-bounce H of a rotated Lambertian patch matches quadrature", "[r
         std::size_t nl = c0.laser_grid.size(), ns = c0.sensor_grid.size();
         for (std::size_t col = 0; col < cols; ++col) {
             Vec3 xl, xs;
-            if (cfg.scan_type == ScanType::Confocal) xl = xs = c0.sensor_grid.xyz[col];
-            else { xl = c0.laser_grid.xyz[col / ns]; xs = c0.sensor_grid.xyz[col % ns]; }
+            if (cfg.scan_type == ScanType::Confocal)
+                xl = xs = c0.sensor_grid.xyz[col];
+            else {
+                xl = c0.laser_grid.xyz[col / ns];
+                xs = c0.sensor_grid.xyz[col % ns];
+            }
             (void)nl;
             qq[col] = quadrature(P, xl, xs, 0.8, c0.t_start, c0.delta_t, nb, M);
             qh[col] = quadrature(P, xl, xs, 0.8, c0.t_start, c0.delta_t, nb, M / 2);
@@ -379,7 +390,10 @@ TEST_CASE("multibounce light arrives only after the shortest third-bounce path",
     for (std::size_t p = 0; p < S; ++p) {
         std::size_t first3 = b3.nt();
         for (std::size_t b = 0; b < b3.nt(); ++b)
-            if (b3.H[b * S + p] > 0) { first3 = b; break; }
+            if (b3.H[b * S + p] > 0) {
+                first3 = b;
+                break;
+            }
         REQUIRE(first3 < b3.nt());
         // Planar patch and planar wall: a fourth bounce (patch-patch or patch-wall-sensor) is
         // impossible, so order 4 is exactly zero; order 5 (patch, wall, patch) is not.
@@ -394,7 +408,8 @@ TEST_CASE("multibounce light arrives only after the shortest third-bounce path",
         CHECK(early5 == 0.0);
         // The total is the sum of the orders (float rounding only).
         for (std::size_t b = 0; b < b3.nt(); ++b) {
-            double sum = double(out.per_bounce[0].H[b * S + p]) + out.per_bounce[1].H[b * S + p] + out.per_bounce[2].H[b * S + p];
+            double sum = double(out.per_bounce[0].H[b * S + p]) + out.per_bounce[1].H[b * S + p] +
+                         out.per_bounce[2].H[b * S + p];
             CHECK(out.capture.H[b * S + p] == Approx(sum).epsilon(1e-5).margin(1e-12));
         }
     }
@@ -513,7 +528,10 @@ TEST_CASE("third-bounce H of a glossy (GGX) patch matches quadrature", "[render]
     for (int k = 0; k < K; ++k) {
         cfg.seed = 500 + k;
         Capture c = render_scene(scene, cfg, {}).capture;
-        if (k == 0) { c0 = c; nb = c.nt(); }
+        if (k == 0) {
+            c0 = c;
+            nb = c.nt();
+        }
         for (std::size_t s = 0; s < 9; ++s)
             for (std::size_t b = 0; b < nb; ++b) tot[k][s] += c.H[b * 9 + s];
     }
@@ -524,7 +542,10 @@ TEST_CASE("third-bounce H of a glossy (GGX) patch matches quadrature", "[render]
         auto qq = quadrature(P, c0.laser_grid.xyz[0], c0.sensor_grid.xyz[s], 0.8, c0.t_start, c0.delta_t, nb, 600, ggx);
         auto qh = quadrature(P, c0.laser_grid.xyz[0], c0.sensor_grid.xyz[s], 0.8, c0.t_start, c0.delta_t, nb, 300, ggx);
         double qs = 0, qhs = 0;
-        for (std::size_t b = 0; b < nb; ++b) { qs += qq[b]; qhs += qh[b]; }
+        for (std::size_t b = 0; b < nb; ++b) {
+            qs += qq[b];
+            qhs += qh[b];
+        }
         INFO("sensor " << s << ": render " << mean[s] << " +- " << se << ", quadrature " << qs << " (" << qhs << ")");
         REQUIRE(qs > 0);
         // 5 seed-to-seed standard errors plus the quadrature's error estimate (see compare()).

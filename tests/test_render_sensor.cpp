@@ -79,8 +79,9 @@ TEST_CASE("photon counts are Poisson around the scaled expected H plus backgroun
 
 TEST_CASE("Fourier-domain output equals the transform of the same paths' arrival times", "[render][fourier]") {
     const test::ScratchDir dir("test_render_sensor");
-    std::vector<Triangle> tris = {make_triangle(Vec3(-0.1, -0.1, 0.7), Vec3(-0.1, 0.1, 0.7), Vec3(0.1, 0.1, 0.7), 0, false),
-                                  make_triangle(Vec3(-0.1, -0.1, 0.7), Vec3(0.1, 0.1, 0.7), Vec3(0.1, -0.1, 0.7), 0, false)};
+    std::vector<Triangle> tris = {
+        make_triangle(Vec3(-0.1, -0.1, 0.7), Vec3(-0.1, 0.1, 0.7), Vec3(0.1, 0.1, 0.7), 0, false),
+        make_triangle(Vec3(-0.1, -0.1, 0.7), Vec3(0.1, 0.1, 0.7), Vec3(0.1, -0.1, 0.7), 0, false)};
     Material mat;
     mat.albedo = 0.5;
     Scene scene = Scene::from_triangles(tris, {mat}, {}, WallSpec{});
@@ -123,8 +124,11 @@ TEST_CASE("BSDF sampling weights integrate to the BSDF's albedo", "[render][bsdf
     // E[f cos / pdf] under bsdf_sample must equal the hemisphere integral of f cos, computed here
     // by a midpoint rule in (cos theta, phi). Tolerance: 5 Monte Carlo standard errors plus the
     // quadrature's error, estimated by halving its resolution.
-    struct Case { double albedo, metallic, alpha, theta_deg; };
-    for (Case c : {Case{0.7, 0.0, 1.0, 30}, Case{0.9, 1.0, 0.3, 10}, Case{0.5, 0.5, 0.5, 60}, Case{0.8, 1.0, 0.6, 75}}) {
+    struct Case {
+        double albedo, metallic, alpha, theta_deg;
+    };
+    for (Case c :
+         {Case{0.7, 0.0, 1.0, 30}, Case{0.9, 1.0, 0.3, 10}, Case{0.5, 0.5, 0.5, 60}, Case{0.8, 1.0, 0.6, 75}}) {
         Material m;
         m.albedo = c.albedo;
         m.metallic = c.metallic;
@@ -142,7 +146,8 @@ TEST_CASE("BSDF sampling weights integrate to the BSDF's albedo", "[render][bsdf
                     s += bsdf_eval(m, n, wi, wo) * ct * dw;
                     sp += bsdf_pdf(m, n, wi, wo) * dw;
                     // Reciprocity.
-                    if (i % 97 == 0 && j % 89 == 0) CHECK(bsdf_eval(m, n, wi, wo) == Approx(bsdf_eval(m, n, wo, wi)).epsilon(1e-9));
+                    if (i % 97 == 0 && j % 89 == 0)
+                        CHECK(bsdf_eval(m, n, wi, wo) == Approx(bsdf_eval(m, n, wo, wi)).epsilon(1e-9));
                 }
             return std::pair<double, double>(s, sp);
         };
@@ -158,10 +163,10 @@ TEST_CASE("BSDF sampling weights integrate to the BSDF's albedo", "[render][bsdf
             s2 += w * w;
         }
         double mean = s1 / N, se = std::sqrt(std::max(0.0, s2 / N - mean * mean) / N);
-        INFO("albedo " << c.albedo << " metallic " << c.metallic << " alpha " << c.alpha << ": sampled " << mean << " +- "
-                       << se << ", quadrature " << q << " (" << q2 << ")");
+        INFO("albedo " << c.albedo << " metallic " << c.metallic << " alpha " << c.alpha << ": sampled " << mean
+                       << " +- " << se << ", quadrature " << q << " (" << q2 << ")");
         CHECK(std::abs(mean - q) <= 5 * se + 2 * std::abs(q - q2) + 1e-6);
-        CHECK(q <= 1.0 + 1e-3);  // energy conservation
+        CHECK(q <= 1.0 + 1e-3);                            // energy conservation
         CHECK(qp <= 1.0 + 2 * std::abs(qp - qp2) + 1e-3);  // lobes reflected below the horizon are lost
         if (c.metallic == 0) CHECK(q == Approx(c.albedo).epsilon(1e-3));
     }

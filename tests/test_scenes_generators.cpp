@@ -39,8 +39,8 @@ int max_cover(const SceneModel& s, int n, unsigned seed) {
         int cover = 0;
         for (auto& m : s.meshes)
             for (std::size_t t = 0; t < m.indices.size(); t += 3)
-                cover += inside(p, m.positions[m.indices[t]], m.positions[m.indices[t + 1]], m.positions[m.indices[t + 2]],
-                                {0, 0, 1});
+                cover += inside(p, m.positions[m.indices[t]], m.positions[m.indices[t + 1]],
+                                m.positions[m.indices[t + 2]], {0, 0, 1});
         worst = std::max(worst, cover);
     }
     return worst;
@@ -56,9 +56,7 @@ TEST_CASE("stroke filling reproduces analytic capsule areas and counts crossings
     FillStep st = fill_step(0.5, 2 * r);
     auto bound = [&](double perimeter) { return perimeter * (st.tol + st.dy * st.dy / (8 * r)); };
     auto area_of = [&](const std::vector<std::vector<P2>>& s) { return fill_area(fill_strokes(s, r, st.dy, st.tol)); };
-    SECTION("dot") {
-        CHECK(std::abs(area_of({{{0.1, 0.2}}}) - M_PI * r * r) <= bound(2 * M_PI * r));
-    }
+    SECTION("dot") { CHECK(std::abs(area_of({{{0.1, 0.2}}}) - M_PI * r * r) <= bound(2 * M_PI * r)); }
     SECTION("oblique segment") {
         double L = 0.4, a = 0.6;
         double area = area_of({{{0, 0}, {L * std::cos(a), L * std::sin(a)}}});
@@ -183,9 +181,16 @@ TEST_CASE("three patches: a and c parallel, a's normal lines reach the aperture,
     CHECK(length(a.normals[0] - c.normals[0]) < 1e-12);
     CHECK(length(b.normals[0] - Vec3(0, 0, -1)) < 1e-12);
     double half = 0.5 * p.aperture;
-    auto hit = [](const Vec3& q, const Vec3& n) { double t = -q.z / n.z; return q + n * t; };
+    auto hit = [](const Vec3& q, const Vec3& n) {
+        double t = -q.z / n.z;
+        return q + n * t;
+    };
     // The centre's normal line and every corner's.
-    auto centre = [](const Mesh& m) { Vec3 c; for (auto& q : m.positions) c += q * 0.25; return c; };
+    auto centre = [](const Mesh& m) {
+        Vec3 c;
+        for (auto& q : m.positions) c += q * 0.25;
+        return c;
+    };
     Vec3 ha = hit(centre(a), a.normals[0]), hc = hit(centre(c), c.normals[0]);
     CHECK(std::abs(ha.x) < half);
     CHECK(std::abs(ha.y) < half);
@@ -222,8 +227,10 @@ TEST_CASE("the room spans 0.5-2.5 m of depth with an occluder and several materi
         for (auto i : m.indices) REQUIRE(i < m.positions.size());
         if (m.name == "occluder") occ = &m;
         if (m.name == "box") box = &m;
-        if (m.material.metallic > 0) ++glossy;
-        else albedos.push_back(m.material.base_color.x);
+        if (m.material.metallic > 0)
+            ++glossy;
+        else
+            albedos.push_back(m.material.base_color.x);
         CHECK(m.area() > 0);
     }
     REQUIRE(occ);
@@ -313,9 +320,7 @@ TEST_CASE("bad scene parameters are InputErrors", "[scenes][errors]") {
     CHECK_THROWS_AS(build_scene("text", {{"text", "nlos"}}), InputError);
     try {
         build_scene("patch", {{"width", "-1"}});
-    } catch (const InputError& e) {
-        CHECK(std::string(e.what()).find("width") != std::string::npos);
-    }
+    } catch (const InputError& e) { CHECK(std::string(e.what()).find("width") != std::string::npos); }
 }
 
 TEST_CASE("build_scene applies defaults and the given values", "[scenes][kinds]") {

@@ -139,7 +139,10 @@ TEST_CASE("patch round-trips through glTF with area w*h, rotated -z normal and t
     REQUIRE(m.acc_min.size() == 3);
     for (int k = 0; k < 3; ++k) {
         double lo = 1e9, hi = -1e9;
-        for (auto& q : m.pos) { lo = std::min(lo, q[k]); hi = std::max(hi, q[k]); }
+        for (auto& q : m.pos) {
+            lo = std::min(lo, q[k]);
+            hi = std::max(hi, q[k]);
+        }
         CHECK(m.acc_min[k] == lo);
         CHECK(m.acc_max[k] == hi);
     }
@@ -154,7 +157,10 @@ TEST_CASE("patch round-trips through glTF with area w*h, rotated -z normal and t
 }
 
 TEST_CASE("known rotations move the front normal where Rotation documents", "[scenes][gltf]") {
-    struct Case { Rotation r; Vec3 n; };
+    struct Case {
+        Rotation r;
+        Vec3 n;
+    };
     for (const Case& c : {Case{{0, 0, 0}, {0, 0, -1}}, Case{{90, 0, 0}, {-1, 0, 0}}, Case{{0, 90, 0}, {0, 1, 0}},
                           Case{{0, 0, 90}, {0, 0, -1}}, Case{{-90, 0, 0}, {1, 0, 0}}}) {
         PatchParams p;
@@ -208,7 +214,9 @@ TEST_CASE("every stock kind writes a file tinygltf reads back unchanged", "[scen
 }
 
 TEST_CASE("base64 matches RFC 4648's test vectors", "[scenes][gltf]") {
-    auto enc = [](const std::string& s) { return base64_encode(reinterpret_cast<const unsigned char*>(s.data()), s.size()); };
+    auto enc = [](const std::string& s) {
+        return base64_encode(reinterpret_cast<const unsigned char*>(s.data()), s.size());
+    };
     CHECK(enc("") == "");
     CHECK(enc("f") == "Zg==");
     CHECK(enc("fo") == "Zm8=");

@@ -1,5 +1,5 @@
-// The stock scenes in scenes/stock/: each capture config has exactly DESIGN.md's keys and points
-// at a scene beside it; each .gltf is what the generator named in its asset.generator writes today
+// The stock scenes in scenes/stock/: each capture config has exactly the keys of the README's
+// capture config and points at a scene beside it; each .gltf is what the generator named in its asset.generator writes today
 // (so make_stock.sh and the code agree), and the scenes sit where scenes/README.md says.
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -51,7 +51,7 @@ void parse_generator(const std::string& g, std::string& kind, std::map<std::stri
 
 }  // namespace
 
-TEST_CASE("stock capture configs use DESIGN.md's schema and name existing scenes", "[scenes][stock]") {
+TEST_CASE("stock capture configs use the capture config schema and name existing scenes", "[scenes][stock]") {
     const std::vector<std::string> expected = {"letter4", "44i", "NLOS", "S", "bars", "three_patches", "room", "patch"};
     for (const auto& name : expected) {
         INFO(name);
@@ -79,7 +79,8 @@ TEST_CASE("stock capture configs use DESIGN.md's schema and name existing scenes
                     lo[k] = std::min(lo[k], acc["min"][k].get<double>());
                     hi[k] = std::max(hi[k], acc["max"][k].get<double>());
                 }
-        double half_u = 0.5 * j["relay_wall"]["size"][0].get<double>(), half_v = 0.5 * j["relay_wall"]["size"][1].get<double>();
+        double half_u = 0.5 * j["relay_wall"]["size"][0].get<double>(),
+               half_v = 0.5 * j["relay_wall"]["size"][1].get<double>();
         double far = 0;
         for (double wx : {-half_u, half_u})
             for (double wy : {-half_v, half_v})

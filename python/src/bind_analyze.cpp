@@ -156,16 +156,16 @@ struct Analysis {
     const char* name;
     Report (*read)(Kwargs& k, py::dict& kw, const std::string& out, std::vector<std::string>& paths);
 };
-const Analysis kAnalyses[] = {{"cone", cone_kw}, {"visibility", visibility_kw}, {"walls", walls_kw},
-                              {"psf", psf_kw}, {"wdf", wdf_kw}, {"metrics", metrics_kw}};
+const Analysis kAnalyses[] = {{"cone", cone_kw}, {"visibility", visibility_kw}, {"walls", walls_kw}, {"psf", psf_kw},
+                              {"wdf", wdf_kw},   {"metrics", metrics_kw}};
 
 nlohmann::json analyze(const std::string& what, py::dict kw, std::vector<std::string>& paths) {
     Kwargs k(kw, "analyze." + what + "()");
     std::string out = path_kw(k, kw, "out");
     if (out.empty()) out = what;
     paths.push_back(out + ".json");
-    const Analysis* a = std::find_if(std::begin(kAnalyses), std::end(kAnalyses),
-                                     [&](const Analysis& e) { return what == e.name; });
+    const Analysis* a =
+        std::find_if(std::begin(kAnalyses), std::end(kAnalyses), [&](const Analysis& e) { return what == e.name; });
     if (a == std::end(kAnalyses)) {
         std::string known;
         for (const Analysis& e : kAnalyses) known += (known.empty() ? "" : ", ") + std::string(e.name);
@@ -187,9 +187,7 @@ void bind_analyze(py::module_& m) {
             nlohmann::json j;
             try {
                 j = analyze(what, kwargs, paths);
-            } catch (const InputError& e) {
-                raise_input_error(e, paths);
-            }
+            } catch (const InputError& e) { raise_input_error(e, paths); }
             return to_python(j);
         },
         py::arg("what"), py::arg("kwargs"), "Internal: nlos.analyze.<what>() (see nlos.analyze).");

@@ -157,12 +157,14 @@ void capture_data(CaptureClass& cap) {
             "tal's H_format enum value (1-4, 10-13).")
         .def_property_readonly(
             "shape", [](const CaptureObj& o) { return py::tuple(py::cast(o.c->shape)); }, "Shape of H.")
-        .def_property_readonly("nt", [](const CaptureObj& o) { return o.c->nt(); },
-                               "Number of time bins (frequencies for F_ formats): H.shape[0].")
-        .def_property_readonly("delta_t", [](const CaptureObj& o) { return o.c->delta_t; },
-                               "Bin width, metres of optical path.")
-        .def_property_readonly("t_start", [](const CaptureObj& o) { return o.c->t_start; },
-                               "Time of bin 0's start, metres of optical path.")
+        .def_property_readonly(
+            "nt", [](const CaptureObj& o) { return o.c->nt(); },
+            "Number of time bins (frequencies for F_ formats): H.shape[0].")
+        .def_property_readonly(
+            "delta_t", [](const CaptureObj& o) { return o.c->delta_t; }, "Bin width, metres of optical path.")
+        .def_property_readonly(
+            "t_start", [](const CaptureObj& o) { return o.c->t_start; },
+            "Time of bin 0's start, metres of optical path.")
         .def_property_readonly(
             "t",
             [](const CaptureObj& o) -> py::object {
@@ -200,27 +202,31 @@ void capture_geometry(CaptureClass& cap) {
                                "'X_Y_3' (a grid) or 'N_3' (a list).")
         .def_property_readonly("laser_grid_format", grid_format(&Capture::laser_grid),
                                "'X_Y_3' (a grid) or 'N_3' (a list).")
-        .def_property_readonly("sensor_xyz", device_point(&Capture::sensor_xyz), "Position of the sensor device, metres.")
+        .def_property_readonly("sensor_xyz", device_point(&Capture::sensor_xyz),
+                               "Position of the sensor device, metres.")
         .def_property_readonly("laser_xyz", device_point(&Capture::laser_xyz), "Position of the laser device, metres.")
-        .def_property_readonly("t_accounts_first_and_last_bounces",
-                               [](const CaptureObj& o) { return o.c->t_accounts_first_and_last_bounces; },
-                               "Whether t includes the device-to-wall legs.")
-        .def_property_readonly("is_confocal", [](const CaptureObj& o) { return o.c->is_confocal(); },
-                               "Laser points equal sensor points (T_Sx_Sy with equal grids).")
-        .def_property_readonly("is_exhaustive", [](const CaptureObj& o) { return o.c->is_exhaustive(); },
-                               "H holds every laser x sensor pair (T_Lx_Ly_Sx_Sy / T_Li_Si).");
+        .def_property_readonly(
+            "t_accounts_first_and_last_bounces",
+            [](const CaptureObj& o) { return o.c->t_accounts_first_and_last_bounces; },
+            "Whether t includes the device-to-wall legs.")
+        .def_property_readonly(
+            "is_confocal", [](const CaptureObj& o) { return o.c->is_confocal(); },
+            "Laser points equal sensor points (T_Sx_Sy with equal grids).")
+        .def_property_readonly(
+            "is_exhaustive", [](const CaptureObj& o) { return o.c->is_exhaustive(); },
+            "H holds every laser x sensor pair (T_Lx_Ly_Sx_Sy / T_Li_Si).");
 }
 
 // What the capture records about itself: scene_info, ground truth, per-bounce captures, statistics, file.
 void capture_metadata(CaptureClass& cap) {
     cap.def_property(
-            "scene_info", [](const CaptureObj& o) { return to_python(o.c->scene_info); },
-            [](CaptureObj& o, py::handle d) {
-                if (!py::isinstance<py::dict>(d)) throw py::type_error("scene_info must be a dict");
-                o.c->scene_info = from_python(d, "scene_info");
-            },
-            "scene_info as a dict (a copy: assign a dict to change it). Renders hold the full config, the tool "
-            "version, scene bounds, render statistics and the ground truth.")
+           "scene_info", [](const CaptureObj& o) { return to_python(o.c->scene_info); },
+           [](CaptureObj& o, py::handle d) {
+               if (!py::isinstance<py::dict>(d)) throw py::type_error("scene_info must be a dict");
+               o.c->scene_info = from_python(d, "scene_info");
+           },
+           "scene_info as a dict (a copy: assign a dict to change it). Renders hold the full config, the tool "
+           "version, scene bounds, render statistics and the ground truth.")
         .def_property_readonly(
             "ground_truth", [](const CaptureObj& o) { return ground_truth_arrays(*o.c); },
             "The renderer's ground truth as arrays: 'depth' (X, Y; -1 where nothing is hit), 'normals' (X, Y, 3), "
@@ -233,27 +239,30 @@ void capture_metadata(CaptureClass& cap) {
             "render_stats", [](const CaptureObj& o) { return to_python(o.stats); },
             "For a capture rendered in this process: paths traced, rays cast and tracing seconds (what `nlos "
             "render` prints); None otherwise.")
-        .def_property_readonly("path", [](const CaptureObj& o) -> py::object {
+        .def_property_readonly(
+            "path",
+            [](const CaptureObj& o) -> py::object {
                 if (o.path.empty()) return py::none();
                 return py::str(o.path);
-            }, "The file this capture was read from or last written to, or None.");
+            },
+            "The file this capture was read from or last written to, or None.");
 }
 
 // write, copy and the representation.
 void capture_methods(CaptureClass& cap) {
     cap.def(
-            "write",
-            [](CaptureObj& o, py::handle path) {
-                std::string p = fspath(path, "Capture.write: path");
-                hdf5_call(p, [&] {
-                    write_capture(p, *o.c);
-                    return 0;
-                });
-                o.path = p;
-            },
-            py::arg("path"),
-            "Writes the capture as tal's HDF5 schema (as `nlos render` and `nlos convert` do), atomically: a "
-            "temporary name renamed on success, so a failure or Ctrl-C leaves nothing behind.")
+           "write",
+           [](CaptureObj& o, py::handle path) {
+               std::string p = fspath(path, "Capture.write: path");
+               hdf5_call(p, [&] {
+                   write_capture(p, *o.c);
+                   return 0;
+               });
+               o.path = p;
+           },
+           py::arg("path"),
+           "Writes the capture as tal's HDF5 schema (as `nlos render` and `nlos convert` do), atomically: a "
+           "temporary name renamed on success, so a failure or Ctrl-C leaves nothing behind.")
         .def(
             "copy",
             [](const CaptureObj& o) {
@@ -264,13 +273,14 @@ void capture_methods(CaptureClass& cap) {
                 return n;
             },
             "A deep copy (its own H).")
-        .def("_h_address",
-             [](const CaptureObj& o) {
-                 return reinterpret_cast<std::uintptr_t>(is_fourier(o.c->h_format)
-                                                             ? static_cast<const void*>(o.c->Hf.data())
-                                                             : static_cast<const void*>(o.c->H.data()));
-             },
-             "Address of the C++ capture's H buffer (for tests of the no-copy views).")
+        .def(
+            "_h_address",
+            [](const CaptureObj& o) {
+                return reinterpret_cast<std::uintptr_t>(is_fourier(o.c->h_format)
+                                                            ? static_cast<const void*>(o.c->Hf.data())
+                                                            : static_cast<const void*>(o.c->H.data()));
+            },
+            "Address of the C++ capture's H buffer (for tests of the no-copy views).")
         .def("__repr__", &capture_repr);
 }
 
@@ -334,8 +344,8 @@ void volume_properties(VolumeClass& vol) {
                 return vector_view(v.t, self);
             },
             "Transient reconstructions: the time of each frame (metres of path); None for a 3D volume.")
-        .def_property_readonly("shape", [](py::object self) { return self.attr("data").attr("shape"); },
-                               "Shape of data.")
+        .def_property_readonly(
+            "shape", [](py::object self) { return self.attr("data").attr("shape"); }, "Shape of data.")
         .def_property(
             "info", [](const VolumeObj& o) { return to_python(o.v->info); },
             [](VolumeObj& o, py::handle d) {
@@ -349,16 +359,15 @@ void volume_properties(VolumeClass& vol) {
 // write, write_views and the representation.
 void volume_methods(VolumeClass& vol) {
     vol.def(
-            "write",
-            [](const VolumeObj& o, py::handle path) {
-                std::string p = fspath(path, "Volume.write: path");
-                hdf5_call(p, [&] {
-                    write_volume(p, *o.v);
-                    return 0;
-                });
-            },
-            py::arg("path"),
-            "Writes the volume as `nlos recon -o` does (HDF5: volume, x, y, z[, t], info), atomically.")
+           "write",
+           [](const VolumeObj& o, py::handle path) {
+               std::string p = fspath(path, "Volume.write: path");
+               hdf5_call(p, [&] {
+                   write_volume(p, *o.v);
+                   return 0;
+               });
+           },
+           py::arg("path"), "Writes the volume as `nlos recon -o` does (HDF5: volume, x, y, z[, t], info), atomically.")
         .def(
             "write_views",
             [](const VolumeObj& o, py::handle prefix) {
@@ -377,9 +386,9 @@ void volume_methods(VolumeClass& vol) {
             py::arg("prefix"),
             "Writes the PNG views as `nlos recon --png prefix` does (<prefix>_front/_top/_side/_depth.png; a "
             "transient volume also _movie.gif). Returns the paths written.")
-        .def("_data_address",
-             [](const VolumeObj& o) { return reinterpret_cast<std::uintptr_t>(o.v->data.data()); },
-             "Address of the C++ volume's buffer (for tests of the no-copy views).")
+        .def(
+            "_data_address", [](const VolumeObj& o) { return reinterpret_cast<std::uintptr_t>(o.v->data.data()); },
+            "Address of the C++ volume's buffer (for tests of the no-copy views).")
         .def("__repr__", [](const VolumeObj& o) {
             const Volume& v = *o.v;
             std::string s = "<nlos.Volume " + std::to_string(v.nx()) + " x " + std::to_string(v.ny()) + " x " +
@@ -389,7 +398,6 @@ void volume_methods(VolumeClass& vol) {
                 s += ", method " + v.info["method"].get<std::string>();
             return s + ">";
         });
-
 }
 
 // nlos.Volume and nlos.read_volume.
@@ -420,6 +428,5 @@ void bind_objects(py::module_& m) {
     bind_capture(m);
     bind_volume(m);
 }
-
 
 }  // namespace nlos::pyglue

@@ -19,11 +19,42 @@ namespace {
 
 // The keywords, in `nlos recon --help` order.
 const std::vector<std::string>& parameter_names() {
-    static const std::vector<std::string> n = {
-        "output", "png", "threads", "quiet", "x_min", "x_max", "y_min", "y_max", "z_min", "z_max", "voxel", "voxel_z", "nx", "ny",
-        "nz", "wavelength", "allow_aliasing", "cycles", "spectrum_threshold", "perspective_alpha", "sections",
-        "frames", "frequency_block", "snr", "filter", "log_sigma", "midpoint", "direct", "background",
-        "compensate_falloff", "max_memory", "bin_width_ps", "half_width", "downsample_t", "max_bins", "skip_bins"};
+    static const std::vector<std::string> n = {"output",
+                                               "png",
+                                               "threads",
+                                               "quiet",
+                                               "x_min",
+                                               "x_max",
+                                               "y_min",
+                                               "y_max",
+                                               "z_min",
+                                               "z_max",
+                                               "voxel",
+                                               "voxel_z",
+                                               "nx",
+                                               "ny",
+                                               "nz",
+                                               "wavelength",
+                                               "allow_aliasing",
+                                               "cycles",
+                                               "spectrum_threshold",
+                                               "perspective_alpha",
+                                               "sections",
+                                               "frames",
+                                               "frequency_block",
+                                               "snr",
+                                               "filter",
+                                               "log_sigma",
+                                               "midpoint",
+                                               "direct",
+                                               "background",
+                                               "compensate_falloff",
+                                               "max_memory",
+                                               "bin_width_ps",
+                                               "half_width",
+                                               "downsample_t",
+                                               "max_bins",
+                                               "skip_bins"};
     return n;
 }
 
@@ -104,7 +135,8 @@ py::object recon(py::object capture, const std::string& method, py::dict kwargs,
     Capture skipped;
     if (skip_bins > 0) {
         if (is_fourier(c->h_format)) throw InputError("--skip-bins", "a Fourier-domain capture has no time bins");
-        if (skip_bins >= c->nt()) throw InputError("--skip-bins", "would zero all " + std::to_string(c->nt()) + " bins");
+        if (skip_bins >= c->nt())
+            throw InputError("--skip-bins", "would zero all " + std::to_string(c->nt()) + " bins");
     }
     p.input_path = input;
     auto vo = std::make_shared<VolumeObj>();
@@ -168,8 +200,9 @@ void bind_recon(py::module_& m) {
             return d;
         },
         "Every reconstruction method (`nlos recon --method`), name -> description.");
-    m.def("recon_parameters", [] { return parameter_names(); },
-          "The keywords nlos.recon() takes: every option of `nlos recon --help`, dashes as underscores.");
+    m.def(
+        "recon_parameters", [] { return parameter_names(); },
+        "The keywords nlos.recon() takes: every option of `nlos recon --help`, dashes as underscores.");
 }
 
 }  // namespace nlos::pyglue

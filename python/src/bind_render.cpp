@@ -85,9 +85,8 @@ py::object render(py::object config_json, py::object config_path, const std::str
 }  // namespace
 
 void bind_render(py::module_& m) {
-    m.def("_render", &render, py::arg("config_json"), py::arg("config_path"), py::arg("config_name"),
-          py::arg("scene"), py::arg("threads"), py::arg("seed"), py::arg("output"), py::arg("quiet"),
-          py::arg("progress"),
+    m.def("_render", &render, py::arg("config_json"), py::arg("config_path"), py::arg("config_name"), py::arg("scene"),
+          py::arg("threads"), py::arg("seed"), py::arg("output"), py::arg("quiet"), py::arg("progress"),
           "Internal: nlos.render() after its arguments are normalised (see nlos.render).");
 }
 

@@ -18,8 +18,10 @@ void bind_scene(py::module_& m) {
                 {
                     py::gil_scoped_release release;
                     s = scenes::build_scene(kind, values);
-                    if (out.empty()) doc = scenes::gltf_json(s);
-                    else scenes::write_gltf(s, out);
+                    if (out.empty())
+                        doc = scenes::gltf_json(s);
+                    else
+                        scenes::write_gltf(s, out);
                 }
                 if (out.empty()) return py::bytes(doc);
                 return py::str(out);

@@ -4,8 +4,8 @@
 // Cancellation and progress come from nlos::Progress, the one object every long loop of the
 // library already advances (render/integrator.cpp, recon/rsd_camera.cpp, recon/bp.cpp):
 // the call is the observer (core/progress.h) of every Progress its worker thread constructs: each
-// advance is reported to it, and advance() throws CallCancelled once the call is cancelled. The library unwinds as from any other exception (its buffers are RAII, TBB
-// cancels the remaining tasks), so an interrupted call leaves no state and writes no file.
+// advance is reported to it, and advance() throws CallCancelled once the call is cancelled. The
+// library unwinds as from any other exception (its buffers are RAII, TBB cancels the remaining tasks), so an interrupted call leaves no state and writes no file.
 // Methods without a Progress (lct, fk, pf-lct, fbp through the light cone, the analyses) finish
 // their call before KeyboardInterrupt is raised; they are seconds long at most at usual sizes.
 #pragma once
@@ -82,9 +82,7 @@ auto run_call(F&& f, const pybind11::object& progress) -> decltype(f()) {
         set_current_call(&st);
         try {
             result.emplace(f());
-        } catch (...) {
-            err = std::current_exception();
-        }
+        } catch (...) { err = std::current_exception(); }
         set_current_call(nullptr);
         std::lock_guard<std::mutex> lk(m);
         finished = true;

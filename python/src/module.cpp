@@ -14,9 +14,7 @@ PYBIND11_MODULE(_nlos, m) {
             if (p) std::rethrow_exception(p);
         } catch (const nlos::InputError& e) {
             PyErr_SetString(PyExc_ValueError, e.what());
-        } catch (const CallCancelled&) {
-            PyErr_SetNone(PyExc_KeyboardInterrupt);
-        } catch (const nlos::Error& e) {
+        } catch (const CallCancelled&) { PyErr_SetNone(PyExc_KeyboardInterrupt); } catch (const nlos::Error& e) {
             PyErr_SetString(PyExc_RuntimeError, e.what());
         }
     });

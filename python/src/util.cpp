@@ -55,7 +55,8 @@ nlohmann::json from_python(py::handle h, const std::string& where) {
         for (auto x : h.cast<py::sequence>()) a.push_back(from_python(x, where + "[" + std::to_string(i++) + "]"));
         return a;
     }
-    throw py::type_error(where + ": cannot be stored as JSON (" + std::string(py::str(h.get_type().attr("__name__"))) + ")");
+    throw py::type_error(where + ": cannot be stored as JSON (" + std::string(py::str(h.get_type().attr("__name__"))) +
+                         ")");
 }
 
 void raise_input_error(const InputError& e, const std::vector<std::string>& paths) {
@@ -74,8 +75,7 @@ std::string fspath(py::handle h, const std::string& what) {
         py::object s = os.attr("fspath")(h);
         if (py::isinstance<py::str>(s)) return s.cast<std::string>();
         if (py::isinstance<py::bytes>(s)) return s.cast<std::string>();
-    } catch (py::error_already_set&) {
-    }
+    } catch (py::error_already_set&) {}
     throw py::type_error(what + " must be a path (str or os.PathLike), got " +
                          std::string(py::str(h.get_type().attr("__name__"))));
 }
@@ -118,8 +118,8 @@ bool is_number(py::handle h) {
 // A value that is one scalar or a sequence of scalars, each passing `is` ("a number" / "numbers"
 // in messages: `one` / `many`) and converted by `cast`; `len` > 0 asks for exactly that many.
 template <class T, class Is, class Cast>
-std::vector<T> scalars(const py::object& v, Is is, Cast cast, const char* one, const char* many,
-                       const std::string& fn, const std::string& name, std::size_t len) {
+std::vector<T> scalars(const py::object& v, Is is, Cast cast, const char* one, const char* many, const std::string& fn,
+                       const std::string& name, std::size_t len) {
     std::vector<T> out;
     if (is(v)) {
         out.push_back(cast(v));
@@ -129,10 +129,12 @@ std::vector<T> scalars(const py::object& v, Is is, Cast cast, const char* one, c
             out.push_back(cast(x));
         }
     } else {
-        throw py::type_error(fn + ": " + name + " must be " + one + " or a sequence of " + many + ", got " + type_name(v));
+        throw py::type_error(fn + ": " + name + " must be " + one + " or a sequence of " + many + ", got " +
+                             type_name(v));
     }
     if (len && out.size() != len)
-        throw InputError(Kwargs::flag(name), "expects " + std::to_string(len) + " values, got " + std::to_string(out.size()));
+        throw InputError(Kwargs::flag(name),
+                         "expects " + std::to_string(len) + " values, got " + std::to_string(out.size()));
     return out;
 }
 }  // namespace

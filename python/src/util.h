@@ -26,10 +26,10 @@ namespace py = pybind11;
 // nlos.Capture: the C++ capture (H shared with numpy, never copied) and where it came from.
 struct CaptureObj {
     std::shared_ptr<Capture> c = std::make_shared<Capture>();
-    std::string path;         // the file it was read from or last written to ("" for a fresh render)
-    MatReadOptions mat;       // the .mat options it was read with (recorded by recon like the CLI's)
-    py::dict bounces;         // per_bounce renders: order -> Capture
-    nlohmann::json stats;     // renders: paths, rays, seconds of tracing (null otherwise)
+    std::string path;      // the file it was read from or last written to ("" for a fresh render)
+    MatReadOptions mat;    // the .mat options it was read with (recorded by recon like the CLI's)
+    py::dict bounces;      // per_bounce renders: order -> Capture
+    nlohmann::json stats;  // renders: paths, rays, seconds of tracing (null otherwise)
 };
 
 // nlos.Volume
@@ -59,9 +59,7 @@ template <class F>
 auto guarded(const std::vector<std::string>& paths, F&& f) -> decltype(f()) {
     try {
         return f();
-    } catch (const InputError& e) {
-        raise_input_error(e, paths);
-    }
+    } catch (const InputError& e) { raise_input_error(e, paths); }
 }
 
 // A path argument: str or os.PathLike (os.fspath), else TypeError naming `what`.
