@@ -69,6 +69,9 @@ FftPlan plan_inverse_xy(const PaddedShape& s, FftBuffer& buf) {
 
 NativeVolume fk_reconstruct(const ConfocalCube& cube, bool compensate_falloff, nlohmann::json& info) {
     PaddedShape s = padded_shape(cube.nx, cube.ny, cube.nt, cube.dx, cube.dy, cube.dt);
+    // The steps go to the thread's progress observer, silently on stderr: each is a point where an
+    // observer may stop the call (core/progress.h; the Python module's Ctrl-C).
+    Progress steps("fk", 4, true);
     // Plans first, measured on the buffer while it holds nothing; then it is zeroed and filled.
     FftBuffer buf = big_buffer(s.half_padded(), false);
     FftPlan fwd = plan_real_3d(s, buf, true, true);
@@ -90,14 +93,18 @@ NativeVolume fk_reconstruct(const ConfocalCube& cube, bool compensate_falloff, n
             }
         }
     });
+    steps.advance();
     Timer t;
     fwd.execute();
     double fft_s = t.seconds();
+    steps.advance();
     Timer ts;
     stolt(s, buf);
     double stolt_s = ts.seconds();
+    steps.advance();
     t.reset();
     inv_xy.execute();
+    steps.advance();
     NativeVolume nv = native_volume(cube, s, 0);
     const double scale = 1.0 / s.padded();
     const std::size_t h = s.half();

@@ -92,6 +92,7 @@ void multiply_filter(FftBuffer& buf, const FftBuffer& psf, std::size_t n, bool w
 }  // namespace
 
 void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info) {
+    Progress steps("lct filter", 3, true);  // cancellation points between the FFT steps (see light_cone)
     Timer stage;
     const std::vector<int> dims = {static_cast<int>(s.px), static_cast<int>(s.py), static_cast<int>(s.pn)};
     // The PSF buffer holds nothing yet: both directions are planned (measured) on it, then the data
@@ -103,12 +104,15 @@ void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha,
     zero_buffer(psf);
     build_psf(s, reinterpret_cast<float*>(psf.data()), 2 * s.pn, 2);
     info["psf_seconds"] = stage.seconds();
+    steps.advance();
     Timer t;
     fwd.execute(psf.data(), psf.data());
     fwd.execute(buf.data(), buf.data());
     double fft_s = t.seconds();
+    steps.advance();
     multiply_filter(buf, psf, s.padded(), wiener, alpha, 1.0 / s.padded());
     psf = FftBuffer();
+    steps.advance();
     t.reset();
     inv.execute(buf.data(), buf.data());
     fft_s += t.seconds();
@@ -118,6 +122,7 @@ void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha,
 
 void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info,
                      bool unit_psf) {
+    Progress steps("lct filter", 3, true);  // cancellation points between the FFT steps (see light_cone)
     Timer stage;
     // As lct_filter: plans measured on the empty PSF buffer, the data buffer's from that wisdom.
     FftBuffer psf = big_buffer(s.half_padded(), false);
@@ -127,12 +132,15 @@ void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double a
     zero_buffer(psf);
     build_psf(s, reinterpret_cast<float*>(psf.data()), 2 * s.half(), 1, unit_psf);
     info["psf_seconds"] = stage.seconds();
+    steps.advance();
     Timer t;
     psf_fwd.execute();
     fwd.execute();
     double fft_s = t.seconds();
+    steps.advance();
     multiply_filter(buf, psf, s.half_padded(), wiener, alpha, 1.0 / s.padded());
     psf = FftBuffer();
+    steps.advance();
     t.reset();
     inv.execute();
     fft_s += t.seconds();
@@ -146,10 +154,14 @@ namespace {
 // The light-cone pipeline LCT and its backprojection share: each column's bin k weighted by
 // pre(k), resampled t -> u = t^2, the 3D convolution with the light cone (lct_filter_real),
 // resampled back v -> z, and bin k of the native volume mapped by post(k, value).
+// Its steps are reported to the thread's progress observer (core/progress.h), silently on stderr:
+// each Progress made and advanced is a point where an observer may stop the call (the Python
+// module's Ctrl-C), between steps of a second or so at usual sizes.
 template <class Pre, class Post>
 NativeVolume light_cone(const ConfocalCube& cube, Pre pre, bool wiener, double alpha, bool unit_psf, Post post,
                         nlohmann::json& info) {
     PaddedShape s = padded_shape(cube.nx, cube.ny, cube.nt, cube.dx, cube.dy, cube.dt);
+    Progress steps("light cone", 2, true);
     SquareResampler rs(s.n);
     FftBuffer buf = big_buffer(s.half_padded());
     float* r = reinterpret_cast<float*>(buf.data());
@@ -163,7 +175,9 @@ NativeVolume light_cone(const ConfocalCube& cube, Pre pre, bool wiener, double a
             rs.forward(tmp.data(), r + s.rindex(ix, iy, 0));
         }
     });
+    steps.advance();
     lct_filter_real(s, buf, wiener, alpha, info, unit_psf);
+    steps.advance();
     NativeVolume nv = native_volume(cube, s, 0.25 * s.dt);
     tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
         for (std::size_t iy = 0; iy < s.ny; ++iy) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/progress.h"
 #include "core/units.h"
 #include "recon/square_resampler.h"
 
@@ -38,6 +39,7 @@ NativeVolume pf_lct_reconstruct(const ConfocalCube& cube, const PfLctOptions& o,
         K[j + R] = cfloat(static_cast<float>(env * std::cos(2 * kPi * t / o.wavelength)),
                           static_cast<float>(env * std::sin(2 * kPi * t / o.wavelength)));
     }
+    Progress steps("pf-lct", 2, true);  // cancellation points, as in LCT's light cone (lct.cpp)
     SquareResampler rs(s.n);
     FftBuffer buf = big_buffer(s.padded());
     tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
@@ -60,7 +62,9 @@ NativeVolume pf_lct_reconstruct(const ConfocalCube& cube, const PfLctOptions& o,
             std::copy(u.begin(), u.end(), buf.data() + s.index(ix, iy, 0));
         }
     });
+    steps.advance();
     lct_filter(s, buf, false, 0.0, info);
+    steps.advance();
     NativeVolume nv = native_volume(cube, s, 0.25 * s.dt);
     tbb::parallel_for(std::size_t(0), s.nx, [&](std::size_t ix) {
         std::vector<float> v(s.n), z(s.n);

@@ -2,12 +2,13 @@
 // thread waits, watches for Ctrl-C (PyErr_CheckSignals) and feeds a progress callback.
 //
 // Cancellation and progress come from nlos::Progress, the one object every long loop of the
-// library already advances (render/integrator.cpp, recon/rsd_camera.cpp, recon/bp.cpp):
-// the call is the observer (core/progress.h) of every Progress its worker thread constructs: each
-// advance is reported to it, and advance() throws CallCancelled once the call is cancelled. The
-// library unwinds as from any other exception (its buffers are RAII, TBB cancels the remaining tasks), so an interrupted call leaves no state and writes no file.
-// Methods without a Progress (lct, fk, pf-lct, fbp through the light cone, the analyses) finish
-// their call before KeyboardInterrupt is raised; they are seconds long at most at usual sizes.
+// library advances (render/integrator.cpp, recon/rsd_camera.cpp, recon/bp.cpp, and the steps of
+// recon/lct.cpp, fk.cpp, pf_lct.cpp): the call is the observer (core/progress.h) of every Progress
+// its worker thread constructs: each construction and advance is reported to it, and throws
+// CallCancelled once the call is cancelled. The library unwinds as from any other exception (its
+// buffers are RAII, TBB cancels the remaining tasks), so an interrupted call leaves no state and
+// writes no file. Calls without a Progress (reads, writes, the analyses) finish before
+// KeyboardInterrupt is raised; they are seconds long at most at usual sizes.
 #pragma once
 #include <atomic>
 #include <condition_variable>
@@ -59,7 +60,7 @@ CallState* current_call();
 void set_current_call(CallState* s);
 
 // Throws CallCancelled if this thread's call was cancelled: before writing an output file, so that
-// a call interrupted during a step without a Progress (lct, fk, ...) writes nothing either.
+// a call interrupted during a step without a Progress (a read, an analysis) writes nothing either.
 inline void throw_if_cancelled() {
     if (CallState* s = current_call(); s && s->cancel) throw CallCancelled();
 }

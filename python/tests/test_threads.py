@@ -149,14 +149,16 @@ def test_ctrl_c_interrupts_recon(tmp_path):
     assert os.listdir(tmp_path) == []
 
 
-def test_ctrl_c_during_a_method_without_progress_writes_nothing(tmp_path):
-    """LCT has no progress points to stop at: the call runs to its end, then raises
-    KeyboardInterrupt instead of writing its output."""
-    cap = nlos.render(_config(grid=64, bins=1024, spp=1))
-    with _CtrlCAfter(0.3) as c:
+@pytest.mark.parametrize("method", ["lct", "fk", "pf-lct"])
+def test_ctrl_c_interrupts_the_light_cone_methods(tmp_path, method):
+    """LCT, f-k and pf-lct stop between their steps (resampling, each FFT, the filter, Stolt): a
+    128 x 128 x 1024 capture takes them 5-35 s on the 2-core test machine, one step at most ~3 s."""
+    cap = nlos.render(_config(grid=128, bins=1024, spp=1))
+    with _CtrlCAfter(0.5) as c:
         with pytest.raises(KeyboardInterrupt):
-            nlos.recon(cap, "lct", output=str(tmp_path / "v.h5"), png=str(tmp_path / "v"))  # about 1.5 s
+            nlos.recon(cap, method, output=str(tmp_path / "v.h5"), png=str(tmp_path / "v"))
     assert not c.late  # the interrupt came during the call
+    assert c.elapsed < 4.0, f"{method} went on for {c.elapsed - 0.5:.1f} s after Ctrl-C"
     assert os.listdir(tmp_path) == []
 
 
