@@ -188,7 +188,8 @@ nlohmann::json run_psf_report(const PsfReportOptions& o) {
 }
 
 nlohmann::json run_wdf_report(const WdfReportOptions& o) {
-    if (o.n < 8 || o.n > 2048) throw InputError("--n", "need 8..2048 samples");
+    // Even: the mu axis is centred on bin n/2 (wdf.h, Wdf::mu), which an odd n would put half a bin off.
+    if (o.n < 8 || o.n > 2048 || o.n % 2) throw InputError("--n", "need an even number of samples, 8..2048");
     if (o.z.empty()) throw InputError("--z", "need at least one distance");
     if (!(o.sigma > 0)) throw InputError("--sigma", "source width must be positive");
     Grid1 g = centred_grid(std::size_t(o.n), o.dx);

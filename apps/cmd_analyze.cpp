@@ -128,7 +128,7 @@ Report add_visibility(CLI::App& app) {
         ->capture_default_str();
     v->add_option("--window", o.spectral.window, "Window side for the feature's spectrum (metres)")
         ->capture_default_str();
-    v->add_option("--n", o.spectral.n, "Voxels per window side")->capture_default_str();
+    v->add_option("--n", o.spectral.n, "Voxels per window side (even)")->capture_default_str();
     v->add_option("--method", o.method, "Also reconstruct synthetic captures of the rotated patch with this method");
     v->add_option("--voxel", o.recon.voxel, "Reconstruction voxel (metres)")->capture_default_str();
     v->add_option("--box", o.recon.box, "Half-side of the scored box (0: 0.75 x size)")->capture_default_str();
@@ -187,7 +187,7 @@ Report add_wdf(CLI::App& app) {
     auto o = std::make_shared<WdfReportOptions>();
     CLI::App* d = app.add_subcommand("wdf", "Wigner distributions of 1D wavefronts: RSD vs Fresnel (Fig. 4.2, 4.4)");
     d->add_option("--lambda", o->lambda, "Wavelength (metres)")->capture_default_str();
-    d->add_option("--n", o->n, "Samples")->capture_default_str();
+    d->add_option("--n", o->n, "Samples (even)")->capture_default_str();
     d->add_option("--dx", o->dx, "Sample spacing (metres, <= lambda/4)")->capture_default_str();
     d->add_option("--z", o->z, "Propagation distances (metres)")->delimiter(',')->capture_default_str();
     d->add_option("--sigma", o->sigma, "Gaussian source width (metres)")->capture_default_str();

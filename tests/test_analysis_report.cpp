@@ -100,6 +100,9 @@ TEST_CASE("cone, walls, psf and wdf reports write their figures", "[report]") {
     f.z = {0.3};
     nlohmann::json jf = run_wdf_report(f);
     CHECK(jf["distances"].size() == 1);
+    f.n = 63;  // odd: the mu axis would sit half a bin off its centre
+    CHECK_THROWS_AS(run_wdf_report(f), InputError);
+    f.n = 64;
     f.dx = 0.01;  // coarser than lambda / 4
     CHECK_THROWS_AS(run_wdf_report(f), InputError);
 }
