@@ -21,7 +21,7 @@
 namespace {
 
 struct ReconArgs {
-    std::string input, output, png;
+    std::string input, output, png, exr;
     nlos::recon::Params p;
     nlos::MatReadOptions mat;
     std::size_t skip_bins = 0;
@@ -157,6 +157,7 @@ int run_recon(ReconArgs& a) {
     p.max_memory_bytes = a.max_memory_gib * 1024.0 * 1024.0 * 1024.0;
     nlos::check_output_path(a.output);
     if (!a.png.empty()) nlos::check_output_path(a.png + "_front.png");
+    if (!a.exr.empty()) nlos::check_output_path(a.exr + "_front.exr");
     const nlos::ThreadLimit limit(p.threads);
     const nlos::FftPolicy& fft = nlos::fft_policy();  // a bad NLOS_FFT_PLANNER fails here, before reading
 
@@ -166,10 +167,7 @@ int run_recon(ReconArgs& a) {
     record_run(a, fft, v);
     nlos::write_volume(a.output, v);
     std::vector<std::string> written = {a.output};
-    if (!a.png.empty()) {
-        for (auto& s : nlos::write_volume_views(a.png, v)) written.push_back(s);
-        if (!v.t.empty()) written.push_back(nlos::recon::write_transient_movie(a.png, v));
-    }
+    for (auto& s : nlos::recon::write_recon_images(v, a.png, a.exr)) written.push_back(s);
     std::printf("recon: %s, %zu x %zu x %zu voxels%s, %s (method %s), peak memory %s -> %s\n", p.method.c_str(), v.nx(),
                 v.ny(), v.nz(), v.t.empty() ? "" : (" x " + std::to_string(v.t.size()) + " frames").c_str(),
                 nlos::format_seconds(timer.seconds()).c_str(),
@@ -192,6 +190,9 @@ std::function<int()> setup(CLI::App& app) {
     app.add_option("--method", p.method, "Reconstruction method (listed below)")->required();
     app.add_option("-o,--output", a->output, "Output volume (HDF5)")->required();
     app.add_option("--png", a->png, "Write views <prefix>_front/_top/_side/_depth.png (transient: also _movie.gif)");
+    app.add_option("--exr", a->exr,
+                   "Write float views <prefix>_front/_top/_side/_depth.exr, depth in metres (transient: also "
+                   "_frame0000.exr, ...)");
     app.add_option("--threads", p.threads, "Worker threads (0: all cores) [default: 0]");
     app.add_flag("--quiet", p.quiet, "No progress output");
     add_volume_options(app, p.volume);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -78,7 +79,23 @@ void front_projection(const Volume& v, std::vector<float>& maxv, std::vector<flo
         }
 }
 
-std::vector<std::string> write_volume_views(const std::string& prefix, const Volume& v, double depth_threshold) {
+std::vector<float> read_image(const std::string& path, std::size_t& width, std::size_t& height) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw InputError(path, "cannot read image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    width = static_cast<std::size_t>(spec.width);
+    height = static_cast<std::size_t>(spec.height);
+    std::vector<float> px(width * height);
+    if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, px.data()))  // channel 0 of subimage 0
+        throw InputError(path, "cannot read image: " + in->geterror());
+    in->close();
+    return px;
+}
+
+std::vector<std::string> write_volume_views(const std::string& prefix, const Volume& v, double depth_threshold,
+                                            ViewFormat format) {
+    const bool exr = format == ViewFormat::Exr;
+    const std::string ext = exr ? ".exr" : ".png";
     std::size_t nx = v.nx(), ny = v.ny(), nz = v.nz(), nt = v.nt(), nvox = v.voxels();
     auto mag = [&](std::size_t ix, std::size_t iy, std::size_t iz) {
         float s = 0;
@@ -97,14 +114,17 @@ std::vector<std::string> write_volume_views(const std::string& prefix, const Vol
             std::size_t row = ny - 1 - iy;
             img[row * nx + ix] = front[ix * ny + iy];
             bool on = gmax > 0 && front[ix * ny + iy] >= depth_threshold * gmax;
-            // depth map: near = bright, masked = black
-            dimg[row * nx + ix] =
-                on && zmax > zmin ? static_cast<float>(0.1 + 0.9 * (zmax - depth[ix * ny + iy]) / (zmax - zmin)) : 0.0f;
+            if (exr)  // metres, NaN where masked (as Volume.views() in Python)
+                dimg[row * nx + ix] = on ? depth[ix * ny + iy] : std::numeric_limits<float>::quiet_NaN();
+            else  // near = bright, masked = black
+                dimg[row * nx + ix] = on && zmax > zmin
+                                          ? static_cast<float>(0.1 + 0.9 * (zmax - depth[ix * ny + iy]) / (zmax - zmin))
+                                          : 0.0f;
         }
-    write_image(prefix + "_front.png", img, nx, ny);
-    paths.push_back(prefix + "_front.png");
-    write_image(prefix + "_depth.png", dimg, nx, ny, false);
-    paths.push_back(prefix + "_depth.png");
+    write_image(prefix + "_front" + ext, img, nx, ny);
+    paths.push_back(prefix + "_front" + ext);
+    write_image(prefix + "_depth" + ext, dimg, nx, ny, false);
+    paths.push_back(prefix + "_depth" + ext);
     // A maximum projection as a width x height image: pixel (col, row) = max over k of at(col, row, k).
     auto max_view = [&](const std::string& suffix, std::size_t width, std::size_t height, std::size_t depth, auto at) {
         std::vector<float> view(width * height, 0.0f);
@@ -118,9 +138,9 @@ std::vector<std::string> write_volume_views(const std::string& prefix, const Vol
         paths.push_back(prefix + suffix);
     };
     // top: width = x, height = z (top row = nearest the wall)
-    max_view("_top.png", nx, nz, ny, [&](std::size_t ix, std::size_t iz, std::size_t iy) { return mag(ix, iy, iz); });
+    max_view("_top" + ext, nx, nz, ny, [&](std::size_t ix, std::size_t iz, std::size_t iy) { return mag(ix, iy, iz); });
     // side: width = z, height = y (top row = largest y)
-    max_view("_side.png", nz, ny, nx,
+    max_view("_side" + ext, nz, ny, nx,
              [&](std::size_t iz, std::size_t row, std::size_t ix) { return mag(ix, ny - 1 - row, iz); });
     return paths;
 }

@@ -20,11 +20,22 @@ void write_image_rgb(const std::string& path, const std::vector<float>& rgb, std
 // which is then renamed into place. Nothing is left behind if write() throws.
 void write_image_file(const std::string& path, const std::function<void(const std::string& tmp)>& write);
 
+// Reads a single-channel image (the first channel of a multi-channel one) as floats, row 0 at the
+// top; 8-bit formats give values in [0, 1]. InputError naming the file if it cannot be read.
+std::vector<float> read_image(const std::string& path, std::size_t& width, std::size_t& height);
+
+// Png: 8-bit images normalised to their maximum, the depth map as brightness (near = bright,
+// masked = black). Exr: 32-bit float values as computed, the depth map in metres (NaN masked).
+enum class ViewFormat { Png, Exr };
+
 // Maximum projections of |volume| (front: x-y seen from the wall, top: x-z, side: z-y) and a depth
 // map (z of the maximum along each wall pixel, masked where the maximum is below `depth_threshold`
-// of the global maximum). Writes <prefix>_front.png, _top.png, _side.png, _depth.png; for a 4D volume
-// the projections of the time-summed magnitude. Returns the paths written.
-std::vector<std::string> write_volume_views(const std::string& prefix, const Volume& v, double depth_threshold = 0.2);
+// of the global maximum). Writes <prefix>_front, _top, _side and _depth (.png or .exr); for a 4D
+// volume the projections of the time-summed magnitude. The orientation is Python's Volume.views():
+// front and depth ny x nx (row 0 the largest y), top nz x nx (row 0 nearest the wall), side
+// ny x nz. Returns the paths written.
+std::vector<std::string> write_volume_views(const std::string& prefix, const Volume& v, double depth_threshold = 0.2,
+                                            ViewFormat format = ViewFormat::Png);
 
 // Front maximum projection (nx by ny, index ix*ny+iy) and the z of that maximum per pixel.
 void front_projection(const Volume& v, std::vector<float>& maxv, std::vector<float>& depth);

@@ -21,6 +21,7 @@ namespace {
 const std::vector<std::string>& parameter_names() {
     static const std::vector<std::string> n = {"output",
                                                "png",
+                                               "exr",
                                                "threads",
                                                "quiet",
                                                "x_min",
@@ -106,6 +107,7 @@ py::object recon(py::object capture, const std::string& method, py::dict kwargs,
     const std::size_t skip_bins = static_cast<std::size_t>(k.integer("skip_bins", 0, 0));
     const std::string output = k.has("output") ? fspath(kwargs["output"], "recon(): output") : "";
     const std::string png = k.has("png") ? fspath(kwargs["png"], "recon(): png") : "";
+    const std::string exr = k.has("exr") ? fspath(kwargs["exr"], "recon(): exr") : "";
     k.finish();
 
     // The capture: a path is read as the CLI reads it (with the .mat options); a Capture is used in
@@ -131,6 +133,7 @@ py::object recon(py::object capture, const std::string& method, py::dict kwargs,
     p.max_memory_bytes = max_memory_gib * 1024.0 * 1024.0 * 1024.0;
     if (!output.empty()) check_output_path(output);
     if (!png.empty()) check_output_path(png + "_front.png");
+    if (!exr.empty()) check_output_path(exr + "_front.exr");
     const Capture* c = co.c.get();
     Capture skipped;
     if (skip_bins > 0) {
@@ -166,10 +169,7 @@ py::object recon(py::object capture, const std::string& method, py::dict kwargs,
                 std::lock_guard<std::mutex> io(hdf5_mutex());
                 write_volume(output, vol);
             }
-            if (!png.empty()) {
-                write_volume_views(png, vol);
-                if (!vol.t.empty()) recon::write_transient_movie(png, vol);
-            }
+            recon::write_recon_images(vol, png, exr);
             return vol;
         },
         progress);
@@ -188,6 +188,8 @@ void bind_recon(py::module_& m) {
                 paths.push_back(fspath(kwargs["output"], "recon(): output"));
             if (kwargs.contains("png") && !kwargs["png"].is_none())
                 paths.push_back(fspath(kwargs["png"], "recon(): png") + "_front.png");
+            if (kwargs.contains("exr") && !kwargs["exr"].is_none())
+                paths.push_back(fspath(kwargs["exr"], "recon(): exr") + "_front.exr");
             return guarded(paths, [&] { return recon(capture, method, kwargs, progress); });
         },
         py::arg("capture"), py::arg("method"), py::arg("kwargs"), py::arg("progress"),
