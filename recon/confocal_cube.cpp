@@ -116,16 +116,9 @@ ConfocalCube confocal_cube(const Capture& c, const std::string& method, double m
 }
 
 double max_confocal_path(const Capture& c, const Grid3& g) {
-    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
-    for (auto& p : c.sensor_grid.xyz) {
-        Vec3 l = g.frame.to_local(p);
-        lo_x = std::min(lo_x, l.x);
-        hi_x = std::max(hi_x, l.x);
-        lo_y = std::min(lo_y, l.y);
-        hi_y = std::max(hi_y, l.y);
-    }
-    double dx = std::max(std::abs(g.x.back() - lo_x), std::abs(hi_x - g.x.front()));
-    double dy = std::max(std::abs(g.y.back() - lo_y), std::abs(hi_y - g.y.front()));
+    const WallExtent e = sensor_extent(c, g.frame);
+    double dx = std::max(std::abs(g.x.back() - e.lo_x), std::abs(e.hi_x - g.x.front()));
+    double dy = std::max(std::abs(g.y.back() - e.lo_y), std::abs(e.hi_y - g.y.front()));
     double z = g.z.back();
     return 2.0 * std::sqrt(z * z + dx * dx + dy * dy);
 }

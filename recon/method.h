@@ -96,6 +96,11 @@ struct Grid3 {
 Grid3 resolve_volume(const Capture& c, const VolumeSpec& spec, std::size_t max_voxels = std::size_t(1) << 31);
 // Mean spacing of the sensor grid along its axes (metres).
 double wall_spacing(const Capture& c);
+// The sensor points' bounding rectangle in the local x, y of `frame` (metres).
+struct WallExtent {
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+};
+WallExtent sensor_extent(const Capture& c, const WallFrame& frame);
 
 // Volume with axes from the grid and info filled with the common fields (method, input, grid).
 Volume make_volume(const Grid3& g, const Params& p);

@@ -26,22 +26,27 @@ double wall_spacing(const Capture& c) {
     return sum / n;
 }
 
+WallExtent sensor_extent(const Capture& c, const WallFrame& frame) {
+    WallExtent e;
+    for (auto& p : c.sensor_grid.xyz) {
+        Vec3 l = frame.to_local(p);
+        e.lo_x = std::min(e.lo_x, l.x);
+        e.hi_x = std::max(e.hi_x, l.x);
+        e.lo_y = std::min(e.lo_y, l.y);
+        e.hi_y = std::max(e.hi_y, l.y);
+    }
+    return e;
+}
+
 Grid3 resolve_volume(const Capture& c, const VolumeSpec& s, std::size_t max_voxels) {
     Grid3 g;
     g.frame = wall_frame_of(c.sensor_grid);
-    double lo_x = 1e30, hi_x = -1e30, lo_y = 1e30, hi_y = -1e30;
-    for (auto& p : c.sensor_grid.xyz) {
-        Vec3 l = g.frame.to_local(p);
-        lo_x = std::min(lo_x, l.x);
-        hi_x = std::max(hi_x, l.x);
-        lo_y = std::min(lo_y, l.y);
-        hi_y = std::max(hi_y, l.y);
-    }
+    const WallExtent e = sensor_extent(c, g.frame);
     double h = wall_spacing(c);
     double vox = std::isnan(s.voxel) ? h : s.voxel;
     if (!(vox > 0)) throw InputError("--voxel", "voxel size must be positive");
-    double x0 = std::isnan(s.x_min) ? lo_x : s.x_min, x1 = std::isnan(s.x_max) ? hi_x : s.x_max;
-    double y0 = std::isnan(s.y_min) ? lo_y : s.y_min, y1 = std::isnan(s.y_max) ? hi_y : s.y_max;
+    double x0 = std::isnan(s.x_min) ? e.lo_x : s.x_min, x1 = std::isnan(s.x_max) ? e.hi_x : s.x_max;
+    double y0 = std::isnan(s.y_min) ? e.lo_y : s.y_min, y1 = std::isnan(s.y_max) ? e.hi_y : s.y_max;
     // Depth from the time window: path t covers depth t/2 (confocal round trip) or roughly
     // t/2 for non-confocal data with the wall legs removed (the hidden point is at most t/2 away
     // from the nearer wall point).

@@ -82,8 +82,7 @@ TEST_CASE("EXR views and frames hold the volume's projections as floats", "[reco
                 CHECK(top[iz * nx + ix] == std::max(mag(ix, 0, iz), mag(ix, 1, iz)));  // row 0 nearest the wall
         for (std::size_t iy = 0; iy < ny; ++iy)
             for (std::size_t iz = 0; iz < nz; ++iz)
-                CHECK(side[(ny - 1 - iy) * nz + iz] ==
-                      std::max({mag(0, iy, iz), mag(1, iy, iz), mag(2, iy, iz)}));
+                CHECK(side[(ny - 1 - iy) * nz + iz] == std::max({mag(0, iy, iz), mag(1, iy, iz), mag(2, iy, iz)}));
         for (std::size_t f = 0; nt > 1 && f < nt; ++f) {  // frame f: its own front projection, unscaled
             char name[32];
             std::snprintf(name, sizeof name, "_frame%04zu.exr", f);
