@@ -2,8 +2,10 @@
 // errors become Python exceptions with the CLI's message: InputError -> ValueError (or
 // FileNotFoundError when it names a missing input file), any other failure -> RuntimeError,
 // out of memory -> MemoryError.
+#include "core/fft.h"
 #include "python/src/bindings.h"
 #include "python/src/call.h"
+#include "recon/method.h"
 
 PYBIND11_MODULE(_nlos, m) {
     using namespace nlos::pyglue;
@@ -18,6 +20,11 @@ PYBIND11_MODULE(_nlos, m) {
             PyErr_SetString(PyExc_RuntimeError, e.what());
         }
     });
+    // What the CLI's process does once before any command runs, done here at import so that the
+    // first call does not pay it: TBB's and FFTW's thread set-up (about 2 ms: TBB reads the
+    // machine's topology) and the method table.
+    nlos::fft_threads();
+    nlos::recon::methods();
     bind_objects(m);
     bind_render(m);
     bind_recon(m);
