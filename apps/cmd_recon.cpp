@@ -3,6 +3,7 @@
 // registered method is available here.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 
@@ -84,9 +85,22 @@ void add_phasor_options(CLI::App& app, nlos::recon::Params& p, const nlos::recon
 // The baselines' parameters and those every method reads (background, falloff, memory).
 void add_baseline_options(CLI::App& app, ReconArgs& a, const nlos::recon::Params& d) {
     nlos::recon::Params& p = a.p;
-    app.add_option(
-        "--snr", p.snr,
-        "LCT Wiener filter signal-to-noise ratio; the regulariser is 1/snr, as in the authors' code [default: " +
+    app.add_option_function<std::string>(
+        "--snr",
+        [&p](const std::string& v) {
+            if (v == "auto") {
+                p.snr = std::nan("");
+                return;
+            }
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end != '\0' || !(x > 0) || !std::isfinite(x))
+                throw CLI::ValidationError("--snr", "must be a positive number or auto, got '" + v + "'");
+            p.snr = x;
+        },
+        "LCT Wiener filter signal-to-noise ratio (the regulariser is 1/snr, as in the authors' code), or auto: "
+        "from the capture's noise (Morozov's discrepancy principle on the data's spectrum), at most 0.8 "
+        "[default: " +
             num(d.snr) + "]");
     app.add_option("--filter", p.filter,
                    "fbp filter: auto (laplacian, or log on data with a background floor) | laplacian | log "

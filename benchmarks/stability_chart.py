@@ -54,12 +54,13 @@ def letter4(n=GRID, **changes):
 
 
 # The defaults before the background model (recon/background.h): no floor removed, so no falloff
-# cap either, and fbp's Laplacian (fbp-log and fbp-laplacian name their filter).
+# cap either, fbp's Laplacian (fbp-log and fbp-laplacian name their filter), lct's snr 0.1.
 NOISE_METHODS = ["rsd", "bp", "fbp-laplacian", "fbp-log", "lct", "fk", "pf-lct"]
 
 
 def earlier_defaults(labels):
-    return [(f"{lab} earlier defaults", cl.spec(lab, background="none")) for lab in labels]
+    return [(f"{lab} earlier defaults", cl.spec(lab, background="none", **({"snr": 0.1} if lab == "lct" else {})))
+            for lab in labels]
 
 
 def score(sweep, x, cap, specs, name=None, ssim=True):
@@ -157,7 +158,7 @@ def regularisers():
     spacing = 1.0 / GRID
     snrs = [0.01, 0.1, 1, 10] if Q else [0.01, 0.03, 0.1, 0.3, 1, 3, 10, 100]
     lams = [2, 4, 8] if Q else [2, 3, 4, 6, 8, 12]
-    specs = [(f"lct snr {v:g}", cl.spec("lct", snr=v)) for v in snrs]
+    specs = [(f"lct snr {v:g}", cl.spec("lct", snr=v)) for v in snrs] + [("lct snr auto", cl.spec("lct", snr="nan"))]
     specs += [(f"pf-lct lambda {f:g}x", cl.spec("pf-lct", wavelength=f * spacing)) for f in lams]
     caps = [("noiseless", {})] + [
         (f"{e} ms", {"photons_per_point": 20.0 * e, "ambient_per_bin": 0.01 * e, "dark_counts_per_bin": 0.001 * e,
@@ -187,7 +188,7 @@ def regularisers():
                    f"Regularisers against the noise: letter 4, {GRID}^2, {opt.mode} mode. Exposure captures as in the "
                    f"photon-budget sweep (20 photons/point/ms, ambient 0.01 and dark 0.001 counts/bin/ms, 60 ps "
                    f"jitter); pf-lct's wavelength in wall spacings ({spacing * 100:.2f} cm; default 4x), lct's snr "
-                   f"default 0.1. Cells: depth RMSE (cm) / SSIM; best SSIM per method and capture marked.",
+                   f"default auto (Morozov's discrepancy alpha, snr at most 0.8). Cells: depth RMSE (cm) / SSIM; best SSIM per method and capture marked.",
                    row_order=[lab for lab, _ in specs])
 
 

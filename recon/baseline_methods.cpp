@@ -135,7 +135,7 @@ Volume reconstruct_cube(const Capture& c, const Params& p, const Grid3& g, const
 Volume run_lct(const Capture& c, const Params& p) {
     Timer timer;
     const ThreadLimit limit(p.threads);
-    if (!(p.snr > 0)) throw InputError("--snr", "must be positive");
+    if (!(p.snr > 0) && !std::isnan(p.snr)) throw InputError("--snr", "must be positive (or auto)");
     Grid3 g = resolve_volume(c, p.volume);
     LctOptions o;
     o.snr = p.snr;

@@ -2,8 +2,10 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -89,7 +91,81 @@ void multiply_filter(FftBuffer& buf, const FftBuffer& psf, std::size_t n, bool w
     });
 }
 
+// Multiplicity of half-spectrum value i in the full spectrum of a real array: 1 on the planes k = 0
+// and k = pn / 2 (their own conjugates' planes), 2 elsewhere.
+inline double half_weight(const PaddedShape& s, std::size_t i) {
+    const std::size_t k = i % s.half();
+    return (k == 0 || 2 * k == s.pn) ? 1.0 : 2.0;
+}
+
 }  // namespace
+
+WienerChoice choose_wiener_alpha(const PaddedShape& s, const FftBuffer& data, const FftBuffer& psf) {
+    WienerChoice w;
+    const std::size_t n = s.half_padded();
+    // A strided sample of at most ~2^18 spectrum values stands for the whole in every sum below
+    // (both sides of the discrepancy equation are sums over the same values; at 2^18 values their
+    // relative sampling error is ~0.2 %).
+    const std::size_t stride = std::max<std::size_t>(1, n >> 18);
+    struct Bin {
+        float p2, y2, m;
+    };
+    std::vector<Bin> bins;
+    bins.reserve(n / stride + 1);
+    double p2_sum = 0, m_sum = 0;
+    for (std::size_t i = 0; i < n; i += stride) {
+        const float m = static_cast<float>(half_weight(s, i));
+        bins.push_back({std::norm(psf[i]), std::norm(data[i]), m});
+        p2_sum += m * bins.back().p2;
+        m_sum += m;
+    }
+    if (bins.empty() || !(p2_sum > 0)) return w;
+    w.p2_mean = p2_sum / m_sum;
+    // The noise's power per frequency: where the light cone passes (almost) nothing, the data's
+    // spectrum is noise (and whatever the model does not explain). White noise has the same
+    // expected |N_f|^2 at every frequency, exponentially distributed: its median is ln 2 of its mean.
+    std::vector<float> p2s(bins.size());
+    for (std::size_t i = 0; i < bins.size(); ++i) p2s[i] = bins[i].p2;
+    const std::size_t q = std::max<std::size_t>(1, p2s.size() / 20);  // the 5 % weakest PSF values
+    std::nth_element(p2s.begin(), p2s.begin() + (q - 1), p2s.end());
+    const float p2_cut = p2s[q - 1];
+    std::vector<float> y2s;
+    for (const Bin& b : bins)
+        if (b.p2 <= p2_cut) y2s.push_back(b.y2);
+    std::nth_element(y2s.begin(), y2s.begin() + y2s.size() / 2, y2s.end());
+    w.noise_power = y2s[y2s.size() / 2] / std::log(2.0);
+    w.p2_cut = p2_cut / w.p2_mean;
+    double y2_sum = 0;
+    for (const Bin& b : bins) y2_sum += b.m * b.y2;
+    const double target = w.noise_power * m_sum;  // the noise's expected energy over the spectrum
+    w.noise_fraction = y2_sum > 0 ? target / y2_sum : 1.0;
+    // Morozov's discrepancy principle: the alpha whose residual |Y - P X|^2 = sum |Y|^2 (alpha /
+    // (|P|^2 + alpha))^2 equals the noise's energy. The residual grows with alpha, from 0 to sum |Y|^2.
+    auto residual = [&](double a) {
+        double r = 0;
+        for (const Bin& b : bins) {
+            const double f = a / (b.p2 + a);
+            r += b.m * b.y2 * f * f;
+        }
+        return r;
+    };
+    double lo = std::log(1e-6 * w.p2_mean), hi = std::log(1e6 * w.p2_mean);
+    if (!(w.noise_power > 0) || residual(std::exp(lo)) >= target) {
+        w.alpha = std::exp(lo);
+        w.clipped = "low";
+    } else if (residual(std::exp(hi)) <= target) {
+        w.alpha = std::exp(hi);
+        w.clipped = "high";
+    } else {
+        for (int it = 0; it < 32; ++it) {  // the 28-e-fold range to 1e-8 in log alpha
+            const double mid = 0.5 * (lo + hi);
+            (residual(std::exp(mid)) < target ? lo : hi) = mid;
+        }
+        w.alpha = std::exp(0.5 * (lo + hi));
+    }
+    w.alpha /= w.p2_mean;  // in units of the mean |P|^2 (1 for the unit-l2 PSF), as 1 / snr
+    return w;
+}
 
 void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info) {
     Progress steps("lct filter", 3, true);  // cancellation points between the FFT steps (see light_cone)
@@ -138,6 +214,21 @@ void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double a
     fwd.execute();
     double fft_s = t.seconds();
     steps.advance();
+    if (wiener && std::isnan(alpha)) {
+        const WienerChoice w = choose_wiener_alpha(s, buf, psf);
+        const double used = std::max(w.alpha, 1.0 / kLctMaxSnr);
+        alpha = used * w.p2_mean;
+        info["wiener_auto"] = {{"alpha_discrepancy", w.alpha},
+                               {"alpha_floor", 1.0 / kLctMaxSnr},
+                               {"alpha", used},
+                               {"rule",
+                                "max(Morozov's discrepancy alpha, 1 / 0.8): residual energy = the noise's, "
+                                "noise power per frequency from the 5 % of frequencies the light cone "
+                                "passes least; snr at most 0.8"},
+                               {"noise_fraction_of_data_energy", w.noise_fraction},
+                               {"psf_cut_relative", w.p2_cut},
+                               {"clipped", w.clipped}};
+    }
     multiply_filter(buf, psf, s.half_padded(), wiener, alpha, 1.0 / s.padded());
     psf = FftBuffer();
     steps.advance();
@@ -198,9 +289,15 @@ NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nloh
         return o.compensate_falloff ? (t * t) * (t * t) : 1.0;
     };
     auto post = [](std::size_t, float v) { return std::max(v, 0.0f); };
-    NativeVolume nv = light_cone(cube, pre, true, 1.0 / o.snr, true, post, info);
-    info["snr"] = o.snr;
-    info["wiener_alpha"] = 1.0 / o.snr;
+    const bool auto_snr = std::isnan(o.snr);
+    NativeVolume nv = light_cone(cube, pre, true, auto_snr ? o.snr : 1.0 / o.snr, true, post, info);
+    if (auto_snr) {
+        info["snr"] = "auto";
+        info["wiener_alpha"] = info["wiener_auto"]["alpha"];
+    } else {
+        info["snr"] = o.snr;
+        info["wiener_alpha"] = 1.0 / o.snr;
+    }
     info["compensate_falloff"] = o.compensate_falloff;
     info["radiometric_scale"] = o.compensate_falloff ? "t^4 (diffuse 1/r^4)" : "none";
     info["psf"] = "light cone u - v = 4 d^2, linear split over u bins, unit l2 norm";

@@ -8,6 +8,9 @@
 // of px * py * (pn/2 + 1) values (the data in place and the PSF spectrum) plus the cube and the
 // volume; pf-lct's complex data need full complex arrays.
 #pragma once
+#include <limits>
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "core/fft.h"
@@ -53,9 +56,29 @@ void lct_filter(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha,
 void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double alpha, nlohmann::json& info,
                      bool unit_psf = true);
 
+// The Wiener term chosen from the data (LctOptions::snr NaN, "auto"): on the spectra of the data
+// and the PSF, before the filter is applied. alpha in units of the mean |P_f|^2.
+struct WienerChoice {
+    double alpha = 0.1;
+    double p2_mean = 1;         // mean |P_f|^2 over the full spectrum
+    double noise_power = 0;     // expected |N_f|^2 per frequency
+    double noise_fraction = 0;  // the noise's share of the data's energy
+    double p2_cut = 0;          // |P_f|^2 / mean below which frequencies gave the noise estimate
+    std::string clipped = "";   // "low" / "high" when alpha hit the search range's end
+};
+WienerChoice choose_wiener_alpha(const PaddedShape& s, const FftBuffer& data, const FftBuffer& psf);
+
+// The highest snr the automatic rule gives: the light-cone model's own error (discretisation,
+// cosine terms, occlusion, non-Lambertian reflectance) is not in the data's noise estimate, so the
+// Wiener term never falls below 1 / 0.8, the default of tal's LCT and of the authors' code for its
+// public captures.
+inline constexpr double kLctMaxSnr = 0.8;
+
 struct LctOptions {
     bool compensate_falloff = true;
-    double snr = 0.1;  // Wiener term alpha = 1 / snr (the authors' `snr`)
+    // Wiener term alpha = 1 / snr (the authors' `snr`). NaN ("auto"): chosen from the data
+    // (choose_wiener_alpha, then at least 1 / kLctMaxSnr).
+    double snr = std::numeric_limits<double>::quiet_NaN();
 };
 
 // LCT of a confocal cube. Native grid: the cube's wall points, depths z_m = (m + 1/2) dt / 2.

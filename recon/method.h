@@ -51,7 +51,9 @@ struct Params {
     // rsd-transient: number of output frames (0: every bin of the time window).
     int frames = 0;
     // LCT / f-k / FBP
-    double snr = 0.1;  // LCT Wiener filter: signal-to-noise ratio (regulariser 1/snr, as in the LCT code)
+    // LCT Wiener filter: signal-to-noise ratio (regulariser 1/snr, as in the LCT code); NaN: auto,
+    // from the data's noise (recon/lct.h choose_wiener_alpha).
+    double snr = std::numeric_limits<double>::quiet_NaN();
     // fbp: laplacian | log | auto (the Laplacian on noiseless data, the Laplacian of Gaussian when
     // the background model finds a floor: a bare second difference only amplifies counting noise)
     std::string filter = "auto";

@@ -1,10 +1,10 @@
 // Reconstructions that survive counting noise and ambient light: the stock letter "4" rendered
 // noiselessly and through the sensor model (2000 signal photons per scan point, ambient 1 and dark
 // 0.1 counts per bin, 60 ps jitter: the photon-budget chart's 100 ms), every method's front view
-// scored against the ground-truth albedo map. With the default background model, falloff cap and
-// fbp filter every method keeps at least half of its noiseless score (the criterion);
+// scored against the ground-truth albedo map. With the default background model, falloff cap,
+// fbp filter and lct's automatic Wiener term every method keeps at least half of its noiseless score (the criterion);
 // with the earlier defaults (no background model: the t^4 compensation multiplies the floor's
-// late bins) lct, fbp and pf-lct fall below it, which the test checks too.
+// late bins; fbp's Laplacian; lct's snr 0.1) lct, fbp and pf-lct fall below it, which the test checks too.
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -45,6 +45,7 @@ double front_ssim(const Capture& c, const std::string& method, bool old_defaults
     if (old_defaults) {
         p.background = "none";
         p.filter = "laplacian";
+        p.snr = 0.1;  // lct's constant Wiener snr before the automatic rule
     }
     Volume v = recon::find_method(method).run(c, p);
     auto gt = analysis::parse_ground_truth(c.scene_info, "capture");

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "recon/lct.h"
 #include "recon/method.h"
 #include "recon/synthetic.h"
 #include "test_captures.h"
@@ -85,7 +86,14 @@ TEST_CASE("a confocal point target is found within one voxel by every baseline",
         CHECK(v.info.contains("compensate_falloff"));
         if (std::string(m) == "pf-lct")
             CHECK(v.info.at("wavelength").get<double>() == Approx(4.0 / 32));  // 4 x spacing
-        if (std::string(m) == "lct") CHECK(v.info.at("wiener_alpha").get<double>() == Approx(1 / Params().snr));
+        if (std::string(m) == "lct") {
+            // The default snr is auto; noiseless data get the floor 1 / kLctMaxSnr.
+            CHECK(v.info.at("snr") == "auto");
+            CHECK(v.info.at("wiener_alpha").get<double>() == Approx(1 / recon::kLctMaxSnr));
+            Params fixed;
+            fixed.snr = 0.5;
+            CHECK(run(m, c, fixed).info.at("wiener_alpha").get<double>() == Approx(2.0));
+        }
     }
     Volume b = run("bp", c, bp_params());
     require_found(b, kTarget, "bp");

@@ -90,7 +90,7 @@ py::object recon(py::object capture, const std::string& method, py::dict kwargs,
     p.sections = static_cast<int>(k.integer("sections", d.sections));
     p.frames = static_cast<int>(k.integer("frames", d.frames));
     p.frequency_block = static_cast<int>(k.integer("frequency_block", d.frequency_block));
-    p.snr = k.number("snr", d.snr);
+    p.snr = k.number("snr", d.snr, true);
     p.filter = k.string("filter", d.filter);
     p.log_sigma = k.number("log_sigma", d.log_sigma, true);
     p.midpoint = k.boolean("midpoint", d.midpoint);
