@@ -13,7 +13,18 @@ scripts/repro_psf.py.
 """
 import h5py
 import numpy as np
-from scipy.special import erf
+
+
+def erf(x):
+    """The error function, Abramowitz & Stegun 7.1.26 (absolute error <= 1.5e-7, below float32's
+    resolution of the bin integrals): numpy has none, and scipy is not among the project's
+    dependencies."""
+    x = np.asarray(x, dtype=np.float64)
+    s = np.sign(x)
+    a = np.abs(x)
+    t = 1.0 / (1.0 + 0.3275911 * a)
+    poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))))
+    return s * (1.0 - poly * np.exp(-a * a))
 
 _HFMT = {"UNKNOWN": 0, "T_Sx_Sy": 1, "T_Lx_Ly_Sx_Sy": 2, "T_Si": 3, "T_Li_Si": 4}
 _GFMT = {"UNKNOWN": 0, "N_3": 1, "X_Y_3": 2}
