@@ -15,7 +15,7 @@ Usage (the nlos Python module must be importable, e.g. PYTHONPATH=/work/snap/pyt
     /usr/bin/python3 scripts/repro_psf.py --nlos PATH/nlos --out out/figures/psf [--quick|--full]
 Writes docs/images/repro_psf_*.png and OUT/section.md (copied by hand to docs/reproduction_psf.md).
 
-Run time on the 2-core development VM: --quick 193-214 s with the VM shared (load average 5-6;
+Run time on the 2-core development VM: --quick 151-214 s on the shared VM (151 s at a lighter load, 193-214 s at load average 5-6;
 140 s of it the 24 point targets, about 100 s of them when the VM was quiet); --full (7 depths x
 4 offsets = 2.3x the targets, 256 paths a point for the render) is not measured: expect about
 2.3x the quick mode's target time. The fragment's first line records each run's time.
