@@ -11,8 +11,9 @@ and the markdown fragment --out/section.md (one section per figure; committed as
 docs/reproduction_ch23.md). Every number in the fragment is measured by this run.
 
 Deterministic: fixed render seeds, noiseless captures; only the run times and memory vary.
-Run time on the 2-core development VM (shared with other jobs): --quick about 40 s, --full about
-5 min (measured 2026-12-16; the first run on a machine adds the FFT plan measurements, a few
+Run time on the 2-core development VM, shared with other jobs (load average 5-6), measured
+2026-12-16: --quick 80-125 s wall (37 s of CPU in this process and its commands' user time),
+--full 280 s wall (110 s user). The first run on a machine adds the FFT plan measurements (a few
 seconds).
 """
 import argparse
@@ -618,6 +619,18 @@ def fig57():
     s += table(["ψ (deg)", "cone prediction"] + [f"{m} {key}" for m in methods for key in
                                                    ("E(ψ)/E(0)", "total", "x>0 half", "x<0 half")], rows)
     cr, cl = cutoff(0.06), cutoff(-0.06)
+    cap0 = nlos.read_capture(os.path.join(d, "S_0.h5"))
+    gd = np.asarray(cap0.ground_truth["depth"])
+    gx = np.asarray(cap0.ground_truth.get("x", []), dtype=np.float64)
+    if gx.size != gd.shape[0]:  # pixel centres over the wall's extent
+        ext = cap0.ground_truth["extent"][0]
+        gx = (np.arange(gd.shape[0]) + 0.5) / gd.shape[0] * ext - ext / 2
+    xs_max = float(gx[(gd >= 0).any(axis=1)].max())
+    cmax = cutoff(xs_max)
+    own = {}
+    for m in methods:
+        ref = np.asarray(nlos.read_volume(vols[m][0]).data).max()
+        own[m] = [float(np.asarray(nlos.read_volume(vp).data).max() / ref) for vp in vols[m]]
     c0 = cutoff(0.0)
     s += (f"\nψ½ (E falls below one half): cone prediction {ph_pred:.1f}°, rsd {ph['rsd']:.1f}°, fbp "
           f"{ph['fbp']:.1f}°; the cone's half-angle along x at the centre {half:.1f}°. The normal criterion "
@@ -634,7 +647,7 @@ def fig57():
                   for k in range(len(psis)) if psis[k] >= 30)
     holds = all(last[m] < 0.1 for m in methods) and all(np.isfinite(ph[m]) for m in methods)
     s += (f"**Ours:** {'holds' if holds else 'partly'}. The S's band energy falls from full to "
-          f"{last['rsd']:.3f} (rsd) and {last['fbp']:.3f} (fbp) of it at ψ = {psis[-1]}°, crossing one half at "
+          f"{last['rsd']:.2g} (rsd) and {last['fbp']:.2g} (fbp) of it at ψ = {psis[-1]}°, crossing one half at "
           f"{ph['rsd']:.1f}° and {ph['fbp']:.1f}°, against {ph_pred:.1f}° for the cone's prediction (a 0.4 m "
           f"patch; the S's normals leave the aperture at {cl:.0f}–{cr:.0f}° across its width). The x > 0 half "
           f"(normals meeting the wall nearer the centre) and the x < 0 half are compared in the table: "
@@ -642,16 +655,20 @@ def fig57():
           f"{curves['rsd']['left'][psis.index(30)]:.2f} of their ψ = 0 front-view energy, fbp "
           f"{curves['fbp']['right'][psis.index(30)]:.2f} and {curves['fbp']['left'][psis.index(30)]:.2f}. "
           f"{'The x > 0 half fades more slowly at every angle from 30° on, with both methods, as the normal criterion predicts' if side_ok else 'The two halves do not separate consistently'}. "
-          "In the views (rows 3 and 6, each on its own scale) what remains at 45–75° is not the letter's shape but "
-          "a few compact spots on its curves (rsd: two, on the right-hand sides of the S's bowls, where its outline "
-          "runs parallel to the rotation axis; presumably edges along y, whose spectrum spreads in the x–z plane "
-          "and so always meets the cone), in line with the thesis's \"only ... edges\"; we did not measure that "
-          "the spots are edges. The top views show the plate turning with ψ while it fades. Our S is a thin plate "
-          "(the thesis's is about 5 cm thick), so it has no sides to keep.\n")
+          f"Beyond {cmax:.1f}° no normal of the S (its points reach x = {xs_max:.3f} m) meets the aperture, yet at "
+          f"60° and 75° rsd's front view keeps {own['rsd'][psis.index(60)]:.3f} and {own['rsd'][psis.index(75)]:.3f} "
+          f"of its ψ = 0 peak (fbp {own['fbp'][psis.index(60)]:.3f} and {own['fbp'][psis.index(75)]:.3f}): in the "
+          "views on their own scale (rows 3 and 6) that remainder is not the letter's shape but a few compact spots "
+          "on the S's +x side. By the cone analysis (Fig. 5.4), what survives once every normal is outside is carried "
+          "by the parts of the S whose spectrum is broad (its outline, stroke ends and curves), the thesis's \"only "
+          "... edges\"; we do not identify which parts the spots are, and part of the remainder may be the "
+          "reconstructions' own blur and artefacts (fbp's top views show its arcs reaching past the plate). The top views show the plate turning with ψ while it fades. Our "
+          "S is a thin plate (the thesis's is about 5 cm thick), so it has no sides to keep.\n")
     sections.append(s)
     summary.append(("5.7", "the rotating S fades as its normals leave the aperture; edges remain",
                     f"{'holds' if holds else 'partly'}: ψ½ {ph['rsd']:.1f}° (rsd), {ph['fbp']:.1f}° (fbp) vs "
-                    f"{ph_pred:.1f}° predicted for a patch; E({psis[-1]}°)/E(0) {last['rsd']:.3f} / {last['fbp']:.3f}"))
+                    f"{ph_pred:.1f}° predicted for a patch (cone half-angle {half:.1f}°); E({psis[-1]}°)/E(0) "
+                    f"{last['rsd']:.2g} / {last['fbp']:.2g}"))
     timings["Fig. 5.7"] = time.time() - t_sec
 
 
