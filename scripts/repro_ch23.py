@@ -12,7 +12,7 @@ docs/reproduction_ch23.md). Every number in the fragment is measured by this run
 
 Deterministic: fixed render seeds, noiseless captures; only the run times and memory vary.
 Run time on the 2-core development VM, shared with other jobs (load average 5-6), measured
-2026-12-16: --quick 80-125 s wall (37 s of CPU in this process and its commands' user time),
+2026-12-16: --quick 72-125 s wall (37 s of CPU in this process and its commands' user time),
 --full 280 s wall (110 s user). The first run on a machine adds the FFT plan measurements (a few
 seconds).
 """
