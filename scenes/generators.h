@@ -69,6 +69,7 @@ Vec3 hit_wall_plane(const Vec3& p, const Vec3& n);
 // sphere and a glossy (metallic) panel. Materials: diffuse of albedo 0.25 to 0.9 and two glossy.
 struct RoomParams {
     double width = 2.5, height = 2.2, floor_y = -1.0, near = 0.5, far = 2.5;
+    bool occluder = true;  // false: the same room without the dark board in front of the box
 };
 SceneModel room_scene(const RoomParams& p);
 

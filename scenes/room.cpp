@@ -123,7 +123,7 @@ SceneModel room_scene(const RoomParams& p) {
     occ.height = 0.7;
     occ.center = {-0.35, y0 + 0.35, z(0.25)};
     occ.albedo = 0.25;
-    s.meshes.push_back(make_patch(occ, k));
+    if (p.occluder) s.meshes.push_back(make_patch(occ, k));
     s.meshes.push_back(make_box("box", {-0.35, y0 + 0.2, z(0.5)}, {0.4, 0.4, 0.4}, diffuse("box_diffuse", 0.8, false)));
     s.meshes.push_back(
         make_sphere("sphere", {0.45, y0 + 0.25, z(0.4)}, 0.25, 16, glossy("sphere_glossy", 0.7, 0.5, 0.4, false)));

@@ -163,16 +163,21 @@ const Registry<SceneKind>& scene_kinds() {
           {"height", "2.2", "wall height above the floor (m)"},
           {"floor_y", "-1", "floor height (m)"},
           {"near", "0.5", "depth where floor and side walls start; the near target's depth (m)"},
-          {"far", "2.5", "depth of the back wall (m)"}},
+          {"far", "2.5", "depth of the back wall (m)"},
+          {"occluder", "1", "1: the dark board hiding the box's lower part; 0: the same room without it", true}},
          [](const SceneArgs& a) {
              using P = RoomParams;
              P p;
-             return room_scene(read_numbers(a, p,
-                                            {{"width", &P::width},
-                                             {"height", &P::height},
-                                             {"floor_y", &P::floor_y},
-                                             {"near", &P::near},
-                                             {"far", &P::far}}));
+             read_numbers(a, p,
+                          {{"width", &P::width},
+                           {"height", &P::height},
+                           {"floor_y", &P::floor_y},
+                           {"near", &P::near},
+                           {"far", &P::far}});
+             int occ = a.integer("occluder");
+             if (occ != 0 && occ != 1) throw InputError(param_where("room", "occluder"), "must be 0 or 1");
+             p.occluder = occ == 1;
+             return room_scene(p);
          }},
         {"shelf",
          "a shelf unit with boards holding boxes and plates at several depths",

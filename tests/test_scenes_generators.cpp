@@ -250,6 +250,34 @@ TEST_CASE("the room spans 0.5-2.5 m of depth with an occluder and several materi
     for (std::size_t k = 0; k < box->positions.size(); ++k) CHECK(dot(box->normals[k], box->positions[k] - bc) > 0);
 }
 
+TEST_CASE("room occluder=0 is the same room without the occluder", "[scenes][room]") {
+    RoomParams without;
+    without.occluder = false;
+    SceneModel a = room_scene(RoomParams{}), b = room_scene(without);
+    REQUIRE(a.meshes.size() == b.meshes.size() + 1);
+    // Every other mesh is unchanged, vertex for vertex, in the same order.
+    std::size_t j = 0;
+    for (auto& m : a.meshes) {
+        if (m.name == "occluder") continue;
+        REQUIRE(j < b.meshes.size());
+        const Mesh& n = b.meshes[j++];
+        CHECK(n.name == m.name);
+        CHECK(n.positions.size() == m.positions.size());
+        CHECK(n.indices == m.indices);
+        CHECK(n.material.base_color.x == m.material.base_color.x);
+    }
+    for (auto& m : b.meshes) CHECK(m.name != "occluder");
+    // Through the registry: the parameter is a 0/1 switch, default 1.
+    auto count = [](const SceneModel& s) {
+        return std::count_if(s.meshes.begin(), s.meshes.end(), [](const Mesh& m) { return m.name == "occluder"; });
+    };
+    CHECK(count(build_scene("room", {})) == 1);
+    CHECK(count(build_scene("room", {{"occluder", "1"}})) == 1);
+    CHECK(count(build_scene("room", {{"occluder", "0"}})) == 0);
+    CHECK_THROWS_AS(build_scene("room", {{"occluder", "2"}}), InputError);
+    CHECK_THROWS_AS(build_scene("room", {{"occluder", "0.5"}}), InputError);
+}
+
 TEST_CASE("shelf objects sit at several depths within the unit", "[scenes][shelf]") {
     ShelfParams p;
     SceneModel s = shelf_scene(p);
