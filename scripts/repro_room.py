@@ -442,12 +442,12 @@ def verdict(R):
     lab = dict((mk, l) for mk, l, _ in METHODS)
     keys = [mk for mk, _, _ in METHODS]
     lines = []
-    for e in (1, 10):
-        m = {mk: R[("with", e, mk)]["ssim_self"] for mk in keys}
+    for sc, e in (("with", 1), ("without", 1), ("with", 10), ("without", 10)):
+        m = {mk: R[(sc, e, mk)]["ssim_self"] for mk in keys}
         best = max(m, key=m.get)
         rsd_best = best in ("rsd1", "rsd2")
         others = max(v for k, v in m.items() if k not in ("rsd1", "rsd2"))
-        lines.append(f"**Which methods survive {e} ms** (SSIM against the method's own noiseless front view, with "
+        lines.append(f"**Which methods survive {e} ms** (SSIM against the method's own noiseless front view, {sc} "
                      f"occluder): " + ", ".join(f"{lab[k]} {m[k]:.2f}" for k in keys) + ". "
                      + (f"Holds: RSD keeps the most of its noiseless image ({max(m['rsd1'], m['rsd2']):.2f} against "
                         f"at most {others:.2f} for the others)." if rsd_best else
