@@ -451,7 +451,9 @@ def verdict(R):
                      f"occluder): " + ", ".join(f"{lab[k]} {m[k]:.2f}" for k in keys) + ". "
                      + (f"Holds: RSD keeps the most of its noiseless image ({max(m['rsd1'], m['rsd2']):.2f} against "
                         f"at most {others:.2f} for the others)." if rsd_best else
-                        f"Does not hold here: {lab[best]} keeps more of its noiseless image than RSD."))
+                        f"Does not hold here: {lab[best]} keeps more of its noiseless image than RSD"
+                        + (" (bp's noiseless image is itself a smooth blur, which noise disturbs less: a stable "
+                           "image, not a sharper one)." if best == "bp" else ".")))
     med = {e: max(R[("with", e, "rsd1")]["median_cm"], R[("without", e, "rsd1")]["median_cm"]) for e in [0] + EXPOSURES_MS}
     lines.append("**Depth.** RSD's median depth error over the pixels it shows: " +
                  ", ".join(f"{'noiseless' if e == 0 else str(e) + ' ms'} ≤ {med[e]:.1f} cm" for e in med) +
