@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# Regenerates the Chapter 4 and 5 figures of the thesis that `nlos analyze` computes, with their
-# numbers: runs the analyses into out/figures/, then scripts/reproduction.py draws
-# docs/images/repro_*.png and writes docs/reproduction.md (each figure: the command, our numbers,
-# the thesis's value or claim beside them, and whether it holds).
+# Regenerates the thesis's figures this project reproduces, with their numbers: the Chapter 4 and 5
+# analyses (`nlos analyze`) into out/figures/, drawn by scripts/reproduction.py into
+# docs/images/repro_*.png and docs/reproduction.md; then the pages rendered and reconstructed by
+# scripts/repro_<topic>.py (Ch. 2 and 3 and the rotating S; the room comparison; the PSF from
+# point targets) into docs/reproduction_<topic>.md. Each figure: the command, our numbers, the
+# thesis's value or claim beside them, and whether it holds.
 #
 # Usage: scripts/figures.sh [--quick|--full]      (NLOS=path/to/nlos to use another build)
 #   --quick (default) coarse numerical MTFs (32^3 voxels, 20 cycles/m of path), a small
 #           exhaustive layout, the rotating-patch figure (Fig. 5.7) taken from the committed
-#           docs/images/visibility_patch.png; a few minutes on a 2-core machine.
+#           docs/images/visibility_patch.png, and each page's quick mode; about 16 minutes on a
+#           2-core machine (analyses 6 min, ch23 1-2, room 6, psf 3).
 #   --full  the analyses' default MTF resolution (64^3 voxels, 45 cycles/m), finer PSF spectra and
 #           maps, a denser exhaustive layout, and the rendered rotating-patch experiment
 #           (scripts/visibility_experiment.sh lct and fbp) redrawn into visibility_patch.png.
@@ -18,7 +21,7 @@ for a in "$@"; do
   case "$a" in
     --quick) MODE=quick ;;
     --full) MODE=full ;;
-    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,16p "$0"; exit 0 ;;
     *) echo "usage: $0 [--quick|--full]" >&2; exit 2 ;;
   esac
 done
@@ -37,6 +40,7 @@ else
   MTF=(--n 64 --nu 45); PSF_N=64; MAP=24; EXH=5,5; WDF_N="512 1024"
 fi
 log() { echo "[$(( $(date +%s) - T0 )) s] $*" >&2; }
+PAGES="ch23 room psf"
 
 # Fig. 5.3 / 5.9: local MTFs at five points under a 0.5 m aperture (depth and lateral offset vary),
 # planar (PRT) and spherical (SRT) on the confocal layout, elliptical (ERT) with one laser at the
@@ -120,6 +124,16 @@ if [ "$MODE" = full ]; then
   "$PYTHON" scripts/visibility_figure.py docs/images/visibility_patch.png \
     fbp=out/visibility/visibility_fbp.json lct=out/visibility/visibility_lct.json
 fi
+
+# Chapters 2 and 3, the room comparison, the PSF measured from reconstructions and the
+# multibounce scene: one script each (scripts/repro_<topic>.py), each writing its figures to
+# docs/images/repro_<topic>_*.png and its page, copied to docs/reproduction_<topic>.md.
+PYDIR=$(cd "$(dirname "$NLOS")" && pwd)/python
+for topic in $PAGES; do
+  log "page $topic: scripts/repro_$topic.py --$MODE"
+  PYTHONPATH="$PYDIR${PYTHONPATH:+:$PYTHONPATH}" "$PYTHON" scripts/repro_$topic.py --nlos "$NLOS" --out "$OUT/$topic" --$MODE
+  cp "$OUT/$topic/section.md" docs/reproduction_$topic.md
+done
 
 T1=$(date +%s)
 log "analyses done; drawing"

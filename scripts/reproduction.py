@@ -799,7 +799,30 @@ FULL_NOTE = ("The full mode has not been run for this page, so its time is not m
 t_draw = time.time() - T_START
 total = args.analysis_seconds + t_draw
 sizes = {f: os.path.getsize(os.path.join(IMG, f)) for f in sorted(os.listdir(IMG)) if f.startswith("repro_")}
-head = f"""# Reproduction: the thesis's Chapters 4 and 5
+PAGES = [("reproduction_ch23.md", "Fig. 2.5, 3.2, 5.7",
+          "the transient camera's movie as a frame strip, each surface's arrival against its depth; the "
+          "perspective solver's fractional-sampling α sweep (field of view, target size, time, memory, SSIM); "
+          "the rotating letter S with front and top views and its energy against the angle"),
+         ("reproduction_room.md", "Fig. 2.7 / Table 2.1",
+          "the room-sized non-confocal comparison: one laser, a 1 m aperture at 2 cm (1 cm in full mode), the "
+          "room with and without its occluder, 1–1000 ms under the sensor model, rsd (one and two sections), bp, "
+          "lct and f-k through the midpoint approximation; run times beside the thesis's"),
+         ("reproduction_psf.md", "Fig. 4.3, 4.4; rsd against rsd-fresnel",
+          "the PSF measured from reconstructions of point targets across depths and offsets against "
+          "λ/(2 sin θ), confocal against one illumination point, a path-traced square as a check, and why "
+          "rsd-fresnel loses more on confocal data")]
+
+
+def pages_section():
+    rows = [[f"[{name}]({name})", figs, what] for name, figs, what in PAGES if os.path.exists(os.path.join(DOCS, name))]
+    return ("## Rendered and reconstructed: the other pages\n\nThese figures need renders and reconstructions "
+            "rather than `nlos analyze` alone; `scripts/figures.sh` runs one script per page "
+            "(`scripts/repro_<topic>.py`, in the same mode) and copies its page here. Each page gives its commands, "
+            "our numbers, the thesis's claim beside them and whether it holds.\n\n"
+            + table(["page", "figures", "what it shows"], rows))
+
+
+head = f"""# Reproduction: the thesis's Chapters 2 to 5
 
 Every figure below is computed by `nlos analyze` (and, for the three patches, `nlos render` and
 `nlos recon`) and drawn by `scripts/reproduction.py`; this page is written by the same script.
@@ -824,6 +847,8 @@ half-angles are resolved only to the angular bin stated beside them.
 ## Summary
 
 {table(["figure", "the thesis's claim", "in our measurement"], summary)}
+
+{pages_section()}
 """
 with open(os.path.join(DOCS, "reproduction.md"), "w") as f:
     f.write(head + "\n" + "\n".join(sections))
