@@ -22,7 +22,6 @@ late are each rejected. Run time about 20 s on the 2-core VM.
 import numpy as np
 import pytest
 
-import nlos
 import multibounce_quadrature as mq
 
 K_SEEDS = 16
@@ -52,6 +51,7 @@ def config():
 
 def render_runs():
     """{order: array (K, nt, sensors)} over K seeds, and the capture geometry."""
+    import nlos  # here, so that scripts/repro_multibounce.py can use this file's helpers with the CLI alone
     scene = mq.quads_gltf(corner())
     runs = {3: [], 4: [], 5: []}
     for k in range(K_SEEDS):
