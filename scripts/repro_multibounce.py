@@ -21,12 +21,15 @@ albedos, one laser spot, 2 x 2 sensors), rendered here through the CLI over 16 s
 quadrature's totals, mean path and per-bin histograms of orders 3, 4 and 5.
 
 Usage: /usr/bin/python3 scripts/repro_multibounce.py --nlos PATH --out DIR [--quick|--full]
-  --quick  32 x 32 scan points, 8192 paths a point, 64 ps bins: 75 s on the 2-core VM (measured
-           2026-12-16, load ~4 from other jobs)
-  --full   64 x 64 scan points, 16384 paths a point, 32 ps bins: about 5 min (measured below)
+  --quick  32 x 32 scan points, 8192 paths a point, 64 ps bins: 49 s on the 2-core VM when it is
+           otherwise idle, 100-140 s while other jobs kept the load at 4-7 (measured 2026-12-16)
+  --full   64 x 64 scan points, 16384 paths a point, 32 ps bins: 192 s (same machine and day)
+The independent check (16 renders of the pytest's configuration and the quadrature) is the same
+in both modes, about 30 s of either.
 Writes DIR (scratch), docs/images/repro_multibounce_*.png and DIR/section.md.
 """
 import argparse
+import io
 import json
 import os
 import shutil
@@ -71,6 +74,17 @@ Z_RANGE = (0.3, 2.3)
 METHODS = ["rsd", "lct"]
 INPUTS = [("3", (3,)), ("4", (4,)), ("5", (5,)), ("3+4", (3, 4)), ("3+4+5", (3, 4, 5))]
 COMMANDS = []
+
+
+def save_png(fig, path):
+    """The figure as a 128-colour palette PNG (a third of the RGB file's size, no visible change)."""
+    from PIL import Image
+
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=DPI, format="png")
+    plt.close(fig)
+    buf.seek(0)
+    Image.open(buf).convert("RGB").quantize(colors=128).save(path, optimize=True)
 
 
 def log(msg):
@@ -296,9 +310,7 @@ def draw_scene(name, res):
     fig.suptitle(f"{name}: reconstructions of each bounce order and the sum (each panel scaled to its own "
                  f"maximum; dashed: z beyond which nothing is)", fontsize=9)
     fig.tight_layout()
-    path = os.path.join(IMG, f"repro_multibounce_{name}.png")
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
+    save_png(fig, os.path.join(IMG, f"repro_multibounce_{name}.png"))
     return f"images/repro_multibounce_{name}.png"
 
 
@@ -316,9 +328,7 @@ def draw_transients(results):
         a.set_title(f"{name}: the orders over the wall (share of all light)", fontsize=9)
         a.legend(fontsize=8)
     fig.tight_layout()
-    path = os.path.join(IMG, "repro_multibounce_transients.png")
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
+    save_png(fig, os.path.join(IMG, "repro_multibounce_transients.png"))
     return "images/repro_multibounce_transients.png"
 
 
@@ -399,8 +409,7 @@ def independent_check():
         a.set_xlabel("path length (m)")
         a.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(IMG, "repro_multibounce_check.png"), dpi=DPI)
-    plt.close(fig)
+    save_png(fig, os.path.join(IMG, "repro_multibounce_check.png"))
     return {"rows": rows, "fails": fails_m + fails_b, "tested": tested, "z2": z2, "per_order": per_order,
             "power": power, "worst": worst, "share": share, "wall_share": wall_share,
             "img": "images/repro_multibounce_check.png"}

@@ -12,8 +12,10 @@ equation (docs/design.md) over n x n elements per panel and m x m on the wall, n
 discretisation error is estimated by halving the elements (n = 24 -> 12, m = 24 -> 12; order 5's
 time histogram also halves its sub-bin count 16 -> 8), the renderer's Monte Carlo error by the
 seed-to-seed standard error over K = 16 seeds. The tolerance is Z combined standard errors
-(Z = 6 for the ~1000 per-bin comparisons: P(|t_15| > 6) = 2.4e-5 each, so a false alarm somewhere has
-probability ~2 %; Z = 5 for the 36 totals and moments) plus float32 rounding of the stored bins.
+(Z = 6 for the ~520 per-bin comparisons: P(|t_15| > 6) = 2.4e-5 each, so a false alarm somewhere has
+probability ~1 %; Z = 5 for the 36 totals and moments, P(|t_15| > 5) = 1.6e-4 each, 0.6 % in all;
+less in fact, the quadrature's error estimate being conservative) plus float32 rounding of the
+stored bins. The seeds are fixed, so the test is deterministic.
 
 The last test checks that the comparison has the power to fail: a 5 % albedo error on one panel,
 order 4's data taken for order 5's, order 5 without the paths through the wall, and order 4 one bin
