@@ -810,7 +810,11 @@ PAGES = [("reproduction_ch23.md", "Fig. 2.5, 3.2, 5.7",
          ("reproduction_psf.md", "Fig. 4.3, 4.4; rsd against rsd-fresnel",
           "the PSF measured from reconstructions of point targets across depths and offsets against "
           "λ/(2 sin θ), confocal against one illumination point, a path-traced square as a check, and why "
-          "rsd-fresnel loses more on confocal data")]
+          "rsd-fresnel loses more on confocal data"),
+         ("reproduction_multibounce.md", "Eq. 5.9; interreflections",
+          "a corner and a room without its far wall where the 4th and 5th bounces carry 16–37 % of the light: "
+          "the per-order captures and their rsd and lct reconstructions side by side, and the renderer's "
+          "orders 4 and 5 checked against an independent quadrature (python/tests/test_render_multibounce.py)")]
 
 
 def pages_section():
