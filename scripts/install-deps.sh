@@ -7,6 +7,7 @@ PKGS=(build-essential cmake pkg-config ninja-build
       catch2 libopenexr-dev libopenimageio-dev libhdf5-dev libcli11-dev libmatio-dev zlib1g-dev
       python3-numpy python3-h5py python3-matplotlib python3-yaml
       pybind11-dev python3-dev python3-pytest
+      python3-torch
       openmpi-bin libopenmpi-dev)
 missing=()
 for p in "${PKGS[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done

@@ -10,16 +10,20 @@ class Dataset:
 
     ``len(ds)``, ``ds[i]`` (negative indices too) and ``iter(ds)`` follow the protocol of
     ``torch.utils.data.Dataset`` (map-style), so it can be handed to a ``torch.utils.data.DataLoader``
-    as it is; torch is never imported. An item is a dict of numpy arrays and plain values, which
-    DataLoader's default collation batches and which pickles (for worker processes)::
+    as it is; torch is never imported. An item is a dict of numpy arrays, ints and strings, which
+    DataLoader's default collation batches (for items of one capture shape; tested with worker
+    processes, python/tests/test_dataset.py) and which pickles::
 
         item        the item's index in the dataset (the manifest's "item")
-        seed        the item's seed
+        seed        the item's seed, as decimal text (seeds are unsigned 64-bit: as an int, half of them
+                    overflow the int64 that DataLoader's collation makes of an int)
         family      the scene family
         H           the capture's measurement (float32, time on axis 0)
         t           the start of each time bin, metres of path
         depth, normals, albedo   the ground-truth maps (float64; depth -1 where nothing is hit)
-        params      the family-level parameters drawn for the item (dict)
+        params      the family-level parameters drawn for the item, as JSON text (``json.loads`` gives
+                    the dict, as does ``ds.rows[i]["params"]``): families differ in their keys, and
+                    DataLoader's collation batches a dict field only when every item has its keys
         capture     the capture file's path
         scene       the scene file's path
 
@@ -88,11 +92,11 @@ class Dataset:
         cap = self.capture(i)
         item = {
             "item": row["item"],
-            "seed": row.get("seed"),
+            "seed": None if row.get("seed") is None else str(row["seed"]),
             "family": row.get("family"),
             "H": cap.H,
             "t": cap.t,
-            "params": row.get("params", {}),
+            "params": _json.dumps(row.get("params", {}), sort_keys=True),
             "capture": self.path(i, "capture"),
             "scene": self.path(i, "scene") if "scene" in row["files"] else None,
         }

@@ -45,8 +45,8 @@ def test_dataset_yields_the_manifest_items(dataset_dir):
     assert len(ds) == len(rows) == DATASET["items"]
     for i, row in enumerate(rows):
         item = ds[i]
-        assert item["item"] == row["item"] and item["seed"] == row["seed"] and item["family"] == row["family"]
-        assert item["params"] == row["params"]
+        assert item["item"] == row["item"] and item["seed"] == str(row["seed"]) and item["family"] == row["family"]
+        assert json.loads(item["params"]) == row["params"]
         # The capture and its ground truth, read here independently with h5py and PyYAML.
         with h5py.File(dataset_dir / row["files"]["capture"], "r") as f:
             H = f["H"][()]
@@ -97,3 +97,26 @@ def test_missing_dataset(tmp_path):
     (tmp_path / "manifest.jsonl").write_text('{"item": 0, "files": {"capture": "x.h5"}}\n{broken\n')
     with pytest.raises(ValueError, match="manifest.jsonl:2: malformed JSON"):
         nlos.Dataset(tmp_path)
+
+
+def test_torch_dataloader(dataset_dir):
+    """A torch DataLoader over the dataset, as a training loop uses it: worker processes (each forks
+    with the module loaded and reads HDF5 files, so the probe's fork runs inside a forked worker),
+    shuffling, and default collation of every item field into batches."""
+    torch = pytest.importorskip("torch")  # python3-torch, installed by scripts/install-deps.sh
+    ds = nlos.Dataset(dataset_dir)
+    rows = _manifest(dataset_dir)
+    seen = {}
+    loader = torch.utils.data.DataLoader(ds, batch_size=2, shuffle=True, num_workers=2,
+                                         generator=torch.Generator().manual_seed(0))
+    for batch in loader:
+        assert batch["H"].dtype == torch.float32 and tuple(batch["H"].shape[1:]) == (160, 8, 8)
+        assert batch["depth"].shape[1:] == (8, 8)
+        for k in range(len(batch["item"])):
+            i = int(batch["item"][k])
+            seen[i] = batch["H"][k].numpy()
+            assert batch["family"][k] == rows[i]["family"]
+            assert batch["capture"][k] == str(dataset_dir / rows[i]["files"]["capture"])
+    assert sorted(seen) == [r["item"] for r in rows]
+    for i, H in seen.items():
+        assert H.tobytes() == ds[i]["H"].tobytes()
