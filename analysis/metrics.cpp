@@ -215,9 +215,20 @@ GroundTruthMaps parse_ground_truth(const nlohmann::json& j0, const std::string& 
     return g;
 }
 
-VolumeScore score_volume(const Volume& v, const GroundTruthMaps& gt, double depth_threshold,
+VolumeScore score_volume(const Volume& v0, const GroundTruthMaps& gt, double depth_threshold,
                          const std::vector<BarGroup>& bars) {
-    if (v.voxels() == 0) throw InputError("volume", "empty volume");
+    if (v0.voxels() == 0) throw InputError("volume", "empty volume");
+    // A perspective volume's planes have their own lateral axes: score them at their true positions.
+    VolumeScore s;
+    s.wall_frame = !lateral_scale(v0).empty();
+    Volume resampled;
+    if (s.wall_frame && !gt.x.empty() && !gt.y.empty())
+        resampled = wall_frame(v0, gt.x.front(), gt.x.back(), gt.y.front(), gt.y.back());
+    else if (s.wall_frame)
+        resampled = wall_frame(v0);
+    const Volume& v = s.wall_frame ? resampled : v0;
+    s.scored_nx = v.nx();
+    s.scored_ny = v.ny();
     std::vector<float> maxv, depth;
     front_projection(v, maxv, depth);
     float peak = 0;
@@ -225,7 +236,6 @@ VolumeScore score_volume(const Volume& v, const GroundTruthMaps& gt, double dept
     for (std::size_t i = 0; i < depth.size(); ++i)
         if (!(maxv[i] >= depth_threshold * peak) || peak <= 0) depth[i] = -1;
     std::size_t nx = gt.x.size(), ny = gt.y.size();
-    VolumeScore s;
     s.est_image.assign(nx * ny, 0.0f);
     s.est_depth.assign(nx * ny, -1.0f);
     s.gt_image.assign(nx * ny, 0.0f);

@@ -66,10 +66,15 @@ struct VolumeScore {
     double psnr = 0, ssim = 0;
     double resolved_width = -1;                         // only with bar groups
     std::vector<float> est_image, gt_image, est_depth;  // on the ground truth's grid
+    bool wall_frame = false;                   // a perspective volume, scored on core/volume.h's wall_frame resampling
+    std::size_t scored_nx = 0, scored_ny = 0;  // lateral samples of the volume as scored
 };
 // Front projection and depth map of v (depth masked where the maximum is below depth_threshold of
 // the global maximum), resampled (bilinear) onto the ground truth's grid; the ground truth image is
-// the albedo where the depth map has a hit, 0 elsewhere, both normalised to a peak of 1.
+// the albedo where the depth map has a hit, 0 elsewhere, both normalised to a peak of 1. A
+// perspective volume (info.perspective.scale, rsd-perspective) is first resampled onto shared
+// wall-frame axes (core/volume.h's wall_frame, cropped to the ground truth's extent), so each
+// plane is scored at its true lateral positions.
 VolumeScore score_volume(const Volume& v, const GroundTruthMaps& gt, double depth_threshold = 0.2,
                          const std::vector<BarGroup>& bars = {});
 

@@ -283,6 +283,16 @@ nlohmann::json run_metrics_report(const MetricsReportOptions& o) {
     j["volume"] = o.volume;
     j["ground_truth"] = o.ground_truth;
     j["depth_threshold"] = o.depth_threshold;
+    j["volume_axes"] =
+        s.wall_frame
+            ? nlohmann::json{{"frame", "perspective"},
+                             {"scored_on",
+                              "each plane resampled (bilinear) at its true lateral positions "
+                              "(info.perspective.scale) onto shared wall-frame axes of the nearest plane's spacing"},
+                             {"scored_samples", {s.scored_nx, s.scored_ny}}}
+            : nlohmann::json{{"frame", "shared"},
+                             {"scored_on", "the volume's x, y axes (every plane shares them)"},
+                             {"scored_samples", {s.scored_nx, s.scored_ny}}};
     j["depth"] = {{"rmse_m", json_number(s.depth.rmse)},
                   {"mae_m", json_number(s.depth.mae)},
                   {"median_abs_m", json_number(s.depth.median)},

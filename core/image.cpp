@@ -94,6 +94,8 @@ std::vector<float> read_image(const std::string& path, std::size_t& width, std::
 
 std::vector<std::string> write_volume_views(const std::string& prefix, const Volume& v, double depth_threshold,
                                             ViewFormat format) {
+    // A perspective volume's planes have their own lateral axes: view them on shared wall-frame axes.
+    if (!lateral_scale(v).empty()) return write_volume_views(prefix, wall_frame(v), depth_threshold, format);
     const bool exr = format == ViewFormat::Exr;
     const std::string ext = exr ? ".exr" : ".png";
     std::size_t nx = v.nx(), ny = v.ny(), nz = v.nz(), nt = v.nt(), nvox = v.voxels();

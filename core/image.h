@@ -33,7 +33,8 @@ enum class ViewFormat { Png, Exr };
 // of the global maximum). Writes <prefix>_front, _top, _side and _depth (.png or .exr); for a 4D
 // volume the projections of the time-summed magnitude. The orientation is Python's Volume.views():
 // front and depth ny x nx (row 0 the largest y), top nz x nx (row 0 nearest the wall), side
-// ny x nz. Returns the paths written.
+// ny x nz. A perspective volume (info.perspective.scale) is viewed on its wall-frame resampling
+// (core/volume.h's wall_frame), so the images are larger than nx x ny. Returns the paths written.
 std::vector<std::string> write_volume_views(const std::string& prefix, const Volume& v, double depth_threshold = 0.2,
                                             ViewFormat format = ViewFormat::Png);
 

@@ -334,11 +334,17 @@ def fig32():
             peaks.append(parse_bytes(out))
         info = v.info
         scale = np.asarray(info["perspective"]["scale"], dtype=np.float64)
-        # Metrics as the CLI reads the file (the nearest plane's axes for every plane) ...
+        # `analyze metrics` applies info.perspective.scale itself (each plane at its true positions);
+        # the index-grid reading (the nearest plane's axes for every plane) is the file without it ...
+        no_persp = {k: val for k, val in info.items() if k != "perspective"}
+        v.info = no_persp
+        ip = os.path.join(d, f"persp_{a:.1f}_index_grid.h5")
+        v.write(ip)
         mp = os.path.join(d, f"metrics_{a:.1f}")
-        run([NLOS, "analyze", "metrics", "--volume", vp, "--ground-truth", cap_p, "--out", mp])
+        run([NLOS, "analyze", "metrics", "--volume", ip, "--ground-truth", cap_p, "--out", mp])
         m_raw = json.load(open(mp + ".json"))
-        # ... and on the volume resampled to the wall frame (each plane at its own spacing).
+        # ... and the wall frame here is the volume resampled by this script (each plane at its own
+        # spacing), without the scale entry so that it is not applied twice.
         data = np.asarray(v.data)
         front_raw = data.max(axis=2)
         v.data[...] = resample_to_wall(v, scale)
@@ -386,7 +392,7 @@ def fig32():
     ax[1].set_ylabel("memory (MiB)")
     ax[1].legend(fontsize=7)
     ax[2].plot(al, [r["wall"]["front_projection"]["ssim"] for r in res], "o-", label="SSIM, wall frame")
-    ax[2].plot(al, [r["raw"]["front_projection"]["ssim"] for r in res], "x--", label="SSIM, index grid (CLI as is)")
+    ax[2].plot(al, [r["raw"]["front_projection"]["ssim"] for r in res], "x--", label="SSIM, index grid (scale ignored)")
     ax[2].plot(al, [r["shrink"] for r in res], "s-", label="target width / width at α = 1")
     ax[2].plot(al, [1 / r["scale_obj"] for r in res], "k:", label="1 / scale at the target's depth")
     ax[2].legend(fontsize=7)
@@ -409,8 +415,9 @@ def fig32():
           "-o fig32/persp_$A.h5 --quiet\n"
           "  nlos analyze metrics --volume fig32/persp_$A.h5 --ground-truth fig32/44i.h5 --out fig32/metrics_$A\n"
           "done\n```\n\n")
-    s += ("`nlos analyze metrics` reads a volume on its x, y axes, which for a perspective volume are the "
-          "nearest plane's: it scores the grid as computed, where the letters shrink. The script therefore also "
+    s += ("A perspective volume's x, y axes are the nearest plane's. `nlos analyze metrics` applies "
+          "`info.perspective.scale` (each plane scored at its true positions); the \"index grid\" columns score the "
+          "file with that entry removed, i.e. the grid as computed, where the letters shrink. The script also "
           "resamples every plane onto the wall frame (plane iz's sample i lies at x[c] + (x[i] − x[c])·scale[iz], "
           "`info.perspective`), writes that volume and scores it the same way (\"wall frame\"). The target's "
           "width is the intensity-weighted RMS extent along x of the as-computed front view (above 0.2 of its "
@@ -451,12 +458,12 @@ def fig32():
           f"PSF's width (λ_c/(2 sin θ) = {100 * psf_w:.0f} cm for λ_c = {100 * lam:.1f} cm and the 1 m aperture at "
           "1 m); the depth map is exact at every α (depth RMSE 0: the letters lie on one of the grid's planes). "
           "That the letters shrink by exactly the grid's scale is a check of the scaled (chirp) inverse "
-          "transform: a wrong scale in Eq. 3.9–3.15 would put them elsewhere. Scored as the CLI reads the file (index grid), "
+          "transform: a wrong scale in Eq. 3.9–3.15 would put them elsewhere. Scored on the index grid (the scale ignored), "
           f"the SSIM moves the other way ({r1['raw']['front_projection']['ssim']:.3f} → "
           f"{r5['raw']['front_projection']['ssim']:.3f}) and the scored coverage falls to "
           f"{r5['raw']['depth']['coverage']:.2f}, since the shrunken letters are compared with an orthographic "
-          "ground truth: `analyze metrics` does not apply `info.perspective.scale`, so its numbers for "
-          f"α < 1 volumes are not image quality. The method's cost barely moves with α: "
+          "ground truth: scores that ignore `info.perspective.scale` are not image quality for "
+          f"α < 1 volumes (`analyze metrics` applies it). The method's cost barely moves with α: "
           f"{r1['t_med'] * 1000:.0f} ms at α = 1, {r5['t_med'] * 1000:.0f} ms at 0.5 (memory estimate "
           f"{r1['est'] / 2**20:.1f} → {r5['est'] / 2**20:.1f} MiB, padded grid {r1['padded'][0]}² → "
           f"{r5['padded'][0]}², since the padded plane must hold the wider far grid's offsets); the process "

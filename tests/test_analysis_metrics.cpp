@@ -1,11 +1,15 @@
 // Metrics against ground truth on inputs with known answers.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "analysis/metrics.h"
 #include "core/error.h"
+#include "core/volume.h"
 
 using namespace nlos;
 using namespace nlos::analysis;
@@ -120,4 +124,134 @@ TEST_CASE("score a volume against ground-truth maps", "[metrics]") {
     CHECK(s.depth.rmse == Approx(0.04).epsilon(1e-5));
     CHECK(s.depth.mae == Approx(0.04).epsilon(1e-5));
     CHECK_THROWS_AS(parse_ground_truth(nlohmann::json{{"ground_truth", {{"depth", 1}}}}, "test"), InputError);
+}
+
+namespace {
+
+// A perspective volume as rsd-perspective records it (recon/rsd_camera.cpp): plane iz's sample i at
+// x[nx/2] + (x[i] - x[nx/2]) * scale[iz], scale growing linearly in depth from 1 to 1 / alpha.
+Volume perspective_volume(double alpha, const std::function<float(double, double, std::size_t)>& value) {
+    Volume v;
+    v.x = linspace(-0.5, 0.5, 41);  // 2.5 cm, centre sample x[20] = 0
+    v.y = linspace(-0.5, 0.5, 41);
+    v.z = linspace(0.5, 1.0, 26);
+    v.allocate();
+    std::vector<double> scale(v.nz());
+    for (std::size_t iz = 0; iz < v.nz(); ++iz) scale[iz] = 1.0 + (1.0 / alpha - 1.0) * iz / (v.nz() - 1.0);
+    for (std::size_t ix = 0; ix < v.nx(); ++ix)
+        for (std::size_t iy = 0; iy < v.ny(); ++iy)
+            for (std::size_t iz = 0; iz < v.nz(); ++iz) {
+                double px = v.x[20] + (v.x[ix] - v.x[20]) * scale[iz], py = v.y[20] + (v.y[iy] - v.y[20]) * scale[iz];
+                v.at(ix, iy, iz) = value(px, py, iz);
+            }
+    v.info["perspective"] = {{"axes", "x, y are the nearest plane's"}, {"scale", scale}};
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("wall_frame puts a perspective volume's planes at their true positions", "[metrics]") {
+    // A field bilinear in the true position is reproduced exactly (to float rounding) by bilinear
+    // resampling, on every plane, wherever the plane has samples; 0 outside its footprint.
+    auto g = [](double x, double y, std::size_t iz) { return float(1.0 + 0.3 * x - 0.2 * y + 0.01 * iz); };
+    Volume v = perspective_volume(0.5, g);
+    auto scale = lateral_scale(v);
+    REQUIRE(scale.size() == v.nz());
+    Volume w = wall_frame(v);
+    CHECK(w.info.contains("wall_frame"));
+    CHECK_FALSE(w.info.contains("perspective"));
+    CHECK(lateral_scale(w).empty());
+    // The far plane (scale 2) covers [-1, 1]: 81 samples of the same 2.5 cm spacing.
+    REQUIRE(w.nx() == 81);
+    REQUIRE(w.ny() == 81);
+    CHECK(w.x.front() == Approx(-1.0));
+    CHECK(w.x[40] == Approx(0.0).margin(1e-12));
+    std::size_t inside = 0, outside = 0;
+    for (std::size_t ix = 0; ix < w.nx(); ++ix)
+        for (std::size_t iy = 0; iy < w.ny(); ++iy)
+            for (std::size_t iz = 0; iz < w.nz(); ++iz) {
+                double half = 0.5 * scale[iz];  // the plane's footprint
+                if (std::abs(w.x[ix]) <= half + 1e-9 && std::abs(w.y[iy]) <= half + 1e-9) {
+                    // |g| <= 1.6: float rounding of the weights and values, a few ulps.
+                    CHECK(w.at(ix, iy, iz) == Approx(g(w.x[ix], w.y[iy], iz)).margin(1e-5));
+                    ++inside;
+                } else {
+                    CHECK(w.at(ix, iy, iz) == 0.0f);
+                    ++outside;
+                }
+            }
+    CHECK(inside > 0);
+    CHECK(outside > 0);
+    // Cropped to a window: only the samples within it (widened by one sample) remain.
+    Volume c = wall_frame(v, -0.21, 0.21, -0.11, 0.11);
+    CHECK(c.x.front() == Approx(-0.225));
+    CHECK(c.x.back() == Approx(0.225));
+    CHECK(c.y.front() == Approx(-0.125));
+    CHECK(c.nx() == 19);
+    // Scale 1 everywhere (alpha = 1): an exact copy.
+    Volume one = perspective_volume(1.0, g);
+    Volume w1 = wall_frame(one);
+    REQUIRE(w1.nx() == one.nx());
+    CHECK(w1.data == one.data);
+    CHECK(w1.x == one.x);
+    // A volume with shared axes comes back unchanged; a malformed scale is an input error.
+    one.info.erase("perspective");
+    CHECK(wall_frame(one).data == one.data);
+    one.info["perspective"] = {{"scale", {1.0, 2.0}}};
+    CHECK_THROWS_AS(lateral_scale(one), InputError);
+    one.info["perspective"] = {{"scale", std::vector<double>(one.nz(), -1.0)}};
+    CHECK_THROWS_AS(wall_frame(one), InputError);
+}
+
+TEST_CASE("a perspective volume scores as the alpha = 1 volume of the same target", "[metrics]") {
+    // The target: a tent T(x) T(y) on the plane z = 0.8 (iz = 15), T(x) = max(0, 1 - |x| / a), a =
+    // 0.24 m. At alpha = 0.5 that plane has scale 1.6, samples every 4 cm, and the tent's kinks
+    // (x = 0, +-a = 6 samples) lie on them, so the tent is bilinear within every cell of the plane
+    // and bilinear resampling onto the 2.5 cm wall frame reproduces it exactly: the two volumes' scored
+    // images agree to float rounding (1e-7 relative). SSIM moves by at most |dSSIM/dpixel| ~ 1/C2 ~
+    // 1e3 times that per pixel, averaged: 1e-4 bounds it; PSNR's MSE moves by 1e-6 relative: 1e-4 dB.
+    const double a = 0.24;
+    auto tent = [&](double x, double y, std::size_t iz) {
+        return iz == 15 ? float(std::max(0.0, 1 - std::abs(x) / a) * std::max(0.0, 1 - std::abs(y) / a)) : 0.0f;
+    };
+    Volume flat = perspective_volume(1.0, tent), persp = perspective_volume(0.5, tent);
+    REQUIRE(lateral_scale(persp)[15] == Approx(1.6));
+    nlohmann::json gt;
+    gt["extent"] = {1.0, 1.0};
+    nlohmann::json depth = nlohmann::json::array(), albedo = nlohmann::json::array();
+    for (int i = 0; i < 20; ++i) {
+        nlohmann::json dr = nlohmann::json::array(), ar = nlohmann::json::array();
+        for (int j = 0; j < 20; ++j) {
+            double px = (i + 0.5) / 20 - 0.5, py = (j + 0.5) / 20 - 0.5;
+            bool hit = std::abs(px) < 0.2 && std::abs(py) < 0.2;
+            dr.push_back(hit ? 0.8 : -1.0);
+            ar.push_back(hit ? 0.7 : -1.0);
+        }
+        depth.push_back(dr);
+        albedo.push_back(ar);
+    }
+    gt["depth"] = depth;
+    gt["albedo"] = albedo;
+    GroundTruthMaps maps = parse_ground_truth(nlohmann::json{{"ground_truth", gt}}, "test");
+    VolumeScore sf = score_volume(flat, maps), sp = score_volume(persp, maps);
+    std::printf("alpha 1: SSIM %.6f PSNR %.4f dB coverage %.4f; alpha 0.5: SSIM %.6f PSNR %.4f dB coverage %.4f\n",
+                sf.ssim, sf.psnr, sf.depth.coverage, sp.ssim, sp.psnr, sp.depth.coverage);
+    CHECK(sp.wall_frame);
+    CHECK(sp.ssim == Approx(sf.ssim).margin(1e-4));
+    CHECK(sp.psnr == Approx(sf.psnr).margin(1e-4));
+    CHECK(sp.depth.count == sf.depth.count);
+    CHECK(sp.depth.coverage == Approx(sf.depth.coverage).margin(1e-12));
+    CHECK(sp.depth.rmse == Approx(sf.depth.rmse).margin(1e-6));
+    double worst = 0;  // the scored images themselves, pixel by pixel
+    for (std::size_t k = 0; k < sf.est_image.size(); ++k)
+        worst = std::max(worst, std::abs(double(sp.est_image[k]) - double(sf.est_image[k])));
+    CHECK(worst < 1e-6);
+    // Read on the nearest plane's axes (the scale ignored), the tent shrinks to a = 0.15 m: the
+    // scores differ by far more than the bounds above.
+    Volume raw = persp;
+    raw.info.erase("perspective");
+    VolumeScore sr = score_volume(raw, maps);
+    CHECK_FALSE(sr.wall_frame);
+    CHECK(std::abs(sr.depth.coverage - sf.depth.coverage) > 0.1);
+    CHECK(std::abs(sr.ssim - sf.ssim) > 1e-2);
 }

@@ -149,9 +149,13 @@ def _views(self, depth_threshold=0.2):
     ``top`` (nz x nx: maximum over y, row 0 nearest the wall), ``side`` (ny x nz: maximum over x),
     ``depth`` (ny x nx: the z of the front maximum, in metres, NaN where the maximum is below
     ``depth_threshold`` of the global maximum). A transient volume is first summed over time of
-    |data|, as for the PNGs.
+    |data|, as for the PNGs. A perspective (rsd-perspective) volume, whose planes have their own
+    lateral axes, is viewed on ``self.wall_frame()`` (its planes at their true positions), as the
+    PNGs are, so its views are larger than nx x ny.
     """
     import numpy as np
+    if "perspective" in self.info:
+        return self.wall_frame().views(depth_threshold)
     d = self.data
     if d.ndim == 4:
         mag = np.zeros(d.shape[1:], dtype=np.float32)

@@ -387,6 +387,17 @@ void volume_methods(VolumeClass& vol) {
             "Writes the PNG views as `nlos recon --png prefix` does (<prefix>_front/_top/_side/_depth.png; a "
             "transient volume also _movie.gif). Returns the paths written.")
         .def(
+            "wall_frame",
+            [](const VolumeObj& o) {
+                auto w = std::make_shared<VolumeObj>();
+                *w->v = run_call([&] { return wall_frame(*o.v); }, py::none());
+                return w;
+            },
+            "This volume on axes every plane shares: a perspective (rsd-perspective) volume's planes "
+            "resampled (bilinear) at their true lateral positions x[nx/2] + (x[i] - x[nx/2]) * scale[iz] "
+            "(info['perspective']['scale']) onto a grid of the x, y spacing covering every plane; any other "
+            "volume is returned as a copy. What write_views, views() and `nlos analyze metrics` use.")
+        .def(
             "_data_address", [](const VolumeObj& o) { return reinterpret_cast<std::uintptr_t>(o.v->data.data()); },
             "Address of the C++ volume's buffer (for tests of the no-copy views).")
         .def("__repr__", [](const VolumeObj& o) {

@@ -31,9 +31,10 @@ def test_views_orientation(tmp_path):
     assert np.isnan(views["depth"][1, 1])  # below the threshold: no depth
 
 
-@pytest.mark.parametrize("method", ["rsd", "rsd-transient"])
+@pytest.mark.parametrize("method", ["rsd", "rsd-transient", "rsd-perspective"])
 def test_views_match_the_png_files(small_capture, tmp_path, method):
-    vol = nlos.recon(small_capture, method, frames=8) if method == "rsd-transient" else nlos.recon(small_capture, method)
+    kw = {"rsd-transient": dict(frames=8), "rsd-perspective": dict(perspective_alpha=0.5)}.get(method, {})
+    vol = nlos.recon(small_capture, method, **kw)
     prefix = str(tmp_path / "v")
     written = vol.write_views(prefix)
     assert prefix + "_front.png" in written
@@ -52,3 +53,26 @@ def test_views_match_the_png_files(small_capture, tmp_path, method):
     d = views["depth"]
     ref = np.where(np.isnan(d), 0.0, 0.1 + 0.9 * (z[-1] - d) / (z[-1] - z[0]))
     assert np.abs(png - ref).max() <= 0.5 / 255 + 1e-6
+
+
+def test_perspective_views_are_on_the_wall_frame(small_capture):
+    """A perspective volume's planes have their own lateral axes (info['perspective']['scale']): its
+    views show wall_frame(), every plane at its true positions on the x, y spacing."""
+    vol = nlos.recon(small_capture, "rsd-perspective", perspective_alpha=0.5)
+    scale = np.asarray(vol.info["perspective"]["scale"])
+    w = vol.wall_frame()
+    assert "perspective" not in w.info and w.info["wall_frame"]["scale"] == list(scale)
+    nx, ny, nz = vol.shape
+    x, wx = np.asarray(vol.x), np.asarray(w.x)
+    dx = x[1] - x[0]
+    assert w.shape[2] == nz and w.shape[0] > nx
+    assert np.allclose(np.diff(wx), dx)                                        # the x spacing
+    assert np.isclose(wx[0], x[nx // 2] - np.floor((nx // 2) * scale.max() + 1e-9) * dx)  # the widest plane
+    # The nearest plane (scale 1) is copied where the axes coincide.
+    i0 = int(np.argmin(np.abs(wx - x[0])))
+    j0 = int(np.argmin(np.abs(np.asarray(w.y) - vol.y[0])))
+    assert np.array_equal(w.data[i0:i0 + nx, j0:j0 + ny, 0], vol.data[:, :, 0])
+    views = vol.views()
+    assert views["front"].shape == (w.shape[1], w.shape[0])
+    for name, a in w.views().items():
+        assert np.array_equal(a, views[name], equal_nan=True), name
