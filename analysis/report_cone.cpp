@@ -166,6 +166,13 @@ nlohmann::json run_cone_report(const ConeReportOptions& o) {
     return j;
 }
 
+namespace {
+const char* const kEnergyNormalisation =
+    "Parseval: energy = sum over the band of |DFT|^2 / N (N voxels in the box), total_energy the same over every "
+    "frequency (= the Hann-tapered box's sum of squares), both in (voxel value)^2 summed over voxels, so energy / "
+    "total_energy is the fraction in the band; untapered_energy: the box's sum of squares without the taper";
+}  // namespace
+
 nlohmann::json run_visibility_report(const VisibilityReportOptions& o) {
     Layout l = build_layout(o.layout);
     validate_point(o.feature.p, "--point");
@@ -228,6 +235,8 @@ nlohmann::json run_visibility_report(const VisibilityReportOptions& o) {
             {"energy", rc.value},
             {"relative", rc.relative},
             {"total_energy", rc.total},
+            {"untapered_energy", rc.untapered},
+            {"energy_normalisation", kEnergyNormalisation},
             {"psi_half_deg", json_number(rc.psi_half_deg)}};
         plot.push_back({psi, rc.relative, 0.85f, 0.1f, 0.1f});
     }
@@ -244,6 +253,8 @@ nlohmann::json run_visibility_report(const VisibilityReportOptions& o) {
                         {"energy", vc.value},
                         {"relative", vc.relative},
                         {"total_energy", vc.total},
+                        {"untapered_energy", vc.untapered},
+                        {"energy_normalisation", kEnergyNormalisation},
                         {"psi_half_deg", json_number(vc.psi_half_deg)}};
         plot.push_back({psi, vc.relative, 0.1f, 0.3f, 0.85f});
     }

@@ -82,21 +82,27 @@ double feature_value(const Feature& f, const Frame& fr, const Vec3& d, double si
     return 0.0;
 }
 
-// Energy of |volume| (time-summed for 4D) in the spatial-frequency shell [f_lo, f_hi] after a Hann
-// taper; `total` gets the untapered sum of squares.
-double band_energy(const Volume& v, double f_lo, double f_hi, double& total) {
+// Energy of the volume (time-summed for 4D) in the spatial-frequency shell [f_lo, f_hi] after a
+// Hann taper, by Parseval on one scale with `total`: sum over the shell of |FFT|^2 / N (N the
+// number of voxels), so that summed over every frequency it equals `total`, the tapered box's
+// plain sum of squares; `untapered` gets the sum of squares without the taper. Units: (voxel
+// value)^2 summed over voxels.
+double band_energy(const Volume& v, double f_lo, double f_hi, double& total, double& untapered) {
     std::size_t nx = v.nx(), ny = v.ny(), nz = v.nz(), nvox = v.voxels();
     if (nx < 2 || ny < 2 || nz < 2) throw InputError("volume", "the scored box needs at least 2 voxels per axis");
     FftBuffer buf(nvox);
     auto taper = [](std::size_t i, std::size_t n) { return hann(i, n); };
     total = 0;
+    untapered = 0;
     for (std::size_t ix = 0; ix < nx; ++ix)
         for (std::size_t iy = 0; iy < ny; ++iy)
             for (std::size_t iz = 0; iz < nz; ++iz) {
                 double s = 0;
                 for (std::size_t it = 0; it < v.nt(); ++it) s += v.data[it * nvox + (ix * ny + iy) * nz + iz];
-                total += s * s;
-                buf[(ix * ny + iy) * nz + iz] = cfloat(float(s * taper(ix, nx) * taper(iy, ny) * taper(iz, nz)), 0.f);
+                untapered += s * s;
+                float st = float(s * taper(ix, nx) * taper(iy, ny) * taper(iz, nz));
+                total += double(st) * double(st);  // what the transform sees
+                buf[(ix * ny + iy) * nz + iz] = cfloat(st, 0.f);
             }
     FftPlan plan({int(nx), int(ny), int(nz)}, 1, buf.data(), buf.data(), FFTW_FORWARD);
     plan.execute();
@@ -110,7 +116,7 @@ double band_energy(const Volume& v, double f_lo, double f_hi, double& total) {
                 double r = length(Vec3(fr(ix, nx, dfx), fr(iy, ny, dfy), fr(iz, nz, dfz)));
                 if (r >= f_lo && r <= f_hi) e += std::norm(buf[(ix * ny + iy) * nz + iz]);
             }
-    return e;
+    return e / double(nvox);  // Parseval: sum |F|^2 = N sum |f|^2 for the unnormalised forward DFT
 }
 
 }  // namespace
@@ -228,16 +234,22 @@ AngleCurve recon_patch_curve(const Feature& patch, const ReconVisibilityOptions&
         prm.volume.voxel = o.voxel;
         prm.volume.voxel_z = o.voxel;
         Volume v = method.run(cap, prm);
-        double total = 0;
-        c.value.push_back(box_band_energy(v, patch.p, box, o.f_lo, o.f_hi, total));
+        double total = 0, plain = 0;
+        c.value.push_back(box_band_energy(v, patch.p, box, o.f_lo, o.f_hi, total, &plain));
         c.total.push_back(total);
+        c.untapered.push_back(plain);
         c.psi_deg.push_back(psi);
     }
     finish_curve(c);
     return c;
 }
 
-double box_band_energy(const Volume& v, const Vec3& p, double box, double f_lo, double f_hi, double& total) {
+double box_band_energy(const Volume& v, const Vec3& p, double box, double f_lo, double f_hi, double& total,
+                       double* untapered) {
+    // A perspective volume's planes have their own lateral axes: take the box at the true positions.
+    if (!lateral_scale(v).empty())
+        return box_band_energy(wall_frame(v, p.x - box, p.x + box, p.y - box, p.y + box), p, box, f_lo, f_hi, total,
+                               untapered);
     auto range = [&](const std::vector<double>& a, double c, std::size_t& lo, std::size_t& hi) {
         lo = a.size();
         hi = 0;
@@ -265,7 +277,10 @@ double box_band_energy(const Volume& v, const Vec3& p, double box, double f_lo, 
                 for (std::size_t it = 0; it < v.nt(); ++it) s += v.data[it * nvox + (ix * v.ny() + iy) * v.nz() + iz];
                 c.at(ix - x0, iy - y0, iz - z0) = float(s);
             }
-    return band_energy(c, f_lo, f_hi, total);
+    double plain = 0;
+    double e = band_energy(c, f_lo, f_hi, total, plain);
+    if (untapered) *untapered = plain;
+    return e;
 }
 
 AngleCurve volume_patch_curve(const std::vector<Volume>& volumes, const std::vector<double>& psi_deg, const Vec3& p,
@@ -274,10 +289,11 @@ AngleCurve volume_patch_curve(const std::vector<Volume>& volumes, const std::vec
         throw InputError("--volumes", "need one volume per rotation angle (--psi)");
     AngleCurve c;
     for (std::size_t i = 0; i < volumes.size(); ++i) {
-        double total = 0;
+        double total = 0, plain = 0;
         c.psi_deg.push_back(psi_deg[i]);
-        c.value.push_back(box_band_energy(volumes[i], p, box, f_lo, f_hi, total));
+        c.value.push_back(box_band_energy(volumes[i], p, box, f_lo, f_hi, total, &plain));
         c.total.push_back(total);
+        c.untapered.push_back(plain);
     }
     finish_curve(c);
     return c;

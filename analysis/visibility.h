@@ -56,8 +56,10 @@ SpectralVisibility spectral_visibility(const Feature& f, const Layout& layout, c
 // Curve of a quantity E(psi) and the angle where it first falls to half of E(psi_0).
 struct AngleCurve {
     std::vector<double> psi_deg, value, relative;
-    std::vector<double> total;  // reconstructions: the box's whole energy, every frequency
-    double psi_half_deg = -1;   // -1: never halves within the sweep
+    // Reconstructions: the tapered box's whole energy (every frequency), on value's scale, so
+    // value / total is the fraction in the band; and the box's sum of squares without the taper.
+    std::vector<double> total, untapered;
+    double psi_half_deg = -1;  // -1: never halves within the sweep
 };
 // Linear interpolation of the first crossing of relative = 0.5.
 void finish_curve(AngleCurve& c);
@@ -90,9 +92,15 @@ struct ReconVisibilityOptions {
 AngleCurve recon_patch_curve(const Feature& patch, const ReconVisibilityOptions& o, const std::vector<double>& psi_deg);
 
 // Energy of the part of v within the cube of half-side `box` around p, in the spatial-frequency
-// shell [f_lo, f_hi] after a Hann taper (the measure recon_patch_curve uses); `total` gets the
-// box's plain sum of squares. InputError when the box holds fewer than 2 voxels per axis.
-double box_band_energy(const Volume& v, const Vec3& p, double box, double f_lo, double f_hi, double& total);
+// shell [f_lo, f_hi] after a Hann taper (the measure recon_patch_curve uses), normalised by
+// Parseval: sum over the shell of |DFT|^2 / N (N voxels in the box), in (voxel value)^2 summed over
+// voxels. `total` gets the same over every frequency, i.e. the tapered box's sum of squares, so
+// energy <= total and energy / total is the fraction in the band; `untapered`, if given, the box's
+// sum of squares without the taper. A perspective volume (info.perspective.scale) is taken at its
+// planes' true positions (core/volume.h's wall_frame). InputError when the box holds fewer than 2
+// voxels per axis.
+double box_band_energy(const Volume& v, const Vec3& p, double box, double f_lo, double f_hi, double& total,
+                       double* untapered = nullptr);
 
 // E(psi) from existing reconstructions (e.g. rendered captures of the rotated patch), one volume
 // per angle, scored as box_band_energy.

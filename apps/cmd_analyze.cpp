@@ -109,6 +109,12 @@ Report add_visibility(CLI::App& app) {
     VisibilityReportOptions& o = a->o;
     CLI::App* v =
         app.add_subcommand("visibility", "Feature visibility under rotation: cone prediction and reconstructions");
+    v->footer(
+        "Reconstructions (--method, --volumes) are scored in the JSON by the energy of the Hann-tapered box around "
+        "--point in the --recon-band shell, normalised by Parseval: energy = sum over the band of |DFT|^2 / N "
+        "(N voxels in the box); total_energy is the same over every frequency (the tapered box's sum of squares), "
+        "so energy <= total_energy, both in (voxel value)^2 summed over voxels; untapered_energy is the box's sum "
+        "of squares without the taper. A perspective volume is taken at its planes' true positions.");
     add_layout(v, o.layout);
     v->add_option("--feature", a->feature, "Feature: patch | edge | corner | gap | curved")->capture_default_str();
     v->add_option("--point", a->point, "Feature centre x,y,z")->delimiter(',')->expected(3)->capture_default_str();
@@ -138,7 +144,8 @@ Report add_visibility(CLI::App& app) {
         ->capture_default_str();
     v->add_option("--pulse-fwhm", o.recon.pulse_fwhm, "Synthetic pulse FWHM (metres of path)")->capture_default_str();
     v->add_option("--delta-t", o.recon.delta_t, "Synthetic bin width (metres of path)")->capture_default_str();
-    v->add_option("--volumes", o.volumes, "Reconstructions of the rotated patch, one per --psi (e.g. rendered)")
+    v->add_option("--volumes", o.volumes,
+                  "Reconstructions of the rotated patch, one per --psi (e.g. rendered); energies as the footer says")
         ->delimiter(',');
     v->add_option("--out", o.out, "Output prefix")->capture_default_str();
     return {v, [a] { return run_visibility(*a); }};

@@ -535,7 +535,7 @@ def fig57():
     curves = {}
     for m in methods:
         e = np.array(vis[m]["volumes"]["energy"], dtype=np.float64)
-        tot = np.array(vis[m]["volumes"]["total_energy"], dtype=np.float64)
+        tot = np.array(vis[m]["volumes"]["untapered_energy"], dtype=np.float64)  # the box's plain sum of squares
         # Front-view halves: the S's part at x > 0 and x < 0 (its +x side keeps normals inside longer:
         # positive yaw turns the normal toward -x, and the +x side's normal line meets the wall nearer
         # the centre).

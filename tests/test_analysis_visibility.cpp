@@ -7,6 +7,8 @@
 
 #include "analysis/visibility.h"
 #include "core/error.h"
+#include "core/units.h"
+#include "core/volume.h"
 #include "recon/method.h"
 
 using namespace nlos;
@@ -152,4 +154,37 @@ TEST_CASE("three patches (Fig. 5.1, 5.8): parallel patches, only the one whose n
     CHECK_FALSE(vc.normal_visible);
     CHECK(va.fraction > 0.8);
     CHECK(vc.fraction < 0.1);
+}
+
+TEST_CASE("box energies are on one scale: Parseval for a field wholly inside the band", "[visibility]") {
+    // cos(2 pi k0 ix / n) along x, constant along y and z, under the Hann taper: hann(i, n) = 1/2 -
+    // 1/2 cos(2 pi (i + 1/2) / n) has DFT bins 0 and +-1 only, so the tapered field's spectrum lies
+    // on kx = +-k0 + {-1, 0, 1}, ky, kz in {-1, 0, 1}: radii 7 to sqrt(83) bins for k0 = 8, wholly
+    // inside [5, 11] bins and wholly outside [12, 15]. Parseval: the band's energy equals the tapered
+    // box's sum of squares (total), to the float FFT's rounding (~ eps log2 N ~ 1e-6 relative).
+    const std::size_t n = 32, k0 = 8;
+    const double d = 0.01, df = 1 / (n * d);
+    Volume v;
+    v.x = linspace(-0.155, 0.155, n);
+    v.y = v.x;
+    v.z = linspace(0.645, 0.955, n);
+    v.allocate();
+    for (std::size_t ix = 0; ix < n; ++ix)
+        for (std::size_t iy = 0; iy < n; ++iy)
+            for (std::size_t iz = 0; iz < n; ++iz) v.at(ix, iy, iz) = float(std::cos(2 * kPi * k0 * ix / double(n)));
+    const Vec3 centre(0, 0, 0.8);
+    double total = 0, plain = 0;
+    double e = box_band_energy(v, centre, 1.0, 5 * df, 11 * df, total, &plain);
+    std::printf("in band: energy %.9g, total %.9g, untapered %.9g\n", e, total, plain);
+    CHECK(e == Approx(total).epsilon(1e-5));
+    CHECK(plain == Approx(0.5 * n * n * n).epsilon(1e-6));  // sum of cos^2 over whole periods: N / 2
+    // The tapered sum of squares: (sum hann^2)^3 / 2 ... = (3n/8)^2 (3n/16) for the cos axis.
+    CHECK(total == Approx(std::pow(3.0 * n / 8, 2) * (3.0 * n / 16)).epsilon(1e-5));
+    double e_out = box_band_energy(v, centre, 1.0, 12 * df, 15 * df, total);
+    CHECK(e_out < 1e-9 * total);
+    // Energies scale as the square of the field; E(psi) / E(0) ratios do not depend on the scale.
+    for (auto& x : v.data) x *= 2;
+    double total2 = 0;
+    CHECK(box_band_energy(v, centre, 1.0, 5 * df, 11 * df, total2) == Approx(4 * e).epsilon(1e-5));
+    CHECK(total2 == Approx(4 * total).epsilon(1e-6));
 }
