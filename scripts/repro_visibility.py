@@ -24,7 +24,8 @@ the folder `python` beside --nlos):
     /usr/bin/python3 scripts/repro_visibility.py --nlos PATH/nlos --out out/figures/visibility [--quick|--full]
 Writes docs/images/repro_visibility_*.png and OUT/section.md (copied to docs/reproduction_visibility.md).
 
-Run time on the 2-core development VM (shared): --quick (psi every 5 deg, 13 angles) RUNTIME_QUICK;
+Run time on the 2-core development VM (shared): --quick (psi every 5 deg, 13 angles) 209 s at load average 5.5 (about 100 s of it the
+reconstructions, 57 s the scoring);
 --full (psi every 2.5 deg, 25 angles; renders at 4096 paths a point beside 1024; the patch's point
 lattice at 2.5 mm beside 5 mm) RUNTIME_FULL. The fragment's first line records each run's time.
 """
@@ -429,7 +430,7 @@ for ax, m in zip(axs, METHODS):
     ax.set_xlabel("ψ (deg)")
     ax.set_xlim(0, 60)
     ax.set_ylim(0, 1.15)
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=6.5, loc="center right", framealpha=0.9)
 axs[0].set_ylabel("E(ψ) / E(0)")
 fig.suptitle("The rotating 0.2 m patch at 0.8 m, confocal 48 × 48 on a 1 m wall: one cause at a time", fontsize=10)
 fig.tight_layout()
@@ -663,10 +664,10 @@ L.append("**So:** from the README's 33.2° to the rendered fbp's " + f"{h('rende
          "leaves it) and, for lct and rsd, the methods themselves weigh the aperture's edge less, and the patch fades "
          "that much earlier.")
 L.append("")
-L.append("**Numbers that differ from the README's:** `scripts/visibility_experiment.sh` run with the current build gives "
-         f"ψ½ {res['rendered_fbp']['half_ten']:.1f}° (fbp) and {res['rendered_lct']['half_ten']:.1f}° (lct) at its 10° "
-         "steps, the values this script's rendered volumes give at 10° (the README records 29.9° and 24.6° from an "
-         f"earlier build). lct's 24.6° is what --snr 0.1 (its former default) gives: {res['rendered_lct_snr0.1']['half_ten']:.1f}° "
+L.append("**Numbers that differ from the README's:** the rendered volumes scored at `scripts/visibility_experiment.sh`'s "
+         f"10° steps (its configs and recon options) give ψ½ {res['rendered_fbp']['half_ten']:.1f}° (fbp) and "
+         f"{res['rendered_lct']['half_ten']:.1f}° (lct); the README records 29.9° and 24.6° from an earlier build "
+         "(`NLOS=<this build> scripts/visibility_experiment.sh fbp|lct`, run by hand, printed the same as this script). lct's 24.6° is what --snr 0.1 (its former default) gives: {res['rendered_lct_snr0.1']['half_ten']:.1f}° "
          "at 10° steps here.")
 L.append("")
 tm = R["timers"]
