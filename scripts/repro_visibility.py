@@ -27,7 +27,7 @@ Writes docs/images/repro_visibility_*.png and OUT/section.md (copied to docs/rep
 Run time on the 2-core development VM (shared): --quick (psi every 5 deg, 13 angles) 209 s at load average 5.5 (about 100 s of it the
 reconstructions, 57 s the scoring);
 --full (psi every 2.5 deg, 25 angles; renders at 4096 paths a point beside 1024; the patch's point
-lattice at 2.5 mm beside 5 mm) RUNTIME_FULL. The fragment's first line records each run's time.
+lattice at 2.5 mm beside 5 mm) 503 s at load average 5.5. The fragment's first line records each run's time.
 """
 import argparse
 import json
