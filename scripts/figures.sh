@@ -3,14 +3,15 @@
 # analyses (`nlos analyze`) into out/figures/, drawn by scripts/reproduction.py into
 # docs/images/repro_*.png and docs/reproduction.md; then the pages rendered and reconstructed by
 # scripts/repro_<topic>.py (Ch. 2 and 3 and the rotating S; the room comparison; the PSF from
-# point targets; multibounce light) into docs/reproduction_<topic>.md. Each figure: the command, our numbers, the
+# point targets; multibounce light; the rotating patch's gap to the cone) into
+# docs/reproduction_<topic>.md. Each figure: the command, our numbers, the
 # thesis's value or claim beside them, and whether it holds.
 #
 # Usage: scripts/figures.sh [--quick|--full]      (NLOS=path/to/nlos to use another build)
 #   --quick (default) coarse numerical MTFs (32^3 voxels, 20 cycles/m of path), a small
 #           exhaustive layout, the rotating-patch figure (Fig. 5.7) taken from the committed
 #           docs/images/visibility_patch.png, and each page's quick mode; about 16 minutes on a
-#           2-core machine (analyses 6 min, ch23 1-2, room 6, psf 3, multibounce 1-2).
+#           2-core machine (analyses 6 min, ch23 1-2, room 6, psf 3, multibounce 1-2, visibility 3-4).
 #   --full  the analyses' default MTF resolution (64^3 voxels, 45 cycles/m), finer PSF spectra and
 #           maps, a denser exhaustive layout, and the rendered rotating-patch experiment
 #           (scripts/visibility_experiment.sh lct and fbp) redrawn into visibility_patch.png.
@@ -40,7 +41,7 @@ else
   MTF=(--n 64 --nu 45); PSF_N=64; MAP=24; EXH=5,5; WDF_N="512 1024"
 fi
 log() { echo "[$(( $(date +%s) - T0 )) s] $*" >&2; }
-PAGES="ch23 room psf multibounce"
+PAGES="ch23 room psf multibounce visibility"
 
 # Fig. 5.3 / 5.9: local MTFs at five points under a 0.5 m aperture (depth and lateral offset vary),
 # planar (PRT) and spherical (SRT) on the confocal layout, elliptical (ERT) with one laser at the

@@ -814,7 +814,11 @@ PAGES = [("reproduction_ch23.md", "Fig. 2.5, 3.2, 5.7",
          ("reproduction_multibounce.md", "Eq. 5.9; interreflections",
           "a corner and a room without its far wall where the 4th and 5th bounces carry 16–37 % of the light: "
           "the per-order captures and their rsd and lct reconstructions side by side, and the renderer's "
-          "orders 4 and 5 checked against an independent quadrature (python/tests/test_render_multibounce.py)")]
+          "orders 4 and 5 checked against an independent quadrature (python/tests/test_render_multibounce.py)"),
+         ("reproduction_visibility.md", "Fig. 5.7: why E(ψ) falls faster than the cone",
+          "the rotating patch's gap to the cone's prediction taken apart one cause at a time: the cone's angular "
+          "sampling, the scored band, the method, the falloff, the cosines at the patch and at the wall, the "
+          "renderer against the measurement equation, the wall sampling, the patch size")]
 
 
 def pages_section():
