@@ -43,6 +43,7 @@ struct VisibilityReportOptions {
     std::string method;  // non-empty: also the reconstruction experiment (synthetic point clouds)
     ReconVisibilityOptions recon;
     std::vector<std::string> volumes;  // non-empty: reconstructions (one per psi) scored the same way
+    std::vector<double> spectra_psi;   // angles whose k_y = 0 spectrum slice goes into the JSON
     std::string out = "visibility";
 };
 nlohmann::json run_visibility_report(const VisibilityReportOptions& o);

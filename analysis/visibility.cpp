@@ -121,7 +121,8 @@ double band_energy(const Volume& v, double f_lo, double f_hi, double& total, dou
 
 }  // namespace
 
-SpectralVisibility spectral_visibility(const Feature& f, const Layout& layout, const SpectralOptions& o) {
+SpectralVisibility spectral_visibility(const Feature& f, const Layout& layout, const SpectralOptions& o,
+                                       SpectrumSlice* slice) {
     validate_layout(layout, "layout");
     validate_point(f.p, "feature point");
     if (!(o.window > 0) || f.p.z <= 0.5 * o.window)
@@ -160,6 +161,20 @@ SpectralVisibility spectral_visibility(const Feature& f, const Layout& layout, c
                 if (cone.contains_direction(fq)) inside += e;
             }
     out.fraction = total > 0 ? inside / total : 0;
+    if (slice) {
+        slice->n = n;
+        slice->df = df;
+        slice->power.assign(n * n, 0.0f);
+        slice->cone.assign(n * n, 0);
+        for (std::size_t iz = 0; iz < n; ++iz)
+            for (std::size_t ix = 0; ix < n; ++ix) {
+                // centred index c = i - n/2 is FFT index (c + n) mod n
+                const std::size_t fx = (ix + n / 2) % n, fz = (iz + n / 2) % n;
+                slice->power[iz * n + ix] = static_cast<float>(std::norm(buf[(fx * n + 0) * n + fz]));
+                const Vec3 fq(freq(fx), 0.0, freq(fz));
+                slice->cone[iz * n + ix] = length(fq) > 0 && cone.contains_direction(fq) ? 1 : 0;
+            }
+    }
     out.normal_visible = cone.contains_direction(f.n);
     out.normal_margin_deg = cone.direction_margin_deg(f.n);
     return out;

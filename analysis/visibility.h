@@ -3,6 +3,7 @@
 // criterion, and the same measured on reconstructions of a rotating patch.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -48,10 +49,21 @@ struct SpectralVisibility {
     double normal_margin_deg = 0;
 };
 
+// The k_y = 0 plane of the feature's spectrum (the plane the rotation about y turns the normal in):
+// n x n values, row iz (k_z) by column ix (k_x), both axes k = (i - n/2) * df cycles/m (centred).
+struct SpectrumSlice {
+    std::size_t n = 0;
+    double df = 0;                   // cycles per metre between samples
+    std::vector<float> power;        // |F|^2, [iz * n + ix]
+    std::vector<std::uint8_t> cone;  // 1 where the direction (k_x, 0, k_z) lies inside the analytic cone
+};
+
 // Rasterises the feature into a tapered cube around f.p (thickness 1 voxel), FFTs it and
 // integrates |F|^2 inside and outside the analytic cone of `layout` at f.p. InputError for an
 // empty layout, p on the wall, a window reaching the wall or a band beyond the voxel Nyquist.
-SpectralVisibility spectral_visibility(const Feature& f, const Layout& layout, const SpectralOptions& o);
+// slice: also the k_y = 0 plane of |F|^2 and the cone's mask there.
+SpectralVisibility spectral_visibility(const Feature& f, const Layout& layout, const SpectralOptions& o,
+                                       SpectrumSlice* slice = nullptr);
 
 // Curve of a quantity E(psi) and the angle where it first falls to half of E(psi_0).
 struct AngleCurve {

@@ -147,6 +147,10 @@ Report add_visibility(CLI::App& app) {
     v->add_option("--volumes", o.volumes,
                   "Reconstructions of the rotated patch, one per --psi (e.g. rendered); energies as the footer says")
         ->delimiter(',');
+    v->add_option("--spectra", o.spectra_psi,
+                  "Also write the feature's spectrum in the k_y = 0 plane, with the cone's mask, at these angles "
+                  "(deg) into the JSON (\"spectra\")")
+        ->delimiter(',');
     v->add_option("--out", o.out, "Output prefix")->capture_default_str();
     return {v, [a] { return run_visibility(*a); }};
 }

@@ -75,7 +75,8 @@ done
 # Fig. 5.4: in-cone spectral energy of the local features under rotation (1 m confocal aperture, 1 m deep).
 log "Fig. 5.4: features"
 for f in patch edge corner gap curved; do
-  $NLOS analyze visibility --layout confocal --aperture 1,1 --feature $f --point 0,0,1 --size 0.1 --out $OUT/features/$f >/dev/null
+  $NLOS analyze visibility --layout confocal --aperture 1,1 --feature $f --point 0,0,1 --size 0.1 --spectra 0,60 \
+    --out $OUT/features/$f >/dev/null
 done
 
 # Fig. 5.6: invisible walls (2D confocal data of walls at angle theta).

@@ -372,6 +372,32 @@ def features_section():
                  fontsize=8)
     fig.tight_layout()
     img = save(fig, "repro_features.png")
+    # The spectra (the thesis's panels): |F|^2 in the k_y = 0 plane at the angles the script asked
+    # for (--spectra), log scale per panel, the band's shell (dotted) and the cone's mask (contour).
+    SP = {f: D[f]["spectra"]["slices"] for f in F}
+    angles = [sl["psi_deg"] for sl in SP["patch"]]
+    fig, axs = plt.subplots(len(angles), len(F), figsize=(2.1 * len(F), 2.2 * len(angles)), squeeze=False)
+    for r, a in enumerate(angles):
+        for c, f in enumerate(F):
+            sl = SP[f][r]
+            k = np.array(sl["k_cycles_per_m"])
+            P = np.array(sl["power"], dtype=float)
+            ax = axs[r][c]
+            ext = (k[0], k[-1], k[0], k[-1])
+            ax.imshow(np.log10(P / P.max() + 1e-6), origin="lower", extent=ext, cmap="magma", vmin=-4, vmax=0)
+            ax.contour(k, k, np.array(sl["in_cone"], dtype=float), levels=[0.5], colors="c", linewidths=0.8)
+            for rad in sl["band_cycles_per_m"]:
+                t = np.linspace(0, 2 * np.pi, 200)
+                ax.plot(rad * np.cos(t), rad * np.sin(t), "w:", lw=0.6)
+            ax.set_xlim(k[0], k[-1]); ax.set_ylim(k[0], k[-1])
+            ax.set_title(f"{f}, ψ = {a:g}°: {sl['fraction']:.2g} in cone", fontsize=7)
+            ax.tick_params(labelsize=6)
+            if c == 0:
+                ax.set_ylabel("k_z (cycles/m)", fontsize=7)
+            if r == len(angles) - 1:
+                ax.set_xlabel("k_x (cycles/m)", fontsize=7)
+    fig.tight_layout()
+    img_sp = save(fig, "repro_features_spectra.png")
     psi = D["patch"]["psi_deg"]
     cols = [i for i, x in enumerate(psi) if x in (0, 20, 30, 40, 60)]
     rows = [[f] + [f"{D[f]['predicted']['fraction'][i]:.3g}" for i in cols] for f in F]
@@ -402,8 +428,14 @@ the corner {last['corner']:.2g} ({keep['corner']:.2g}), the gap {last['gap']:.2g
 {last['curved']:.2g} ({keep['curved']:.2g}). Every broader feature keeps {'a larger' if broad else 'not always a larger'} share than the patch, the {max(F, key=lambda f: keep[f])} most;
 the 0.1 m patch itself keeps a few per cent, presumably because its own borders are edges. No feature keeps
 most of its energy: "partially reconstructible" is what the numbers support.
-**Not drawn:** the spectra themselves (the thesis's panels): `analyze visibility` writes the in-cone
-fractions, not the feature spectra, so this figure shows the fractions only.
+
+![feature spectra]({img_sp})
+
+The spectra themselves, as the thesis's panels draw them (`--spectra {','.join(f'{a:g}' for a in angles)}`: |F|² in the
+k_y = 0 plane, the plane the rotation turns the normal in, log scale from its maximum down to 10⁻⁴;
+dotted: the band's shell; cyan: the analytic cone's boundary). The patch's spectrum is the line along
+its normal, which the rotation carries out of the cone; the edge, corner, gap and curved feature
+spread energy off that line, part of it inside the cone at every angle.
 """
 
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analysis/cone.h"
 #include "analysis/visibility.h"
 #include "core/error.h"
 #include "core/units.h"
@@ -187,4 +188,47 @@ TEST_CASE("box energies are on one scale: Parseval for a field wholly inside the
     double total2 = 0;
     CHECK(box_band_energy(v, centre, 1.0, 5 * df, 11 * df, total2) == Approx(4 * e).epsilon(1e-5));
     CHECK(total2 == Approx(4 * total).epsilon(1e-6));
+}
+
+TEST_CASE("a plate's spectrum slice lies along its normal, and the cone mask is the cone's", "[analysis][visibility]") {
+    // A thin square plate's spectrum is a line through the origin along its normal (its transform
+    // across the plate is flat over the voxel's band, along it a sinc of width 1 / size). Rotated
+    // about y by psi, the principal axis of |F|^2 in the k_y = 0 plane (the eigenvector of
+    // sum |F|^2 k k^T over the band's shell) turns with the normal. Tolerance: one angular sample
+    // of the slice at the shell's inner radius, atan(df / f_lo).
+    Layout l = confocal_layout(1.0, 1.0, 32, 32);
+    SpectralOptions o;
+    for (double psi : {0.0, 20.0, 40.0}) {
+        Feature f;
+        f.kind = FeatureKind::Patch;
+        f.p = {0, 0, 1};
+        f.n = rotate_normal(Vec3(0, 0, -1), psi);
+        f.size = 0.1;
+        SpectrumSlice s;
+        SpectralVisibility v = spectral_visibility(f, l, o, &s);
+        REQUIRE(s.n == o.n);
+        REQUIRE(s.power.size() == s.n * s.n);
+        double sxx = 0, szz = 0, sxz = 0;
+        std::size_t inside = 0, agree = 0;
+        for (std::size_t iz = 0; iz < s.n; ++iz)
+            for (std::size_t ix = 0; ix < s.n; ++ix) {
+                const double kx = (double(ix) - double(s.n / 2)) * s.df, kz = (double(iz) - double(s.n / 2)) * s.df;
+                const double r = std::hypot(kx, kz);
+                if (r < v.band_f_lo || r > v.band_f_hi) continue;
+                const double p = s.power[iz * s.n + ix];
+                sxx += p * kx * kx;
+                szz += p * kz * kz;
+                sxz += p * kx * kz;
+                // The mask is the cone's direction test (analysis/cone.h) at this sample.
+                ++inside;
+                ConeAnalysis c = analytic_cone(f.p, l, 8);
+                agree += (s.cone[iz * s.n + ix] == 1) == c.contains_direction(Vec3(kx, 0, kz));
+            }
+        CHECK(agree == inside);
+        // Principal axis angle from the z axis, folded to [0, 90].
+        const double axis = 0.5 * std::atan2(2 * sxz, szz - sxx) * 180 / 3.14159265358979323846;
+        const double tol = std::atan(s.df / v.band_f_lo) * 180 / 3.14159265358979323846;
+        CAPTURE(psi, axis, tol);
+        CHECK(std::abs(std::abs(axis) - psi) < tol);
+    }
 }
