@@ -565,8 +565,10 @@ rotated by ψ = 0…60°, 48 × 48 confocal on a 1 m wall, reconstruct, score E(
         s += "Rerun by this full-mode run:\n\n" + table(["method", "cone prediction ψ½ (deg)", "rendered ψ½ (deg)"], rows) + "\n"
     else:
         s += ("Quick mode does not rerun the rendering: the figure is the committed one, and its rendered "
-              "ψ½ are those the README records for that run (29.9° with FBP, 24.6° with LCT); "
-              "`scripts/figures.sh --full` reruns it. ")
+              "ψ½ are those the README records for that run (29.9° with FBP, 24.6° with LCT, whose snr was "
+              "then 0.1; the current build gives 28.0° and 23.7°); `scripts/figures.sh --full` reruns it. Why the "
+              "rendered curves fall faster than the cone's: [reproduction_visibility.md](reproduction_visibility.md), "
+              "cause by cause. ")
     pr = load("rotating_prediction.json")
     s += (f"The cone's prediction for the same layout, computed by this run (`nlos analyze visibility "
           f"--layout confocal --aperture 1,1 --grid 48,48 --point 0,0,0.8 --size 0.2 --psi 0 10 … 60`): "
@@ -578,7 +580,8 @@ rotated by ψ = 0…60°, 48 × 48 confocal on a 1 m wall, reconstruct, score E(
     else:
         rend = f"29.9° with FBP and 24.6° with LCT in the committed run vs {f1(pr['predicted']['psi_half_deg'])}° predicted"
     summary.append(("5.7", "a rotating patch disappears once its normals point past the aperture",
-                    f"holds: E(ψ)/E(0) falls below one half at ψ½ {rend}"))
+                    f"holds: E(ψ)/E(0) falls below one half at ψ½ {rend}; the gap to the cone, cause by cause, "
+                    "in reproduction_visibility.md"))
     s += f"""
 **The thesis:** the patch is resolved facing the aperture and disappears as it rotates and its normals
 point past the aperture (Sec. 5.5, Fig. 5.7); no angle or energy is given.
