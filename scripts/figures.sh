@@ -10,8 +10,9 @@
 # Usage: scripts/figures.sh [--quick|--full]      (NLOS=path/to/nlos to use another build)
 #   --quick (default) coarse numerical MTFs (32^3 voxels, 20 cycles/m of path), a small
 #           exhaustive layout, the rotating-patch figure (Fig. 5.7) taken from the committed
-#           docs/images/visibility_patch.png, and each page's quick mode; about 16 minutes on a
-#           2-core machine (analyses 6 min, ch23 1-2, room 6, psf 3, multibounce 1-2, visibility 3-4).
+#           docs/images/visibility_patch.png, and each page's quick mode; about 20 minutes on a
+#           2-core machine (1190 s under load: analyses 6 min, ch23 3.5, room 3, psf 2, multibounce
+#           2, visibility 3).
 #   --full  the analyses' default MTF resolution (64^3 voxels, 45 cycles/m), finer PSF spectra and
 #           maps, a denser exhaustive layout, and the rendered rotating-patch experiment
 #           (scripts/visibility_experiment.sh lct and fbp) redrawn into visibility_patch.png.
