@@ -74,7 +74,8 @@ def visibility(out=None, **params):
 
     Keywords: the layout ones of cone(), feature (patch | edge | corner | gap | curved), point,
     normal, size, corner_angle, gap, radius, psi (angles, deg), band (nu_lo, nu_hi), window, n,
-    method, voxel, box, recon_band, pulse_fwhm, delta_t, volumes (volume files, one per psi).
+    method, voxel, box, recon_band, pulse_fwhm, delta_t, volumes (volume files, one per psi),
+    spectra (angles whose k_y = 0 spectrum slice and cone mask go into the result's "spectra").
     """
     return _run("visibility", out, params)
 

@@ -88,6 +88,7 @@ Report visibility_kw(Kwargs& k, py::dict& kw, const std::string& out, std::vecto
     o->recon.delta_t = k.number("delta_t", o->recon.delta_t);
     o->volumes = k.strings("volumes", o->volumes);
     for (auto& v : o->volumes) paths.push_back(v);
+    o->spectra_psi = k.numbers("spectra", o->spectra_psi);
     o->out = out;
     return [o] { return run_visibility_report(*o); };
 }

@@ -165,3 +165,16 @@ def test_every_analyze_option_is_a_keyword():
             getattr(nlos.analyze, what)(*args, not_an_option=1)
         accepted = set(re.search(r"\(accepted: (.*)\)$", str(e.value)).group(1).split(", "))
         assert flags and accepted == expected, what
+
+
+def test_visibility_spectra_as_arrays():
+    """analyze.visibility(spectra=...) gives each angle's k_y = 0 slice: the power peaks on the
+    k_z axis for a patch facing the wall (its spectrum is the line along its normal)."""
+    r = nlos.analyze.visibility(layout="confocal", aperture=(1, 1), feature="patch", point=(0, 0, 1), size=0.1,
+                                psi=[0], spectra=[0])
+    sl = r["spectra"]["slices"][0]
+    P = np.asarray(sl["power"])
+    k = np.asarray(sl["k_cycles_per_m"])
+    assert P.shape == (len(k), len(k)) and np.asarray(sl["in_cone"]).shape == P.shape
+    iz, ix = np.unravel_index(np.argmax(P), P.shape)
+    assert k[ix] == 0
