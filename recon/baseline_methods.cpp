@@ -2,6 +2,7 @@
 // scan type and the memory it will need before any heavy work, runs, resamples its native grid
 // onto the requested one and records every parameter and its run time in Volume.info.
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "core/error.h"
@@ -135,7 +136,11 @@ Volume reconstruct_cube(const Capture& c, const Params& p, const Grid3& g, const
 Volume run_lct(const Capture& c, const Params& p) {
     Timer timer;
     const ThreadLimit limit(p.threads);
-    if (!(p.snr > 0) && !std::isnan(p.snr)) throw InputError("--snr", "must be positive (or auto)");
+    if (!(p.snr > 0 && std::isfinite(p.snr)) && !std::isnan(p.snr)) {  // NaN: auto
+        char got[32];
+        std::snprintf(got, sizeof got, "%g", p.snr);
+        throw InputError("--snr", std::string("must be a positive number or auto, got '") + got + "'");
+    }
     Grid3 g = resolve_volume(c, p.volume);
     LctOptions o;
     o.snr = p.snr;
