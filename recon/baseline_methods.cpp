@@ -41,12 +41,12 @@ nlohmann::json spec_json(const VolumeSpec& s) {
             {"voxel_z", val(s.voxel_z)},         {"counts", {cnt(s.nx), cnt(s.ny), cnt(s.nz)}}};
 }
 
-void record_common(Volume& v, const Capture& c, const Params& p, const Timer& t) {
+// run_time_s is recorded for every method by the method table (recon/registry.cpp).
+void record_common(Volume& v, const Capture& c, const Params& p) {
     v.info["volume_spec"] = spec_json(p.volume);
     v.info["scan_type"] = scan_type_name(c);
     v.info["threads"] = p.threads;
     v.info["volume_shape"] = {v.nx(), v.ny(), v.nz()};
-    v.info["run_time_s"] = t.seconds();
     v.info["peak_memory_bytes"] = peak_memory_bytes();
 }
 
@@ -125,16 +125,14 @@ void cube_to_grid(const Capture& c, const Params& p, const Grid3& g, Extra extra
 
 // lct, fk, pf-lct: the volume of `g` from cube_to_grid, with the common fields recorded.
 template <class Extra, class Reconstruct>
-Volume reconstruct_cube(const Capture& c, const Params& p, const Grid3& g, const Timer& timer, Extra extra,
-                        Reconstruct reconstruct) {
+Volume reconstruct_cube(const Capture& c, const Params& p, const Grid3& g, Extra extra, Reconstruct reconstruct) {
     Volume v = make_volume(g, p);
     cube_to_grid(c, p, g, extra, reconstruct, v);
-    record_common(v, c, p, timer);
+    record_common(v, c, p);
     return v;
 }
 
 Volume run_lct(const Capture& c, const Params& p) {
-    Timer timer;
     const ThreadLimit limit(p.threads);
     if (!(p.snr > 0 && std::isfinite(p.snr)) && !std::isnan(p.snr)) {  // NaN: auto
         char got[32];
@@ -145,25 +143,23 @@ Volume run_lct(const Capture& c, const Params& p) {
     LctOptions o;
     o.snr = p.snr;
     o.compensate_falloff = p.compensate_falloff;
-    return reconstruct_cube(c, p, g, timer, lct_bytes(false), [&](const ConfocalCube& cube, nlohmann::json& info) {
+    return reconstruct_cube(c, p, g, lct_bytes(false), [&](const ConfocalCube& cube, nlohmann::json& info) {
         return lct_reconstruct(cube, o, info);
     });
 }
 
 Volume run_fk(const Capture& c, const Params& p) {
-    Timer timer;
     const ThreadLimit limit(p.threads);
     Grid3 g = resolve_volume(c, p.volume);
     auto fk_bytes = [](std::size_t nx, std::size_t ny, std::size_t n) {
         return fk_memory_bytes(padded_shape(nx, ny, n, 1, 1, 1));
     };
-    return reconstruct_cube(c, p, g, timer, fk_bytes, [&](const ConfocalCube& cube, nlohmann::json& info) {
+    return reconstruct_cube(c, p, g, fk_bytes, [&](const ConfocalCube& cube, nlohmann::json& info) {
         return fk_reconstruct(cube, p.compensate_falloff, info);
     });
 }
 
 Volume run_pf_lct(const Capture& c, const Params& p) {
-    Timer timer;
     const ThreadLimit limit(p.threads);
     Grid3 g = resolve_volume(c, p.volume);
     require_time_domain(c, p.method);
@@ -173,7 +169,7 @@ Volume run_pf_lct(const Capture& c, const Params& p) {
     // Checked before the cube is built: the wall spacing of the (midpoint) grid sets the wavelength.
     double spacing = wall_spacing(c) * (!c.is_confocal() && c.laser_grid.size() == 1 ? 0.5 : 1.0);
     o.wavelength = pf_wavelength(p.wavelength, spacing, c.delta_t, p.allow_aliasing);
-    return reconstruct_cube(c, p, g, timer, lct_bytes(true), [&](const ConfocalCube& cube, nlohmann::json& info) {
+    return reconstruct_cube(c, p, g, lct_bytes(true), [&](const ConfocalCube& cube, nlohmann::json& info) {
         return pf_lct_reconstruct(cube, o, info);
     });
 }
@@ -181,7 +177,6 @@ Volume run_pf_lct(const Capture& c, const Params& p) {
 // bp / fbp: confocal data (and --midpoint) through the light cone (lct_backproject), exact up to
 // its resampling; any other scan, or --direct, by direct ellipsoidal integration.
 Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
-    Timer timer;
     const ThreadLimit limit(p.threads);
     require_time_domain(c, p.method);
     if (filtered && p.filter != "laplacian" && p.filter != "log" && p.filter != "auto")
@@ -218,7 +213,7 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
         }
         fbp_filter(v, filter, sigma, v.info);
     }
-    record_common(v, c, p, timer);
+    record_common(v, c, p);
     return v;
 }
 

@@ -274,7 +274,6 @@ struct MemoryPlan {
 };
 
 Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
-    Timer timer;
     Setup s = make_setup(c, p, o);
     make_planes(o, s);
     const std::size_t nout = s.nout(), nz = s.nz, nsrc = s.nsrc, nsec = s.nsec;
@@ -541,8 +540,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     v.info["background"] = s.background.info();
     v.info["threads"] = s.threads;
     v.info["peak_memory_estimate_bytes"] = mp.bytes;
-    v.info["run_time_s"] = timer.seconds();
-    return v;
+    return v;  // run_time_s: recorded by the method table (recon/registry.cpp)
 }
 
 }  // namespace
