@@ -14,6 +14,32 @@
 using namespace nlos;
 using namespace nlos::analysis;
 
+namespace {
+
+// Ground-truth maps of a 1 m x 1 m wall on a 20 x 20 grid: a square |x|, |y| < half at depth 0.8 m
+// of albedo 0.7, nothing (-1) elsewhere.
+GroundTruthMaps square_ground_truth(double half) {
+    nlohmann::json gt;
+    gt["extent"] = {1.0, 1.0};
+    nlohmann::json depth = nlohmann::json::array(), albedo = nlohmann::json::array();
+    for (int i = 0; i < 20; ++i) {
+        nlohmann::json dr = nlohmann::json::array(), ar = nlohmann::json::array();
+        for (int j = 0; j < 20; ++j) {
+            double px = (i + 0.5) / 20 - 0.5, py = (j + 0.5) / 20 - 0.5;
+            bool hit = std::abs(px) < half && std::abs(py) < half;
+            dr.push_back(hit ? 0.8 : -1.0);
+            ar.push_back(hit ? 0.7 : -1.0);
+        }
+        depth.push_back(dr);
+        albedo.push_back(ar);
+    }
+    gt["depth"] = depth;
+    gt["albedo"] = albedo;
+    return parse_ground_truth(nlohmann::json{{"ground_truth", gt}}, "test");
+}
+
+}  // namespace
+
 TEST_CASE("depth errors of known shifts", "[metrics]") {
     std::vector<float> gt = {1.0f, 1.2f, -1.0f, 0.8f, 1.0f, -1.0f};
     std::vector<float> est = gt;
@@ -98,23 +124,7 @@ TEST_CASE("score a volume against ground-truth maps", "[metrics]") {
             for (std::size_t iy = 0; iy < v.ny(); ++iy)
                 if (std::abs(v.x[ix]) <= 0.25 + 1e-9 && std::abs(v.y[iy]) <= 0.25 + 1e-9) v.at(ix, iy, iz) = 1.0f;
     };
-    nlohmann::json gt;
-    gt["extent"] = {1.0, 1.0};
-    nlohmann::json depth = nlohmann::json::array(), albedo = nlohmann::json::array();
-    for (int i = 0; i < 20; ++i) {
-        nlohmann::json dr = nlohmann::json::array(), ar = nlohmann::json::array();
-        for (int j = 0; j < 20; ++j) {
-            double px = (i + 0.5) / 20 - 0.5, py = (j + 0.5) / 20 - 0.5;
-            bool hit = std::abs(px) < 0.25 && std::abs(py) < 0.25;
-            dr.push_back(hit ? 0.8 : -1.0);
-            ar.push_back(hit ? 0.7 : -1.0);
-        }
-        depth.push_back(dr);
-        albedo.push_back(ar);
-    }
-    gt["depth"] = depth;
-    gt["albedo"] = albedo;
-    GroundTruthMaps maps = parse_ground_truth(nlohmann::json{{"ground_truth", gt}}, "test");
+    GroundTruthMaps maps = square_ground_truth(0.25);
     fill(15);
     VolumeScore s = score_volume(v, maps);
     CHECK(s.depth.count == 100);
@@ -216,23 +226,7 @@ TEST_CASE("a perspective volume scores as the alpha = 1 volume of the same targe
     };
     Volume flat = perspective_volume(1.0, tent), persp = perspective_volume(0.5, tent);
     REQUIRE(lateral_scale(persp)[15] == Approx(1.6));
-    nlohmann::json gt;
-    gt["extent"] = {1.0, 1.0};
-    nlohmann::json depth = nlohmann::json::array(), albedo = nlohmann::json::array();
-    for (int i = 0; i < 20; ++i) {
-        nlohmann::json dr = nlohmann::json::array(), ar = nlohmann::json::array();
-        for (int j = 0; j < 20; ++j) {
-            double px = (i + 0.5) / 20 - 0.5, py = (j + 0.5) / 20 - 0.5;
-            bool hit = std::abs(px) < 0.2 && std::abs(py) < 0.2;
-            dr.push_back(hit ? 0.8 : -1.0);
-            ar.push_back(hit ? 0.7 : -1.0);
-        }
-        depth.push_back(dr);
-        albedo.push_back(ar);
-    }
-    gt["depth"] = depth;
-    gt["albedo"] = albedo;
-    GroundTruthMaps maps = parse_ground_truth(nlohmann::json{{"ground_truth", gt}}, "test");
+    GroundTruthMaps maps = square_ground_truth(0.2);
     VolumeScore sf = score_volume(flat, maps), sp = score_volume(persp, maps);
     std::printf("alpha 1: SSIM %.6f PSNR %.4f dB coverage %.4f; alpha 0.5: SSIM %.6f PSNR %.4f dB coverage %.4f\n",
                 sf.ssim, sf.psnr, sf.depth.coverage, sp.ssim, sp.psnr, sp.depth.coverage);
