@@ -55,6 +55,8 @@ try:
     import nlos  # the Python module (PYTHONPATH=build/python)
 except ImportError as e:
     sys.exit(f"repro_ch23: cannot import the nlos Python module ({e}); set PYTHONPATH=build/python")
+sys.path.insert(0, os.path.join(ROOT, "python", "tests"))
+from test_transient_timing import course_peak  # noqa: E402  (the movie's peak reader, tested there)
 
 
 def run(cmd, cwd=None):
@@ -162,19 +164,9 @@ def fig25():
             if np.any(b < 0) or b.max() - b.min() > dz or not (z[0] <= b.mean() <= z[-1]):
                 continue
             z0 = float(b.mean())
-            k = min(int(np.searchsorted(z, z0)), len(z) - 1)
-            k = max(k, 1)
-            w = (z0 - z[k - 1]) / (z[k] - z[k - 1])
-            course = (1 - w) * P[:, i, j, k - 1] + w * P[:, i, j, k]
-            m = int(np.argmax(course))
-            tp = t[m]
-            if 0 < m < len(t) - 1:
-                y0, y1, y2 = course[m - 1], course[m], course[m + 1]
-                den = y0 - 2 * y1 + y2
-                if den < 0:
-                    tp = t[m] + 0.5 * (y0 - y2) / den * dt
+            tp, amp = course_peak(P, t, z, i, j, z0)
             label = "b" if z0 > 0.9 else ("a" if x[i] > 0 else "c")
-            rows.append((label, x[i], z0, tp, float(course[m])))
+            rows.append((label, x[i], z0, tp, amp))
     if not rows:
         sys.exit("repro_ch23: no scan pixel covered by the ground truth")
     amp_max = max(r[4] for r in rows)
