@@ -553,7 +553,7 @@ middle element convolved in time). Scene: a 90° corner of 0.3 m panels (albedo 
 gap at the apex), one laser spot at (0.15, 0.05, 0), 2 × 2 sensors 0.3 m apart, 200 000 paths a point,
 16 seeds. Here orders 4 and 5 are {ck['share'][4]:.3f} and {ck['share'][5]:.3f} of order 3 (sensor 0);
 {ck['wall_share']:.0%} of order 5 goes through the relay wall. The reference's error is its change on
-halving the elements (n = 24 → 12, m = 24 → 12), the renderer's the seed-to-seed standard error.
+halving the elements (n = 24 → 12, m = 24 → 12), the renderer's its seed-to-seed standard error.
 
 ```sh
 {next(c for c in COMMANDS if '/check/' in c)}   # and seeds 101-115
