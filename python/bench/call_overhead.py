@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Call overhead of nlos.recon(): a 64 x 64 capture reconstructed from Python vs in the CLI's process.
 
-For each method, alternately (so that drift of the machine hits both alike), `repeats` times:
+For each method, `repeats` times, the CLI and a fresh Python process alternately, in alternating
+order (CLI first on even runs, Python first on odd ones), so that drift of the machine and whatever
+the previous process left behind (its freed memory, the page cache) hit both alike:
   CLI     `nlos recon cap.h5 --method M -o vol.h5 --quiet`, a fresh process; its time is the
           method's run time the CLI itself records in the volume (info.run_time_s): the
           reconstruction in the CLI's process, without process start, reading and writing;
@@ -10,7 +12,9 @@ For each method, alternately (so that drift of the machine hits both alike), `re
           (first-touch page faults, FFTW wisdom read from the file), plus everything the binding
           does - keyword parsing, the worker thread, the GIL hand-off, the CLI's prologue
           (threads, FFT policy) and info fields;
-  Python, warm            nlos.recon(cap, M) again and again in this process (a notebook's case);
+  Python, warm            nlos.recon(cap, M) again and again in this process (a notebook's case),
+          after the fresh runs, so that this process's own threads and memory are idle while the
+          fresh processes run;
   in-call overhead        per warm call, its wall time less the method's own run_time_s.
 The overhead is median(Python fresh) / median(CLI) - 1, and the same of the minima (what the runs
 cost when nothing else disturbed them, the better estimate on a shared machine). All use one FFTW
@@ -59,7 +63,7 @@ def main():
     def cli(m):
         subprocess.run([exe, "recon", cap_path, "--method", m, "-o", vol_path, "--quiet"], check=True,
                        stdout=subprocess.DEVNULL)
-        return nlos.read_volume(vol_path).info["run_time_s"]
+        return run_time(vol_path)
 
     def py(m):
         t0 = time.perf_counter()
@@ -87,11 +91,15 @@ def main():
         cli(m)  # warm-up: FFT plans into the wisdom file, page cache
         py(m)
         c, f, fr, p, inner, runs = [], [], [], [], [], []
-        for _ in range(a.repeats):
-            c.append(cli(m))
+        for i in range(a.repeats):
+            if i % 2 == 0:
+                c.append(cli(m))
             wall, run = py_fresh(m)
             f.append(wall)
             fr.append(run)
+            if i % 2 == 1:
+                c.append(cli(m))
+        for _ in range(a.repeats):
             wall, run = py(m)
             p.append(wall)
             runs.append(run)
@@ -122,6 +130,20 @@ def main():
         with open(a.json, "w") as f:
             json.dump(dict(capture_shape=list(cap.shape), repeats=a.repeats, rows=rows, machine=platform(),
                            cores=os.cpu_count()), f, indent=1)
+
+
+def run_time(vol_path):
+    """The method's run time the CLI recorded in the volume, read with h5py when it is there: the
+    module's own read first probes the file in a forked child (core/hdf5_file.cpp), and a fork of
+    this process, with its warm-up's memory, just before a timed fresh process would disturb it."""
+    try:
+        import h5py
+    except ImportError:
+        import nlos
+        return nlos.read_volume(vol_path).info["run_time_s"]
+    with h5py.File(vol_path, "r") as f:
+        info = f["info"][()]
+    return json.loads(info.decode() if isinstance(info, bytes) else info)["run_time_s"]
 
 
 def load():
