@@ -215,6 +215,21 @@ GroundTruthMaps parse_ground_truth(const nlohmann::json& j0, const std::string& 
     return g;
 }
 
+double shape_iou(const std::vector<float>& est, const std::vector<float>& gt, double level) {
+    if (est.size() != gt.size()) throw InputError("metrics", "shape_iou: image sizes differ");
+    float peak = 0;
+    for (float v : est)
+        if (v > peak) peak = v;
+    const double cut = level * peak;
+    std::size_t both = 0, either = 0;
+    for (std::size_t i = 0; i < est.size(); ++i) {
+        const bool a = peak > 0 && est[i] >= cut, b = gt[i] > 0;
+        both += a && b;
+        either += a || b;
+    }
+    return either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
+}
+
 VolumeScore score_volume(const Volume& v0, const GroundTruthMaps& gt, double depth_threshold,
                          const std::vector<BarGroup>& bars) {
     if (v0.voxels() == 0) throw InputError("volume", "empty volume");
@@ -261,6 +276,7 @@ VolumeScore score_volume(const Volume& v0, const GroundTruthMaps& gt, double dep
     s.depth = depth_error(s.est_depth, gt.depth);
     s.psnr = psnr(s.est_image, s.gt_image);
     s.ssim = ssim(s.est_image, s.gt_image, nx, ny);
+    s.iou = shape_iou(s.est_image, s.gt_image);
     if (!bars.empty()) s.resolved_width = resolved_line_width(s.est_image, gt.x, gt.y, bars);
     return s;
 }

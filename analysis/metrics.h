@@ -30,6 +30,13 @@ double psnr(const std::vector<float>& a, const std::vector<float>& b, double pea
 // K1 = 0.01, K2 = 0.03, dynamic range `peak`; windows are renormalised at the borders.
 double ssim(const std::vector<float>& a, const std::vector<float>& b, std::size_t nx, std::size_t ny,
             double peak = 1.0);
+// Intersection over union of two shapes: the estimate's pixels at or above `level` of its maximum
+// against the ground truth's pixels above zero. A shape score where SSIM is a texture one: what
+// stays below the level (noise under half the peak, the usual state of a noisy reconstruction's
+// background) leaves it unchanged, while blur that spreads the shape past its outline, or noise
+// peaks that pass the level, lower it. An estimate without a positive maximum has an empty shape;
+// two empty shapes score 1.
+double shape_iou(const std::vector<float>& est, const std::vector<float>& gt, double level = 0.5);
 // Divides by the maximum (all-zero stays zero); negative values clamp to 0.
 std::vector<float> normalized(const std::vector<float>& v);
 
@@ -64,6 +71,7 @@ GroundTruthMaps parse_ground_truth(const nlohmann::json& j, const std::string& w
 struct VolumeScore {
     DepthError depth;
     double psnr = 0, ssim = 0;
+    double iou = 0;                                     // shape_iou at half the peak
     double resolved_width = -1;                         // only with bar groups
     std::vector<float> est_image, gt_image, est_depth;  // on the ground truth's grid
     bool wall_frame = false;                   // a perspective volume, scored on core/volume.h's wall_frame resampling

@@ -298,7 +298,11 @@ nlohmann::json run_metrics_report(const MetricsReportOptions& o) {
                   {"median_abs_m", json_number(s.depth.median)},
                   {"pixels", s.depth.count},
                   {"coverage", s.depth.coverage}};
-    j["front_projection"] = {{"psnr_db", json_number(s.psnr)}, {"psnr_infinite", std::isinf(s.psnr)}, {"ssim", s.ssim}};
+    j["front_projection"] = {{"psnr_db", json_number(s.psnr)},
+                             {"psnr_infinite", std::isinf(s.psnr)},
+                             {"ssim", s.ssim},
+                             {"shape_iou", s.iou},
+                             {"shape_iou_level", 0.5}};
     if (!bars.empty()) {
         j["bars"] = {
             {"widths_m", o.bar_widths},

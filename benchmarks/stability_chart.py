@@ -41,6 +41,7 @@ BINS, BIN_PS = (256, 64) if Q else (512, 32)
 SPP = 1024 if Q else 4096
 ALL = [lab for lab, _ in cl.METHODS]
 KEYS = ["sweep", "x", "method", "status", "seconds", "depth_rmse_cm", "depth_mae_cm", "coverage", "psnr_db", "ssim",
+        "shape_iou",
         "error"]
 MD_COLS = [("x", "x"), ("method", "method"), ("depth_rmse_cm", "depth RMSE (cm)"), ("coverage", "coverage"),
            ("psnr_db", "PSNR (dB)"), ("ssim", "SSIM"), ("seconds", "time (s)"), ("status", "status")]
@@ -176,19 +177,27 @@ def regularisers():
             rows.append(r)
         os.remove(cap)
     cl.write_csv("stability_regularisers", rows, KEYS)
-    best = {}
+    best = {"ssim": {}, "shape_iou": {}}
     for r in rows:
         if r["status"] == "ok":
             fam = r["method"].split(" ")[0]
-            if (fam, r["x"]) not in best or r["ssim"] > best[(fam, r["x"])]["ssim"]:
-                best[(fam, r["x"])] = r
-    cl.write_pivot("stability_regularisers", rows, "method", "x",
-                   lambda r: f"{cl.fmt(r['depth_rmse_cm'], 2)} / {r['ssim']:.2f}"
-                   + (" **best**" if best.get((r["method"].split(" ")[0], r["x"])) is r else ""),
+            for key, b in best.items():
+                if (fam, r["x"]) not in b or r[key] > b[(fam, r["x"])][key]:
+                    b[(fam, r["x"])] = r
+
+    def cell(r):
+        k = (r["method"].split(" ")[0], r["x"])
+        ssim = f"**{r['ssim']:.2f}**" if best["ssim"].get(k) is r else f"{r['ssim']:.2f}"
+        iou = f"_{r['shape_iou']:.2f}_" if best["shape_iou"].get(k) is r else f"{r['shape_iou']:.2f}"
+        return f"{cl.fmt(r['depth_rmse_cm'], 2)} / {ssim} / {iou}"
+
+    cl.write_pivot("stability_regularisers", rows, "method", "x", cell,
                    f"Regularisers against the noise: letter 4, {GRID}^2, {opt.mode} mode. Exposure captures as in the "
                    f"photon-budget sweep (20 photons/point/ms, ambient 0.01 and dark 0.001 counts/bin/ms, 60 ps "
                    f"jitter); pf-lct's wavelength in wall spacings ({spacing * 100:.2f} cm; default 4x), lct's snr "
-                   f"default auto (Morozov's discrepancy alpha, snr at most 0.8). Cells: depth RMSE (cm) / SSIM; best SSIM per method and capture marked.",
+                   f"default auto (Morozov's discrepancy alpha, snr at most 0.8). Cells: depth RMSE (cm) / SSIM / shape IoU "
+                   f"(the front view above half its peak against the ground truth's outline, analysis/metrics.h "
+                   f"shape_iou); per method and capture the best SSIM in bold, the best IoU in italics.",
                    row_order=[lab for lab, _ in specs])
 
 
@@ -287,8 +296,8 @@ def rotation():
                          timeout=BUDGET * len(specs))
         for line in (txt or "").splitlines():
             f = line.split(",")
-            if len(f) >= 11 and f[0] in vols:
-                vols[f[0]].append((psi, f[1], f"{prefix}_{f[0]}.h5", f[10]))
+            if len(f) >= 12 and f[0] in vols:
+                vols[f[0]].append((psi, f[1], f"{prefix}_{f[0]}.h5", ",".join(f[11:])))
         os.remove(cap)
     pred = None
     for lab in ALL:

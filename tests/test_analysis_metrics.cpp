@@ -9,6 +9,7 @@
 
 #include "analysis/metrics.h"
 #include "core/error.h"
+#include "core/units.h"
 #include "core/volume.h"
 
 using namespace nlos;
@@ -78,6 +79,58 @@ TEST_CASE("PSNR and SSIM of identical, offset and unrelated images", "[metrics]"
     CHECK_THROWS_AS(ssim(a, b, nx, ny + 1), InputError);
 }
 
+TEST_CASE("shape IoU ignores noise below half the peak and falls with blur and with spikes", "[metrics]") {
+    const std::size_t n = 128;
+    std::vector<float> gt(n * n, 0.0f);
+    // A 4 x 4 pixel square, pixels 62..65 on both axes (its centre at 63.5, 63.5).
+    auto in_square = [](std::size_t i) { return i >= 62 && i <= 65; };
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j)
+            if (in_square(i) && in_square(j)) gt[i * n + j] = 1.0f;
+    CHECK(shape_iou(gt, gt) == 1.0);
+    // Noise everywhere, at most 0.4 of the peak: the shape is unchanged, SSIM is not.
+    std::vector<float> noisy = gt;
+    unsigned state = 12345;
+    for (float& v : noisy) {
+        state = state * 1664525u + 1013904223u;
+        v = std::max(v, 0.4f * static_cast<float>(state >> 8) / static_cast<float>(1u << 24));
+    }
+    CHECK(shape_iou(noisy, gt) == 1.0);
+    CHECK(ssim(noisy, gt, n, n) < 0.5);
+    // Ten background spikes at the peak join the shape: 16 / (16 + 10).
+    std::vector<float> spiky = gt;
+    for (std::size_t k = 0; k < 10; ++k) spiky[(10 + 7 * k) * n + 20] = 1.0f;
+    CHECK(shape_iou(spiky, gt) == Approx(16.0 / 26.0).epsilon(1e-12));
+    // Blur by a Gaussian of sigma = 20 pixels: the square becomes (to 1e-3 in sigma) a Gaussian of
+    // sigma' = sqrt(sigma^2 + a^2 / 12), whose half-maximum region is a disc of radius
+    // sigma' sqrt(2 ln 2): IoU = 16 / (pi r^2). The disc's pixel count differs from pi r^2 by less
+    // than its perimeter's pixels, 2 sqrt(2) pi r (the lattice points within a pixel's diagonal
+    // of the circle), the tolerance below.
+    const double sigma = 20.0;
+    std::vector<float> blurred(n * n, 0.0f);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+            double acc = 0;
+            for (std::size_t a = 62; a <= 65; ++a)
+                for (std::size_t b = 62; b <= 65; ++b) {
+                    const double dx = double(i) - double(a), dy = double(j) - double(b);
+                    acc += std::exp(-(dx * dx + dy * dy) / (2 * sigma * sigma));
+                }
+            blurred[i * n + j] = static_cast<float>(acc);
+        }
+    const double sp = std::sqrt(sigma * sigma + 16.0 / 12.0), r = sp * std::sqrt(2 * std::log(2.0));
+    const double disc = kPi * r * r, slack = 2 * std::sqrt(2.0) * kPi * r;
+    const double got = shape_iou(blurred, gt);
+    CHECK(got >= 16.0 / (disc + slack));
+    CHECK(got <= 16.0 / (disc - slack));
+    CHECK(got < 0.02);
+    // Empty shapes: nothing against nothing is 1, a zero estimate against a shape 0.
+    std::vector<float> zero(n * n, 0.0f);
+    CHECK(shape_iou(zero, zero) == 1.0);
+    CHECK(shape_iou(zero, gt) == 0.0);
+    CHECK_THROWS_AS(shape_iou(zero, std::vector<float>(3, 0.0f)), InputError);
+}
+
 TEST_CASE("resolved line width of a Gaussian-blurred bar chart", "[metrics]") {
     std::vector<double> widths = {0.08, 0.05, 0.02};
     auto groups = bar_chart_groups(widths, 3, 0.3, 0.06, 0, 0);
@@ -129,6 +182,8 @@ TEST_CASE("score a volume against ground-truth maps", "[metrics]") {
     VolumeScore s = score_volume(v, maps);
     CHECK(s.depth.count == 100);
     CHECK(s.depth.rmse == Approx(0.0).margin(1e-6));
+    CHECK(s.iou > 0);
+    CHECK(s.iou == shape_iou(s.est_image, s.gt_image));
     fill(17);  // two voxels deeper: every scored pixel is off by 4 cm
     s = score_volume(v, maps);
     CHECK(s.depth.rmse == Approx(0.04).epsilon(1e-5));
