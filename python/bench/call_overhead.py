@@ -22,7 +22,7 @@ wisdom file, filled by a warm-up run of each method first, so nobody measures FF
 timed runs.
 
     PYTHONPATH=build/python python3 python/bench/call_overhead.py [--nlos build/nlos] [--repeats 7]
-        [--methods rsd,lct,...] [--json out.json]
+        [--methods rsd,lct,...] [--json out.json] [--null]
 """
 import argparse
 import json
@@ -46,6 +46,9 @@ def main():
     ap.add_argument("--config", default=os.path.join(SOURCE, "scenes", "stock", "letter4.json"),
                     help="capture config to render (default: the stock letter 4, 64 x 64 confocal, 512 bins)")
     ap.add_argument("--json", help="also write the figures here")
+    ap.add_argument("--null", action="store_true",
+                    help="the null experiment: the CLI against itself in the fresh Python's place (the same "
+                         "schedule), so the overheads and intervals show what the machine's noise alone gives")
     a = ap.parse_args()
 
     work = tempfile.mkdtemp(prefix="nlos-bench-")
@@ -77,6 +80,9 @@ def main():
                   "print(json.dumps([time.perf_counter() - t0, v.info['run_time_s']]))\n")
 
     def py_fresh(m):
+        if a.null:
+            t = cli(m)
+            return [t, t]
         out = subprocess.run([sys.executable, "-c", fresh_code, cap_path, m], check=True, capture_output=True,
                              text=True, env=os.environ).stdout
         return json.loads(out)  # [wall time of the call, the method's own run_time_s]
@@ -84,8 +90,10 @@ def main():
     rows = []
     print(f"capture {cap.shape}, {a.repeats} runs each, machine: {os.cpu_count()} cores, {platform()}")
     print(f"load average at start: {load()}")
-    print("seconds (median / minimum of the runs); overheads relative to the CLI's time of the method")
-    print(f"{'method':16s} {'CLI':>15s} {'Py fresh':>15s} {'overhead':>15s} {'(method)':>8s} {'Py warm':>8s} "
+    print("seconds (median / minimum of the runs); overheads relative to the CLI's time of the method, "
+          "[95 % bootstrap interval of the median's]")
+    print(f"{'method':16s} {'CLI':>15s} {'Py fresh':>15s} {'overhead':>15s} {'95 % interval':>16s} {'(method)':>8s} "
+          f"{'Py warm':>8s} "
           f"{'in-call':>16s}")
     for m in methods:
         cli(m)  # warm-up: FFT plans into the wisdom file, page cache
@@ -113,15 +121,18 @@ def main():
                    python_fresh_method_s=med(fr), python_fresh_in_call_ms=1e3 * med([w - r for w, r in zip(f, fr)]),
                    cli_runs=c, python_fresh_runs=f, python_fresh_method_runs=fr, python_warm_runs=p,
                    python_warm_method_runs=runs)
+        row["overhead_fresh_ci95"] = bootstrap_ci([(c, f)])
         rows.append(row)
+        lo, hi = row["overhead_fresh_ci95"]
         print(f"{m:16s} {mc:7.4f}/{min(c):7.4f} {mf:7.4f}/{min(f):7.4f} {100 * row['overhead_fresh']:6.1f}%/"
-              f"{100 * row['overhead_fresh_min']:6.1f}% {row['python_fresh_method_s']:8.4f} {mp:8.4f} "
-              f"{row['python_in_call_overhead_ms']:6.2f} ms "
+              f"{100 * row['overhead_fresh_min']:6.1f}% [{100 * lo:+5.1f}, {100 * hi:+5.1f}]% "
+              f"{row['python_fresh_method_s']:8.4f} {mp:8.4f} {row['python_in_call_overhead_ms']:6.2f} ms "
               f"{100 * row['python_in_call_overhead']:5.2f}%")
     tc, tf, tcm, tfm = (sum(r[k] for r in rows) for k in ("cli_method_s", "python_fresh_s", "cli_min_s",
                                                           "python_fresh_min_s"))
+    lo, hi = bootstrap_ci([(r["cli_runs"], r["python_fresh_runs"]) for r in rows])
     print(f"{'all':16s} {tc:7.4f}/{tcm:7.4f} {tf:7.4f}/{tfm:7.4f} {100 * (tf / tc - 1):6.1f}%/"
-          f"{100 * (tfm / tcm - 1):6.1f}%")
+          f"{100 * (tfm / tcm - 1):6.1f}% [{100 * lo:+5.1f}, {100 * hi:+5.1f}]%")
     print(f"load average at end: {load()}")
     print("CLI: the method's own time in `nlos recon` (info.run_time_s); Py fresh: nlos.recon() in a new process, "
           "wall time of the call, and (method) the method's own time in it; Py warm: the same call repeated in one process; in-call: what a warm call adds "
@@ -130,6 +141,23 @@ def main():
         with open(a.json, "w") as f:
             json.dump(dict(capture_shape=list(cap.shape), repeats=a.repeats, rows=rows, machine=platform(),
                            cores=os.cpu_count()), f, indent=1)
+
+
+def bootstrap_ci(pairs, draws=4000, seed=1):
+    """95 % bootstrap interval of sum(median(python)) / sum(median(cli)) - 1 over the methods in
+    `pairs` (each (cli_runs, python_runs)), each list resampled with replacement on its own."""
+    import random
+    rnd = random.Random(seed)
+    med = statistics.median
+    out = []
+    for _ in range(draws):
+        sc = sf = 0.0
+        for c, f in pairs:
+            sc += med(rnd.choices(c, k=len(c)))
+            sf += med(rnd.choices(f, k=len(f)))
+        out.append(sf / sc - 1)
+    out.sort()
+    return out[int(0.025 * draws)], out[int(0.975 * draws) - 1]
 
 
 def run_time(vol_path):
