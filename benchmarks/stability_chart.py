@@ -88,14 +88,17 @@ def run_point(sweep, x, cfg, labels=ALL, keys=None, tag=None, extra=()):
 def chart(name, rows, xlabel, title, logx=False, note="", xticks=None, vline=None):
     cl.write_csv(f"stability_{name}", rows, KEYS)
     cl.write_pivot(f"stability_{name}", rows, "method", "x",
-                   lambda r: f"{cl.fmt(r['depth_rmse_cm'], 2)} / {r['ssim']:.2f}",
-                   f"{title}. {opt.mode} mode. {note}. Columns: {xlabel}; cells: depth RMSE (cm) / SSIM.")
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5))
+                   lambda r: f"{cl.fmt(r['depth_rmse_cm'], 2)} / {r['ssim']:.2f} / {cl.fmt(r.get('shape_iou'), 2)}",
+                   f"{title}. {opt.mode} mode. {note}. Columns: {xlabel}; cells: depth RMSE (cm) / SSIM / shape IoU "
+                   f"(SSIM punishes background noise more than blur; the IoU of the view above half its peak "
+                   f"ignores noise below that level: read the two together).")
+    fig, axes = plt.subplots(1, 3, figsize=(18, 5))
     series = []
     for r in rows:
         if r["method"] not in series:
             series.append(r["method"])
-    for ax, key, lab in [(axes[0], "depth_rmse_cm", "depth RMSE (cm, log)"), (axes[1], "ssim", "SSIM of the front projection")]:
+    for ax, key, lab in [(axes[0], "depth_rmse_cm", "depth RMSE (cm, log)"), (axes[1], "ssim", "SSIM of the front projection"),
+                         (axes[2], "shape_iou", "shape IoU of the front projection (above half its peak)")]:
         bad = []
         for m in series:
             c, mk = cl.STYLE.get(m.split(" ")[0], ("k", "o"))
