@@ -64,22 +64,23 @@ for scene in SCENES:
                      "depth_mae_cm": round(100 * met["depth"]["mae_m"], 2),
                      "depth_coverage": round(met["depth"]["coverage"], 3),
                      "psnr_db": round(met["front_projection"]["psnr_db"], 2),
-                     "ssim": round(met["front_projection"]["ssim"], 3), "error": ""})
+                     "ssim": round(met["front_projection"]["ssim"], 3),
+                     "shape_iou": round(met["front_projection"]["shape_iou"], 3), "error": ""})
         print(rows[-1], flush=True)
 
 keys = ["scene", "method", "wall", "bins", "seconds", "peak_mib", "depth_rmse_cm", "depth_mae_cm", "depth_coverage",
-        "psnr_db", "ssim", "error"]
+        "psnr_db", "ssim", "shape_iou", "error"]
 with open(os.path.join(ROOT, "benchmarks", "results", "method_table.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=keys)
     w.writeheader()
     for r in rows:
         w.writerow({k: r.get(k, "") for k in keys})
 with open(os.path.join(ROOT, "benchmarks", "results", "method_table.md"), "w") as f:
-    f.write("| scene | method | wall | bins | time (s) | peak (MiB) | depth RMSE (cm) | depth MAD (cm) | coverage | PSNR (dB) | SSIM |\n")
-    f.write("|---|---|---|---|---|---|---|---|---|---|---|\n")
+    f.write("| scene | method | wall | bins | time (s) | peak (MiB) | depth RMSE (cm) | depth MAD (cm) | coverage | PSNR (dB) | SSIM | shape IoU |\n")
+    f.write("|---|---|---|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
         if r.get("error"):
-            f.write(f"| {r['scene']} | {r['method']} | failed: {r['error']} |||||||||\n")
+            f.write(f"| {r['scene']} | {r['method']} | failed: {r['error']} ||||||||||\n")
         else:
             f.write("| {scene} | {method} | {wall} | {bins} | {seconds} | {peak_mib} | {depth_rmse_cm} | {depth_mae_cm} | "
-                    "{depth_coverage} | {psnr_db} | {ssim} |\n".format(**r))
+                    "{depth_coverage} | {psnr_db} | {ssim} | {shape_iou} |\n".format(**r))
