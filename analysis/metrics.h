@@ -36,7 +36,8 @@ double ssim(const std::vector<float>& a, const std::vector<float>& b, std::size_
 // background) leaves it unchanged, while blur that spreads the shape past its outline, or noise
 // peaks that pass the level, lower it. An estimate without a positive maximum has an empty shape;
 // two empty shapes score 1.
-double shape_iou(const std::vector<float>& est, const std::vector<float>& gt, double level = 0.5);
+constexpr double kShapeIouLevel = 0.5;
+double shape_iou(const std::vector<float>& est, const std::vector<float>& gt, double level = kShapeIouLevel);
 // Divides by the maximum (all-zero stays zero); negative values clamp to 0.
 std::vector<float> normalized(const std::vector<float>& v);
 

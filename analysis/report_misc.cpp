@@ -302,7 +302,7 @@ nlohmann::json run_metrics_report(const MetricsReportOptions& o) {
                              {"psnr_infinite", std::isinf(s.psnr)},
                              {"ssim", s.ssim},
                              {"shape_iou", s.iou},
-                             {"shape_iou_level", 0.5}};
+                             {"shape_iou_level", kShapeIouLevel}};
     if (!bars.empty()) {
         j["bars"] = {
             {"widths_m", o.bar_widths},
