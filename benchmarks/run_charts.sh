@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates every chart of benchmarks/README.md (speed against accuracy, renderer convergence,
-# stability sweeps, scaling, parsimony) into benchmarks/results/ and refreshes the README's
+# stability sweeps, scaling, parsimony, pf-lct's views against its wavelength) into benchmarks/results/ and refreshes the README's
 # generated tables. --quick: small sizes, a smoke test of a few minutes; --full: the published
 # charts (results/; quick mode writes results/quick/). Writes charts_timing.md there with each
 # script's wall time.
@@ -34,6 +34,17 @@ for s in pareto_chart render_convergence_chart stability_chart scaling_chart par
   total=$(( total + dt ))
   echo "| $s.py$status | $dt |" >> "$TIMING.tmp"
 done
+# pf-lct's views against wavelength and noise (Python module; skipped in a build without it)
+if [ -f "$BUILD/python/nlos/__init__.py" ]; then
+  t0=$(date +%s)
+  echo "== pflct_wavelength_views"
+  status=""
+  PYTHONPATH="$BUILD/python" $PY benchmarks/pflct_wavelength_views.py --out "$RES/pflct_wavelength_views.png" ||
+    { status=" (failed)"; failed=1; }
+  dt=$(( $(date +%s) - t0 ))
+  total=$(( total + dt ))
+  echo "| pflct_wavelength_views.py$status | $dt |" >> "$TIMING.tmp"
+fi
 echo "| total | $total |" >> "$TIMING.tmp"
 mv "$TIMING.tmp" "$TIMING"
 $PY benchmarks/update_readme.py
