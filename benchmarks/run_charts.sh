@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates every chart of benchmarks/README.md (speed against accuracy, renderer convergence,
 # stability sweeps, scaling, parsimony, pf-lct's views against its wavelength) into
-# benchmarks/results/ and refreshes the README's generated tables. --quick: small sizes, a smoke test of a few minutes; --full: the published
-# charts (results/; quick mode writes results/quick/). Writes charts_timing.md there with each
-# script's wall time.
+# benchmarks/results/ and refreshes the README's generated tables. --quick: small sizes, a smoke
+# test of a few minutes; --full: the published charts (results/; quick mode writes
+# results/quick/). Writes charts_timing.md there with each script's wall time.
 # Usage: benchmarks/run_charts.sh [--quick | --full] [build-dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
