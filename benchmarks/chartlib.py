@@ -119,6 +119,13 @@ def stock_config(scene):
     return c
 
 
+def photon_budget_sensor(ms):
+    """The sensor of the photon-budget captures at an exposure of `ms` milliseconds: per ms, 20
+    signal photons a scan point, 0.01 ambient and 0.001 dark counts a bin; 60 ps jitter."""
+    return {"photons_per_point": 20.0 * ms, "ambient_per_bin": 0.01 * ms, "dark_counts_per_bin": 0.001 * ms,
+            "jitter_fwhm_ps": 60}
+
+
 def with_changes(cfg, **sections):
     """A copy of cfg with sections updated: with_changes(c, scan={"sensor_grid": [32, 32]})."""
     c = copy.deepcopy(cfg)

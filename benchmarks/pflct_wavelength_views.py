@@ -11,27 +11,22 @@ jitter: the photon-budget chart's captures), reconstructed by pf-lct at 3, 4 (th
     PYTHONPATH=build/python python3 benchmarks/pflct_wavelength_views.py [--out benchmarks/results/pflct_wavelength_views.png]
 """
 import argparse
-import json
 import os
 import sys
 import tempfile
 
+import chartlib as cl
+
 HERE = os.path.dirname(os.path.abspath(__file__))
-STOCK = os.path.join(HERE, "..", "scenes", "stock")
 EXPOSURES = [None, 1, 10, 100, 1000]  # ms; None: noiseless
 FACTORS = [3, 4, 6, 12]
 
 
 def config(ms):
-    with open(os.path.join(STOCK, "letter4.json")) as f:
-        c = json.load(f)
-    c["scene"] = os.path.join(STOCK, c["scene"])
-    c.pop("output", None)
-    c["scan"]["sensor_grid"] = [32, 32]
-    if ms is not None:
-        c["sensor"].update({"photons_per_point": 20.0 * ms, "ambient_per_bin": 0.01 * ms,
-                            "dark_counts_per_bin": 0.001 * ms, "jitter_fwhm_ps": 60})
-    return c
+    """The stability charts' letter-4 capture at 32 x 32 (the stock bins and sampling), noiseless or
+    through the photon-budget sensor at `ms`."""
+    c = cl.with_changes(cl.stock_config("letter4"), scan={"sensor_grid": [32, 32]})
+    return c if ms is None else cl.with_changes(c, sensor=cl.photon_budget_sensor(ms))
 
 
 def main():

@@ -133,9 +133,7 @@ def exposure():
     ms = [1, 30, 1000] if Q else [1, 3, 10, 30, 100, 300, 1000]
     rows = []
     for e in ms:
-        # per ms: 20 signal photons per scan point, 0.01 ambient and 0.001 dark counts per bin
-        cfg = letter4(sensor={"photons_per_point": 20.0 * e, "ambient_per_bin": 0.01 * e,
-                              "dark_counts_per_bin": 0.001 * e, "jitter_fwhm_ps": 60})
+        cfg = letter4(sensor=cl.photon_budget_sensor(e))
         rows += run_point("exposure", e, cfg, extra=earlier_defaults(NOISE_METHODS))
     chart("exposure", rows, "exposure (ms, log)", "Photon budget: letter 4 under Poisson noise, dark counts, ambient light",
           logx=True, note="20 photons/point/ms, ambient 0.01 and dark 0.001 counts/bin/ms, 60 ps jitter; "
@@ -165,8 +163,7 @@ def regularisers():
     specs = [(f"lct snr {v:g}", cl.spec("lct", snr=v)) for v in snrs] + [("lct snr auto", cl.spec("lct", snr="nan"))]
     specs += [(f"pf-lct lambda {f:g}x", cl.spec("pf-lct", wavelength=f * spacing)) for f in lams]
     caps = [("noiseless", {})] + [
-        (f"{e} ms", {"photons_per_point": 20.0 * e, "ambient_per_bin": 0.01 * e, "dark_counts_per_bin": 0.001 * e,
-                     "jitter_fwhm_ps": 60}) for e in ([1, 100] if Q else [1, 10, 100, 1000])] + [
+        (f"{e} ms", cl.photon_budget_sensor(e)) for e in ([1, 100] if Q else [1, 10, 100, 1000])] + [
         ("100 ms, 10x ambient", {"photons_per_point": 2000.0, "ambient_per_bin": 10.0, "dark_counts_per_bin": 0.1,
                                  "jitter_fwhm_ps": 60})]
     rows = []
