@@ -8,3 +8,13 @@ target_link_libraries(nlos_core
 # zlib: MATLAB level-5 captures are checked stream by stream before matio reads them (capture_io.cpp).
 find_package(ZLIB REQUIRED)
 target_link_libraries(nlos_core PRIVATE ZLIB::ZLIB)
+
+# nlos-h5probe: the process that opens each HDF5 file before the library reads it (hdf5_file.cpp),
+# beside the nlos executable. Only the walk and libhdf5: its start is a few milliseconds.
+add_executable(nlos-h5probe h5probe/main.cpp hdf5_probe.cpp)
+target_include_directories(nlos-h5probe PRIVATE ${PROJECT_SOURCE_DIR} ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(nlos-h5probe PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
+set_target_properties(nlos-h5probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The library finds it at its built path (and otherwise beside the executable, or at NLOS_H5PROBE).
+add_dependencies(nlos_core nlos-h5probe)
+target_compile_definitions(nlos_core PRIVATE NLOS_H5PROBE_PATH="$<TARGET_FILE:nlos-h5probe>")

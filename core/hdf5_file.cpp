@@ -3,6 +3,8 @@
 #include <hdf5.h>
 #include <poll.h>
 #include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
@@ -12,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -22,7 +25,10 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "core/hdf5_probe.h"
 #include "core/memory.h"
+
+extern char** environ;
 
 namespace nlos {
 
@@ -157,65 +163,6 @@ hid_t make_space(const std::vector<std::size_t>& dims) {
     return H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr);
 }
 
-// libhdf5 1.10 trusts the metadata of files written without checksums (h5py's and tal's default
-// format): some damaged object headers make H5Dopen2 read out of bounds and crash, which no
-// check in this process can precede. So a file is first opened in a forked child that opens every
-// object, reads every dataset's header, and reads small datasets (and strings) whole; if the child dies of a
-// signal or does not finish within 10 s, the file is refused as damaged here instead. The child
-// runs only HDF5 calls and ends with _exit; errors it meets are left for this process to report.
-// (Python's bindings hold one lock over every call that touches HDF5, so their threads never fork
-// a probe while another is inside libhdf5.)
-void check_vlen_heap(hid_t d, hid_t file, const std::string& where);
-
-int probe_child(const char* path) {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) return 0;
-    auto visit = [](hid_t g, const char* name, const H5L_info_t*, void* file) -> herr_t {
-        hid_t o = H5Oopen(g, name, H5P_DEFAULT);
-        if (o < 0) return 0;
-        H5O_info_t info;
-        if (H5Oget_info2(o, &info, H5O_INFO_BASIC) >= 0 && info.type == H5O_TYPE_DATASET) {
-            hid_t s = H5Dget_space(o), t = H5Dget_type(o), pl = H5Dget_create_plist(o);
-            hssize_t n = s >= 0 ? H5Sget_simple_extent_npoints(s) : -1;
-            std::size_t sz = t >= 0 ? H5Tget_size(t) : 0;
-            (void)H5Dget_storage_size(o);
-            bool vlen = t >= 0 && (H5Tget_class(t) == H5T_VLEN || H5Tis_variable_str(t) > 0);
-            bool heap_ok = true;  // a collection the walk refuses is left to the parent's precise message
-            if (vlen && n == 1) {
-                try {
-                    check_vlen_heap(o, *static_cast<hid_t*>(file), "");
-                } catch (...) { heap_ok = false; }
-            }
-            if (heap_ok && vlen && t >= 0 && H5Tis_variable_str(t) > 0 && n > 0 && n <= 1024) {
-                hid_t mt = H5Tcopy(H5T_C_S1);
-                H5Tset_size(mt, H5T_VARIABLE);
-                H5Tset_cset(mt, H5Tget_cset(t));  // as read_string reads it
-                std::vector<char*> strs(static_cast<std::size_t>(n), nullptr);
-                if (H5Dread(o, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, strs.data()) >= 0)
-                    H5Dvlen_reclaim(mt, s, H5P_DEFAULT, strs.data());
-                H5Tclose(mt);
-            }
-            if (!vlen && n > 0 && sz > 0 && static_cast<double>(n) * static_cast<double>(sz) <= 4.0 * (1 << 20)) {
-                hid_t nt = H5Tget_native_type(t, H5T_DIR_ASCEND);
-                if (nt >= 0) {
-                    std::vector<unsigned char> buf(static_cast<std::size_t>(n) * H5Tget_size(nt));
-                    (void)H5Dread(o, nt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
-                    H5Tclose(nt);
-                }
-            }
-            if (pl >= 0) H5Pclose(pl);
-            if (t >= 0) H5Tclose(t);
-            if (s >= 0) H5Sclose(s);
-        }
-        H5Oclose(o);
-        return 0;
-    };
-    H5Lvisit(f, H5_INDEX_NAME, H5_ITER_INC, visit, &f);
-    H5Fclose(f);
-    return 0;
-}
-
 // CPU seconds a process has used (utime + stime of /proc/<pid>/stat), or -1.
 double cpu_seconds(pid_t pid) {
     std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
@@ -293,56 +240,221 @@ bool stamp_of(const std::string& path, FileStamp& s) {
     return s.ctime_ns < now_ns - 1000000000LL;  // settled: see above
 }
 
+// Every HDF5 file is opened first in another process, the probe (core/hdf5_probe.h says why): if
+// it dies of a signal, exits abnormally, or is still busy after 10 s, the file is refused as damaged
+// here. The probe is the helper nlos-h5probe (core/h5probe/main.cpp), started at this process's
+// first read and kept; its socket and process are this process's, and a forked copy of this
+// process starts its own. Where no helper can be started (NLOS_H5PROBE=fork, or no executable at
+// NLOS_H5PROBE, at the built path, or beside this executable), each file is probed in a fork of
+// this process instead, as before the helper: that costs the fork, and afterwards a copy-on-write
+// fault on every page this process writes.
+// (Python's bindings hold one lock over every call that touches HDF5, so their threads never fork
+// a probe while another is inside libhdf5.)
 std::mutex probed_mutex;
 std::set<FileStamp> probed_clean;
 std::size_t probes_run = 0;
 
-void probe_in_child(const std::string& path) {
-    FileStamp stamp;
-    const bool stamped = stamp_of(path, stamp);  // false: not remembered either way
-    if (stamped) {
-        std::lock_guard<std::mutex> lock(probed_mutex);
-        if (probed_clean.count(stamp)) return;
-    }
-    {
-        std::lock_guard<std::mutex> lock(probed_mutex);
-        ++probes_run;
-    }
+// How one probe ended.
+struct ProbeEnd {
+    enum Kind { Clean, Signal, Exit, Busy, Stuck, None } kind = None;  // None: no probe could run
+    int code = 0;                                                      // the signal, or the exit status
+};
+
+constexpr double kProbeSeconds = 10.0;
+
+// The probe in a fork of this process.
+ProbeEnd probe_by_fork(const std::string& path) {
     pid_t pid = fork();
-    if (pid < 0) return;  // no process to spare: read without the probe
+    if (pid < 0) return {};  // no process to spare: read without the probe
     if (pid == 0) {
-        ::signal(SIGALRM, SIG_DFL);
+        // A crash ends the child as a signal: not through the host's crash handler (Python's
+        // faulthandler, a test framework's), which would report it as the host's own.
+        for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGALRM}) ::signal(sig, SIG_DFL);
         ::alarm(30);  // a backstop only: the parent decides at 10 s
-        ::_exit(probe_child(path.c_str()));
+        detail::hdf5_probe_walk(path.c_str());
+        ::_exit(0);
     }
     // A child still running at 10 s is either looping in libhdf5 (it used the CPU) or blocked on a
     // lock that another thread of this process held at the fork (libhdf5's own, when another thread
-    // was inside it: the child used no CPU); the first refuses the file, the second reads it
-    // without the probe.
+    // was inside it: the child used no CPU).
     int st = 0;
-    if (!wait_child(pid, st, 10.0)) {
+    if (!wait_child(pid, st, kProbeSeconds)) {
         double cpu = cpu_seconds(pid);
         ::kill(pid, SIGKILL);
         while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
-        if (cpu >= 0 && cpu < 1.0) return;  // blocked, not parsing: no verdict
-        throw InputError(path, "damaged HDF5 metadata: libhdf5 did not finish reading it within 10 s");
+        return {cpu >= 0 && cpu < 1.0 ? ProbeEnd::Stuck : ProbeEnd::Busy, 0};
     }
-    if (WIFSIGNALED(st)) {
-        if (WTERMSIG(st) == SIGALRM)
-            throw InputError(path, "damaged HDF5 metadata: libhdf5 did not finish reading it within 10 s");
-        throw InputError(
-            path, std::string("damaged HDF5 metadata: libhdf5 crashed reading it (") + strsignal(WTERMSIG(st)) + ")");
-    }
+    if (WIFSIGNALED(st))
+        return WTERMSIG(st) == SIGALRM ? ProbeEnd{ProbeEnd::Busy, 0} : ProbeEnd{ProbeEnd::Signal, WTERMSIG(st)};
     // The child ends with 0 whatever libhdf5 reported; anything else is an abnormal end (under
     // AddressSanitizer, a memory error inside libhdf5 exits with 1).
-    if (WIFEXITED(st) && WEXITSTATUS(st) != 0)
-        throw InputError(path, "damaged HDF5 metadata: libhdf5 failed reading it (the probe exited with " +
-                                   std::to_string(WEXITSTATUS(st)) + ")");
-    FileStamp after;  // unchanged while the child read it
-    if (stamped && stamp_of(path, after) && !(stamp < after) && !(after < stamp)) {
-        std::lock_guard<std::mutex> lock(probed_mutex);
-        probed_clean.insert(stamp);
+    if (WIFEXITED(st) && WEXITSTATUS(st) != 0) return {ProbeEnd::Exit, WEXITSTATUS(st)};
+    return {ProbeEnd::Clean, 0};
+}
+
+// The helper's path: NLOS_H5PROBE if set ("fork": none), else the one built with this library,
+// else nlos-h5probe beside this process's executable; "" if none is executable.
+std::string helper_path() {
+    if (const char* e = std::getenv("NLOS_H5PROBE")) {
+        std::string p = e;
+        return p != "fork" && ::access(p.c_str(), X_OK) == 0 ? p : std::string();
     }
+#ifdef NLOS_H5PROBE_PATH
+    if (::access(NLOS_H5PROBE_PATH, X_OK) == 0) return NLOS_H5PROBE_PATH;
+#endif
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const std::string p = (self.parent_path() / "nlos-h5probe").string();
+        if (::access(p.c_str(), X_OK) == 0) return p;
+    }
+    return {};
+}
+
+// The running helper (under probed_mutex).
+struct Helper {
+    pid_t pid = -1, owner = -1;  // the helper, and the process that started it
+    int fd = -1;                 // this end of its socket
+    bool used = false;           // it has answered a probe (its libhdf5 has state from another file)
+    bool unavailable = false;    // it could not be started: probe by fork from now on
+
+    bool running() {
+        if (pid > 0 && owner != ::getpid()) {  // inherited through a fork: the parent's, not ours
+            ::close(fd);
+            pid = -1;
+            fd = -1;
+        }
+        return pid > 0;
+    }
+    bool start() {
+        const std::string path = helper_path();
+        if (path.empty()) return false;
+        int sv[2];
+        if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) return false;
+        posix_spawn_file_actions_t fa;
+        posix_spawnattr_t at;
+        posix_spawn_file_actions_init(&fa);
+        posix_spawn_file_actions_adddup2(&fa, sv[1], 0);
+        posix_spawn_file_actions_adddup2(&fa, sv[1], 1);
+        posix_spawnattr_init(&at);
+        // Its own process group (a Ctrl-C at the terminal is for the reader, not its probe), no
+        // blocked signals, and the default action for those a caller may have changed.
+        sigset_t none, dfl;
+        sigemptyset(&none);
+        sigemptyset(&dfl);
+        for (int sig : {SIGPIPE, SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGALRM, SIGCHLD}) sigaddset(&dfl, sig);
+        posix_spawnattr_setflags(&at, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+        posix_spawnattr_setpgroup(&at, 0);
+        posix_spawnattr_setsigmask(&at, &none);
+        posix_spawnattr_setsigdefault(&at, &dfl);
+        char* argv[] = {const_cast<char*>(path.c_str()), nullptr};
+        pid_t p = -1;
+        const int r = ::posix_spawn(&p, path.c_str(), &fa, &at, argv, environ);
+        posix_spawn_file_actions_destroy(&fa);
+        posix_spawnattr_destroy(&at);
+        ::close(sv[1]);
+        if (r != 0) {
+            ::close(sv[0]);
+            return false;
+        }
+        pid = p;
+        owner = ::getpid();
+        fd = sv[0];
+        used = false;
+        return true;
+    }
+    // Ends the helper (killed unless it is ending by itself) and returns its wait status, or -1.
+    int reap(bool kill) {
+        if (kill) ::kill(pid, SIGKILL);
+        ::close(fd);
+        int st = 0;
+        pid_t r;
+        while ((r = waitpid(pid, &st, 0)) < 0 && errno == EINTR) {}
+        pid = -1;
+        fd = -1;
+        return r > 0 ? st : -1;
+    }
+    // One probe by the running helper.
+    ProbeEnd probe(const std::string& path) {
+        const double cpu0 = cpu_seconds(pid);
+        const std::uint32_t n = static_cast<std::uint32_t>(path.size());
+        std::string msg(reinterpret_cast<const char*>(&n), sizeof n);
+        msg += path;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (std::size_t sent = 0; sent < msg.size();) {
+            ssize_t w = ::send(fd, msg.data() + sent, msg.size() - sent, MSG_NOSIGNAL);
+            if (w < 0 && errno == EINTR) continue;
+            if (w <= 0) return ended(reap(false));  // it is gone
+            sent += static_cast<std::size_t>(w);
+        }
+        for (;;) {
+            const double left =
+                kProbeSeconds - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            pollfd pf{fd, POLLIN, 0};
+            const int r = left > 0 ? ::poll(&pf, 1, static_cast<int>(left * 1000) + 1) : 0;
+            if (r < 0 && errno == EINTR) continue;
+            if (r == 0) {  // busy in libhdf5 (it used the CPU), or blocked (on the file: no verdict)
+                const double cpu = cpu_seconds(pid);
+                reap(true);
+                return {cpu >= 0 && cpu0 >= 0 && cpu - cpu0 < 1.0 ? ProbeEnd::Stuck : ProbeEnd::Busy, 0};
+            }
+            char a = 0;
+            ssize_t got = ::recv(fd, &a, 1, 0);
+            if (got < 0 && errno == EINTR) continue;
+            if (got == 1 && (a == 'k' || a == 'e')) {
+                used = true;
+                if (a == 'e') reap(false);  // it exits after a file libhdf5 reported errors in
+                return {ProbeEnd::Clean, 0};
+            }
+            return ended(reap(false));  // closed without an answer: it died
+        }
+    }
+    static ProbeEnd ended(int st) {
+        if (st >= 0 && WIFSIGNALED(st)) return {ProbeEnd::Signal, WTERMSIG(st)};
+        if (st >= 0 && WIFEXITED(st) && WEXITSTATUS(st) != 0) return {ProbeEnd::Exit, WEXITSTATUS(st)};
+        return {ProbeEnd::Signal, 0};  // no status (reaped by someone else) or exited 0 unasked
+    }
+};
+Helper helper;
+
+// The probe of one file (under probed_mutex): by the helper, retried once in a fresh helper when
+// one that had probed other files dies (the cause may be what an earlier file left in it).
+ProbeEnd probe(const std::string& path) {
+    for (int attempt = 0; !helper.unavailable; ++attempt) {
+        if (!helper.running() && !helper.start()) {
+            helper.unavailable = true;
+            break;
+        }
+        const bool was_used = helper.used;
+        ProbeEnd e = helper.probe(path);
+        if ((e.kind == ProbeEnd::Signal || e.kind == ProbeEnd::Exit) && was_used && attempt == 0) continue;
+        return e;
+    }
+    return probe_by_fork(path);
+}
+
+void probe_before_reading(const std::string& path) {
+    FileStamp stamp;
+    const bool stamped = stamp_of(path, stamp);  // false: not remembered either way
+    std::lock_guard<std::mutex> lock(probed_mutex);
+    if (stamped && probed_clean.count(stamp)) return;
+    ++probes_run;
+    const ProbeEnd e = probe(path);
+    switch (e.kind) {
+        case ProbeEnd::Busy:
+            throw InputError(path, "damaged HDF5 metadata: libhdf5 did not finish reading it within 10 s");
+        case ProbeEnd::Signal:
+            throw InputError(path, std::string("damaged HDF5 metadata: libhdf5 crashed reading it (") +
+                                       (e.code > 0 ? strsignal(e.code) : "the probe ended without an answer") + ")");
+        case ProbeEnd::Exit:
+            throw InputError(path, "damaged HDF5 metadata: libhdf5 failed reading it (the probe exited with " +
+                                       std::to_string(e.code) + ")");
+        case ProbeEnd::Stuck:
+        case ProbeEnd::None: return;  // no verdict: read without the probe
+        case ProbeEnd::Clean: break;
+    }
+    FileStamp after;  // unchanged while the probe read it
+    if (stamped && stamp_of(path, after) && !(stamp < after) && !(after < stamp)) probed_clean.insert(stamp);
 }
 }  // namespace
 
@@ -351,11 +463,16 @@ std::size_t hdf5_probe_count() {
     return probes_run;
 }
 
+long hdf5_probe_helper_pid() {
+    std::lock_guard<std::mutex> lock(probed_mutex);
+    return helper.running() ? static_cast<long>(helper.pid) : 0;
+}
+
 H5File::H5File(const std::string& path, Mode mode) : path_(path) {
     if (mode == Mode::Read) {
         if (!std::filesystem::exists(path)) throw InputError(path, "file does not exist");
         if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path, "not an HDF5 file");
-        probe_in_child(path);
+        probe_before_reading(path);
         id_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
         if (id_ < 0) throw InputError(path, "cannot open HDF5 file");
     } else {
@@ -408,73 +525,6 @@ bool H5File::is_string(const std::string& name) const {
     Handle t(H5Dget_type(d), H5Tclose);
     return H5Tget_class(t) == H5T_STRING;
 }
-
-namespace {
-// A variable-length string lives in a global heap collection ("GCOL"), which libhdf5 1.10 walks
-// object by object when it reads one, trusting each object's stored size: a damaged size of 0
-// makes that walk loop forever, a large one reads past the collection. Before reading a scalar
-// variable-length string of contiguous layout (how this project and h5py write them), the same
-// walk is made here on the file's bytes, and a collection it cannot walk (or one without the
-// referenced object, or with an object shorter than the string) is refused. Other layouts and
-// address sizes are left to the library.
-void check_vlen_heap(hid_t d, hid_t file, const std::string& where) {
-    haddr_t off = H5Dget_offset(d);
-    Handle fcpl(H5Fget_create_plist(file), H5Pclose);
-    std::size_t sa = 0, ss = 0;
-    hsize_t userblock = 0;
-    if (off == HADDR_UNDEF || fcpl < 0 || H5Pget_sizes(fcpl, &sa, &ss) < 0 || sa != 8 || ss != 8 ||
-        H5Pget_userblock(fcpl, &userblock) < 0)
-        return;
-    ssize_t nl = H5Fget_name(file, nullptr, 0);
-    if (nl <= 0) return;
-    std::string path(static_cast<std::size_t>(nl) + 1, '\0');
-    H5Fget_name(file, path.data(), path.size());
-    path.resize(static_cast<std::size_t>(nl));
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return;
-    in.seekg(0, std::ios::end);
-    const auto file_size = static_cast<std::uint64_t>(in.tellg());
-    auto read_at = [&](std::uint64_t at, void* out, std::size_t n) {
-        if (at > file_size || n > file_size - at)
-            throw InputError(where, "points past the end of the file (a damaged file)");
-        in.seekg(static_cast<std::streamoff>(at));
-        in.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
-        if (!in) throw InputError(where, "cannot be read (a damaged file)");
-    };
-    // The stored element: sequence length (4), collection address (8), object index (4).
-    unsigned char ref[16];
-    read_at(userblock + off, ref, 16);
-    std::uint32_t len = 0, index = 0;
-    std::uint64_t addr = 0;
-    std::memcpy(&len, ref, 4);
-    std::memcpy(&addr, ref + 4, 8);
-    std::memcpy(&index, ref + 12, 4);
-    if (addr == 0 && len == 0) return;  // a null string: no heap object
-    const std::string bad = "its string's heap collection is damaged";
-    unsigned char head[16];
-    read_at(userblock + addr, head, 16);
-    std::uint64_t size = 0;
-    std::memcpy(&size, head + 8, 8);
-    if (std::memcmp(head, "GCOL", 4) != 0 || size < 16 || size > file_size - (userblock + addr))
-        throw InputError(where, bad);
-    std::vector<unsigned char> heap(static_cast<std::size_t>(size));
-    read_at(userblock + addr, heap.data(), heap.size());
-    bool found = false;
-    for (std::uint64_t pos = 16; pos + 16 <= size;) {
-        std::uint16_t idx = 0;
-        std::uint64_t osize = 0;
-        std::memcpy(&idx, &heap[pos], 2);
-        std::memcpy(&osize, &heap[pos + 8], 8);
-        // As libhdf5 advances: an object takes its header and its size rounded up to 8; the free
-        // space object (index 0) takes its size, header included.
-        std::uint64_t need = idx > 0 ? (osize > size ? size + 1 : 16 + ((osize + 7) & ~std::uint64_t(7))) : osize;
-        if (need == 0 || need > size - pos) throw InputError(where, bad);
-        if (idx > 0 && idx == index) found = osize >= len;
-        pos += need;
-    }
-    if (!found) throw InputError(where, bad);
-}
-}  // namespace
 
 template <typename T>
 static std::vector<T> read_numeric(hid_t file, const std::string& name, const std::string& where, hid_t memtype,
@@ -585,7 +635,7 @@ std::string H5File::read_string(const std::string& name) const {
     if (H5Tget_class(t) != H5T_STRING) throw InputError(where(name), "expected a string");
     if (H5Sget_simple_extent_npoints(s) != 1) throw InputError(where(name), "expected a single string");
     if (H5Tis_variable_str(t) > 0) {
-        check_vlen_heap(d, id_, where(name));
+        detail::check_vlen_heap(d, id_, where(name));
         char* p = nullptr;
         Handle mt(H5Tcopy(H5T_C_S1), H5Tclose);
         H5Tset_size(mt, H5T_VARIABLE);

@@ -52,10 +52,13 @@ private:
     std::int64_t open_dataset(const std::string& name) const;
 };
 
-// Every HDF5 file opened for reading is first opened in a forked child (hdf5_file.cpp: damaged
-// metadata can crash libhdf5, and the child dies instead of this process). A file that probed clean
+// Every HDF5 file opened for reading is first opened in another process, the probe (hdf5_file.cpp:
+// damaged metadata can crash libhdf5, and the probe dies instead of this process). A file that probed clean
 // and whose ctime was over a second old then is not probed again in this process until it changes.
 // The number of probes run so far (for tests and benchmarks).
 std::size_t hdf5_probe_count();
+// The process id of the probe helper this process keeps (nlos-h5probe), or 0 while none runs
+// (before the first probe, after a probe that ended it, or where files are probed by fork).
+long hdf5_probe_helper_pid();
 
 }  // namespace nlos

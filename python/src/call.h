@@ -13,10 +13,10 @@
 #include <atomic>
 #include <condition_variable>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 
 #include <pybind11/pybind11.h>
 
@@ -65,7 +65,14 @@ inline void throw_if_cancelled() {
     if (CallState* s = current_call(); s && s->cancel) throw CallCancelled();
 }
 
-// Runs f() on a worker thread and waits for it with the GIL released. Every `poll` the GIL is
+// Runs job() on one of the module's worker threads, then done() (after the worker is idle again, so
+// that a call made right after done() reuses it). A worker is started when none is idle and then
+// kept: a call costs a hand-off instead of a thread's start (a stack mapped and first touched, TBB's
+// registration of a new thread), 0.2-0.6 ms of a 64 x 64 reconstruction's ~60. In a process forked
+// from this one the workers do not exist; its first call starts its own. Neither may throw.
+void run_on_worker(std::function<void()> job, std::function<void()> done);
+
+// Runs f() on a worker thread (run_on_worker) and waits for it with the GIL released. Every `poll` the GIL is
 // taken back to check for signals (Ctrl-C: the call is cancelled, and after it has stopped the
 // KeyboardInterrupt is raised) and to call progress(done, total, label) when it moved.
 // Exceptions of f() are rethrown in the caller.
@@ -79,16 +86,19 @@ auto run_call(F&& f, const pybind11::object& progress) -> decltype(f()) {
     bool finished = false;
     std::exception_ptr err;
     std::optional<R> result;
-    std::thread worker([&] {
-        set_current_call(&st);
-        try {
-            result.emplace(f());
-        } catch (...) { err = std::current_exception(); }
-        set_current_call(nullptr);
-        std::lock_guard<std::mutex> lk(m);
-        finished = true;
-        cv.notify_all();
-    });
+    run_on_worker(
+        [&] {
+            set_current_call(&st);
+            try {
+                result.emplace(f());
+            } catch (...) { err = std::current_exception(); }
+            set_current_call(nullptr);
+        },
+        [&] {
+            std::lock_guard<std::mutex> lk(m);
+            finished = true;
+            cv.notify_all();
+        });
     bool interrupted = false;  // a Python error (KeyboardInterrupt, or the callback's) is pending
     std::size_t last_done = static_cast<std::size_t>(-1);
     unsigned last_stage = 0;
@@ -125,10 +135,6 @@ auto run_call(F&& f, const pybind11::object& progress) -> decltype(f()) {
             interrupted = true;
             st.cancel = true;
         }
-    }
-    {
-        py::gil_scoped_release release;
-        worker.join();
     }
     if (interrupted) throw py::error_already_set();
     if (err) std::rethrow_exception(err);

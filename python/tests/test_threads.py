@@ -198,3 +198,31 @@ def test_progress_bar_object():
     assert bar.desc == "render"
     assert bar.total > 0 and bar.n == bar.total
     assert cap.H.any()
+
+
+def test_reads_in_a_forked_process(small_capture, tmp_path):
+    """Every HDF5 read is first probed by a helper process the reader keeps (core/hdf5_file.cpp).
+    A forked copy of the reader (os.fork, a DataLoader's workers) must not talk to its parent's
+    helper: it starts its own, and both go on reading."""
+    path = str(tmp_path / "c.h5")
+    small_capture.write(path)
+    assert nlos.read_capture(path).H.tobytes() == small_capture.H.tobytes()  # the parent's helper runs
+    pid = os.fork()
+    if pid == 0:  # the child: exit 0 if both reads give the capture back
+        ok = False
+        try:
+            ok = all(nlos.read_capture(path).H.tobytes() == small_capture.H.tobytes() for _ in range(2))
+        finally:
+            os._exit(0 if ok else 1)
+    deadline = time.monotonic() + 30
+    while True:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            break
+        if time.monotonic() > deadline:  # a child waiting on its parent's helper would hang here
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+            pytest.fail("the forked reader hung")
+        time.sleep(0.01)
+    assert os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
+    assert nlos.read_capture(path).H.tobytes() == small_capture.H.tobytes()
