@@ -133,5 +133,4 @@ void hdf5_probe_walk(const char* path) {
     H5Fclose(f);
 }
 
-
 }  // namespace nlos::detail

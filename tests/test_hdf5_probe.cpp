@@ -117,7 +117,10 @@ TEST_CASE("one probe helper serves every read, and a file that kills it gets a n
 
     // libhdf5 segfaults in H5Dopen2 on this file: the probe dies of it, this process does not.
     const std::string e = read_error(kCrashes);
-    CHECK(e.find("damaged HDF5 metadata: libhdf5 c") != std::string::npos);  // crashed (or failed, under ASan)
+    // "crashed reading it (Segmentation fault)"; under AddressSanitizer "failed reading it (the
+    // probe exited with 1)", its report of the overread.
+    CHECK((e.find("damaged HDF5 metadata: libhdf5 crashed reading it") != std::string::npos ||
+           e.find("damaged HDF5 metadata: libhdf5 failed reading it") != std::string::npos));
     CHECK(e.find(kCrashes) == 0);
     CHECK(hdf5_probe_helper_pid() == 0);
     read_capture(a);
