@@ -1,8 +1,9 @@
 // nlos-h5probe: the process in which the library first opens an HDF5 file it is about to read
 // (core/hdf5_file.cpp), so that libhdf5 crashing or looping on damaged metadata ends this process
-// instead of the reader. Started once per reading process and kept (a fork of the reader per file
-// costs it its page tables and a copy-on-write fault on every page it writes afterwards: 6 ms for a
-// small process and 150 ms of a Python reader's next read on the 2-core VM, benchmarks/README.md).
+// instead of the reader. Started once per reading process and kept: a fork of the reader per file
+// cost the reader a copy-on-write fault on every page it wrote afterwards, and a Python reader's
+// read of an 8.7 MiB capture took 122 ms that way against 20.5 ms with this helper on the 2-core VM
+// (python/bench/hdf5_probe.py, docs/python.md).
 //
 // Protocol, on the socket that is its stdin and stdout: the reader sends a path (a 32-bit length in
 // the machine's byte order, then the bytes); the probe walks the file (core/hdf5_probe.h) and
@@ -10,6 +11,7 @@
 // exits, so that whatever state libhdf5 kept from a file it had trouble with never meets the next
 // one. It exits at the end of its input (the reader closed it, or ended). A crash, or an abnormal
 // exit (AddressSanitizer's), answers nothing: the reader sees the socket close.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -38,6 +40,12 @@ herr_t note_error(hid_t, void* failed) {  // libhdf5's automatic error report: c
 }  // namespace
 
 int main() {
+    // Memory freed after one file is kept for the next: trimmed or unmapped, it would be faulted
+    // in again by every probe (3.7 ms a probe of the stock 64 x 64 capture instead of 0.9 ms on the
+    // 2-core VM, where a page fault costs 10-30 us). What is kept is bounded by the largest file's
+    // walk (datasets up to 4 MiB and libhdf5's caches).
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
     bool failed = false;
     H5Eset_auto2(H5E_DEFAULT, note_error, &failed);
     for (;;) {

@@ -161,9 +161,9 @@ def bootstrap_ci(pairs, draws=4000, seed=1):
 
 
 def run_time(vol_path):
-    """The method's run time the CLI recorded in the volume, read with h5py when it is there: the
-    module's own read first probes the file in a forked child (core/hdf5_file.cpp), and a fork of
-    this process, with its warm-up's memory, just before a timed fresh process would disturb it."""
+    """The method's run time the CLI recorded in the volume, read with h5py when it is there, so that
+    this process does no HDF5 probe of its own between the timed processes (core/hdf5_file.cpp:
+    under NLOS_H5PROBE=fork that probe is a fork of this process, with its warm-up's memory)."""
     try:
         import h5py
     except ImportError:
