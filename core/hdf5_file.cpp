@@ -247,7 +247,7 @@ bool stamp_of(const std::string& path, FileStamp& s) {
 // process starts its own. Where no helper can be started (NLOS_H5PROBE=fork, or no executable at
 // NLOS_H5PROBE, at the built path, or beside this executable), each file is probed in a fork of
 // this process instead, as before the helper: that costs the fork, and afterwards a copy-on-write
-// fault on every page this process writes (a Python reader's 8.7 MiB read: 122 ms, against 20.5 ms
+// fault on every page this process writes (a Python reader's 8.7 MiB read: 143 ms, against 21.8 ms
 // with the helper; python/bench/hdf5_probe.py).
 // (Python's bindings hold one lock over every call that touches HDF5, so their threads never fork
 // a probe while another is inside libhdf5.)

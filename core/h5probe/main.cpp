@@ -2,7 +2,7 @@
 // (core/hdf5_file.cpp), so that libhdf5 crashing or looping on damaged metadata ends this process
 // instead of the reader. Started once per reading process and kept: a fork of the reader per file
 // cost the reader a copy-on-write fault on every page it wrote afterwards, and a Python reader's
-// read of an 8.7 MiB capture took 122 ms that way against 20.5 ms with this helper on the 2-core VM
+// read of an 8.7 MiB capture took 143 ms that way against 21.8 ms with this helper on the 2-core VM
 // (python/bench/hdf5_probe.py, docs/python.md).
 //
 // Protocol, on the socket that is its stdin and stdout: the reader sends a path (a 32-bit length in
