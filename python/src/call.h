@@ -72,9 +72,9 @@ inline void throw_if_cancelled() {
 // from this one the workers do not exist; its first call starts its own. Neither may throw.
 void run_on_worker(std::function<void()> job, std::function<void()> done);
 
-// Runs f() on a worker thread (run_on_worker) and waits for it with the GIL released. Every `poll` the GIL is
-// taken back to check for signals (Ctrl-C: the call is cancelled, and after it has stopped the
-// KeyboardInterrupt is raised) and to call progress(done, total, label) when it moved.
+// Runs f() on a worker thread (run_on_worker) and waits for it with the GIL released. Every `poll`
+// the GIL is taken back to check for signals (Ctrl-C: the call is cancelled, and after it has
+// stopped the KeyboardInterrupt is raised) and to call progress(done, total, label) when it moved.
 // Exceptions of f() are rethrown in the caller.
 template <class F>
 auto run_call(F&& f, const pybind11::object& progress) -> decltype(f()) {
