@@ -9,7 +9,7 @@ target_link_libraries(nlos_core
 find_package(ZLIB REQUIRED)
 target_link_libraries(nlos_core PRIVATE ZLIB::ZLIB)
 
-# nlos-h5probe: the process that opens each HDF5 file before the library reads it (hdf5_file.cpp),
+# nlos-h5probe: the process that opens each HDF5 file before the library reads it (hdf5_probe_process.cpp),
 # beside the nlos executable. Only the walk and libhdf5: its start is a few milliseconds.
 add_executable(nlos-h5probe h5probe/main.cpp hdf5_probe.cpp)
 target_include_directories(nlos-h5probe PRIVATE ${PROJECT_SOURCE_DIR} ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

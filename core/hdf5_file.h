@@ -52,7 +52,7 @@ private:
     std::int64_t open_dataset(const std::string& name) const;
 };
 
-// Every HDF5 file opened for reading is first opened in another process, the probe (hdf5_file.cpp:
+// Every HDF5 file opened for reading is first opened in another process, the probe (hdf5_probe_process.cpp:
 // damaged metadata can crash libhdf5, and the probe dies instead of this process). A file that probed clean
 // and whose ctime was over a second old then is not probed again in this process until it changes.
 // The number of probes run so far (for tests and benchmarks).

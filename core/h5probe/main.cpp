@@ -1,5 +1,5 @@
 // nlos-h5probe: the process in which the library first opens an HDF5 file it is about to read
-// (core/hdf5_file.cpp), so that libhdf5 crashing or looping on damaged metadata ends this process
+// (core/hdf5_probe_process.cpp), so that libhdf5 crashing or looping on damaged metadata ends this process
 // instead of the reader. Started once per reading process and kept: a fork of the reader per file
 // cost the reader a copy-on-write fault on every page it wrote afterwards, and a Python reader's
 // read of an 8.7 MiB capture took 143 ms that way against 21.8 ms with this helper on the 2-core VM

@@ -162,7 +162,7 @@ def bootstrap_ci(pairs, draws=4000, seed=1):
 
 def run_time(vol_path):
     """The method's run time the CLI recorded in the volume, read with h5py when it is there, so that
-    this process does no HDF5 probe of its own between the timed processes (core/hdf5_file.cpp:
+    this process does no HDF5 probe of its own between the timed processes (core/hdf5_probe_process.cpp:
     under NLOS_H5PROBE=fork that probe is a fork of this process, with its warm-up's memory)."""
     try:
         import h5py

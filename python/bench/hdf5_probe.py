@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """What the HDF5 probe costs a reader: the kept helper (nlos-h5probe) against a fork per file.
 
-Every HDF5 file the library reads is first opened by the probe (core/hdf5_file.cpp). This measures,
+Every HDF5 file the library reads is first opened by the probe (core/hdf5_probe_process.cpp). This measures,
 on copies of one capture (the stock letter 4 by default: 64 x 64 confocal, 512 bins, 8 MiB of H),
 each copy a new file so that none is remembered as probed:
   read      nlos.read_capture() in a Python process that imported nlos (and numpy), median over

@@ -38,11 +38,11 @@ struct VolumeObj {
 };
 
 // Held around every library call of the module that opens an HDF5 file (reading or writing
-// captures and volumes, the analyses that read or write them). A read first opens the file in a
-// forked child (core/hdf5_file.cpp), and libhdf5 (built thread-safe, with one global lock) can
-// only finish there if no other thread held that lock at the fork: two Python threads reading,
-// or one reading while another writes, would otherwise stall the child until its 10 s limit and
-// refuse a sound file as damaged. Taken on the worker thread of run_call (never with the GIL).
+// captures and volumes, the analyses that read or write them). Where the probe helper cannot run,
+// a read first opens the file in a forked child (core/hdf5_probe_process.cpp), and libhdf5 (built
+// thread-safe, with one global lock) can only finish there if no other thread held that lock at
+// the fork: two Python threads reading, or one reading while another writes, would otherwise
+// stall the child until its 10 s limit and refuse a sound file as damaged. Taken on the worker thread of run_call (never with the GIL).
 std::mutex& hdf5_mutex();
 
 // JSON <-> Python (dict, list, str, int, float, bool, None).

@@ -64,9 +64,10 @@ def test_two_renders_run_at_once():
 
 
 def test_file_io_in_two_threads(small_capture, tmp_path):
-    """Reads in one thread while another writes: every HDF5 read first opens the file in a forked
-    child (core/hdf5_file.cpp), which stalls if another thread holds libhdf5's lock at the fork,
-    and the read is refused as damaged after 10 s; the module serialises its HDF5 work."""
+    """Reads in one thread while another writes: with the probe's fork fallback, an HDF5 read first
+    opens the file in a forked child (core/hdf5_probe_process.cpp), which stalls if another thread
+    holds libhdf5's lock at the fork, and the read is refused as damaged after 10 s; the module
+    serialises its HDF5 work."""
     big = nlos.render(_config(grid=64, spp=1, bins=400))  # 6.5 MB of H: each write is mostly HDF5 work
     small = str(tmp_path / "small.h5")
     small_capture.write(small)
@@ -201,7 +202,7 @@ def test_progress_bar_object():
 
 
 def test_reads_in_a_forked_process(small_capture, tmp_path):
-    """Every HDF5 read is first probed by a helper process the reader keeps (core/hdf5_file.cpp).
+    """Every HDF5 read is first probed by a helper process the reader keeps (core/hdf5_probe_process.cpp).
     A forked copy of the reader (os.fork, a DataLoader's workers) must not talk to its parent's
     helper: it starts its own, and both go on reading."""
     path = str(tmp_path / "c.h5")
