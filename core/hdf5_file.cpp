@@ -77,6 +77,31 @@ void check_ieee(hid_t t, const std::string& where) {
     if (!ok) throw InputError(where, "has a float type that is not IEEE 754 (a damaged file?)");
 }
 
+// Every filter of a chunked dataset's pipeline must be one this libhdf5 can decode: a compressor it
+// lacks (h5py's lzf, 32000; Blosc, 32001; bitshuffle, 32008; ...) makes every read fail, and the
+// message names the filter rather than calling the file damaged.
+void check_filters(hid_t plist, const std::string& where) {
+    const int n = H5Pget_nfilters(plist);
+    if (n < 0) throw InputError(where, "has a damaged filter pipeline");
+    for (int k = 0; k < n; ++k) {
+        unsigned flags = 0, config = 0;
+        std::size_t nvals = 0;
+        char name[256] = {0};
+        const H5Z_filter_t id = H5Pget_filter2(plist, static_cast<unsigned>(k), &flags, &nvals, nullptr,
+                                               sizeof name, name, &config);
+        if (id < 0) throw InputError(where, "has a damaged filter pipeline");
+        unsigned info = 0;
+        const bool avail = H5Zfilter_avail(id) > 0 && H5Zget_filter_info(id, &info) >= 0 &&
+                           (info & H5Z_FILTER_CONFIG_DECODE_ENABLED);
+        if (avail) continue;
+        std::string label = name[0] ? std::string("'") + name + "'" : std::string("an unnamed filter");
+        if (!name[0] && id == 32000) label = "'lzf'";
+        throw InputError(where, "is compressed with " + label + " (HDF5 filter " + std::to_string(id) +
+                                    "), which this build of libhdf5 cannot decode; rewrite it with gzip or "
+                                    "without compression (h5py: compression='gzip')");
+    }
+}
+
 // A dataset whose storage was never (completely) written reads back as fill values: a partial
 // download or an interrupted writer looks like an empty capture. Refused: every chunk of a chunked
 // dataset must exist, and a contiguous one must have storage.
@@ -96,6 +121,7 @@ void check_written(hid_t d, const std::vector<std::size_t>& dims, const std::str
                                         std::to_string(H5Dget_storage_size(d)) + " bytes (a damaged file)");
     }
     if (layout == H5D_CHUNKED) {
+        check_filters(plist, where);
         int rank = H5Pget_chunk(plist, 0, nullptr);
         std::vector<hsize_t> chunk(rank > 0 ? rank : 0);
         if (rank <= 0 || H5Pget_chunk(plist, rank, chunk.data()) != rank || chunk.size() != dims.size())
@@ -105,8 +131,11 @@ void check_written(hid_t d, const std::vector<std::size_t>& dims, const std::str
             if (chunk[k] == 0) throw InputError(where, "has a damaged chunk layout");
             total *= static_cast<double>((dims[k] + chunk[k] - 1) / chunk[k]);
         }
+        // H5Dget_num_chunks counts the chunks allocated within a selection of the file dataspace; libhdf5
+        // 1.10 refuses H5S_ALL there ("invalid dataspace identifier"), so the dataset's own space is passed.
+        Handle fspace(H5Dget_space(d), H5Sclose);
         hsize_t have = 0;
-        if (H5Dget_num_chunks(d, H5S_ALL, &have) < 0)
+        if (fspace < 0 || H5Dget_num_chunks(d, fspace, &have) < 0)
             throw InputError(where, "cannot read its chunk index (damaged file?)");
         if (static_cast<double>(have) < total)
             throw InputError(where, "only " + std::to_string(have) + " of its " +

@@ -23,7 +23,7 @@ foreach(src ${NLOS_TEST_SOURCES})
     add_dependencies(${name} nlos)
   endif()
   target_link_libraries(${name} PRIVATE nlos_catch_main nlos_core ${libs})
-  if(name MATCHES "^test_capture_io|^test_cli_fuzz")
+  if(name MATCHES "^test_capture_io|^test_capture_layouts|^test_cli_fuzz")
     # They write damaged files through the HDF5 and matio APIs directly.
     target_include_directories(${name} PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
     target_link_libraries(${name} PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES} PkgConfig::MATIO)

@@ -7,6 +7,10 @@
    yaml.dump'ed dicts) is read by `nlos info` / `nlos convert` with the same values.
 3. A Zaragoza-format file (data with colour and bounce axes, 3 x Y x X grids) converts with the
    axis order tal uses.
+4. An unknown top-level key is refused, as tal refuses it.
+5. Every storage layout h5py and tal write (chunked, compressed, checksummed, the latest format's
+   chunk indexes, float64 / float16) reads as the contiguous file and reconstructs to its volume;
+   lzf (h5py's own compressor, which libhdf5 lacks) is refused naming the filter.
 Usage: tal_compat.py /path/to/nlos
 """
 import os
@@ -152,6 +156,68 @@ with h5py.File(tal_file, "r") as src, h5py.File(bad, "w") as dst:
     dst["extra_key"] = 1
 rc, out, err = run("info", bad)
 check(rc == 2 and "extra_key" in err, f"unknown key not refused with exit 2: rc={rc} {err.strip()}")
+
+# --- 5. every layout h5py and tal write reads as the contiguous file and gives its volume ---------
+# (chunked, one chunk, gzip, gzip + shuffle, fletcher32, the latest format's chunk indexes, float64
+# and float16, tal's compressed writer: gzip on every array); lzf, which libhdf5 cannot decode, is
+# refused with the filter named.
+nt5, nx5, ny5 = 64, 12, 10
+H5 = ((np.arange(nt5 * nx5 * ny5) * 7919) % 97).astype(np.float32).reshape(nt5, nx5, ny5) * 0.25
+xs5 = np.linspace(-0.5, 0.5, nx5)
+ys5 = np.linspace(-0.4, 0.4, ny5)
+grid5 = np.stack(np.meshgrid(xs5, ys5, indexing="ij") + [np.zeros((nx5, ny5))], axis=-1).astype(np.float32)
+normals5 = np.zeros_like(grid5)
+normals5[..., 2] = 1
+
+
+def write_layout(path, libver=None, every_array=None, dtype=np.float32, **h_kw):
+    kw = {"libver": libver} if libver else {}
+    with h5py.File(path, "w", **kw) as f:
+        f.create_dataset("H", data=H5.astype(dtype), **h_kw)
+        for name, value in (("H_format", np.int32(1)), ("sensor_grid_format", np.int32(2)),
+                            ("laser_grid_format", np.int32(2)), ("delta_t", np.float64(0.0096)),
+                            ("t_start", np.float64(0.0))):
+            f[name] = value
+        for name, value in (("sensor_xyz", np.zeros(3, np.float32)), ("laser_xyz", np.zeros(3, np.float32)),
+                            ("sensor_grid_xyz", grid5), ("laser_grid_xyz", grid5),
+                            ("sensor_grid_normals", normals5), ("laser_grid_normals", normals5)):
+            f.create_dataset(name, data=value, **(every_array or {}))
+
+
+layouts = {
+    "contiguous": {}, "float64": {"dtype": np.float64}, "float16": {"dtype": np.float16},
+    "chunked": {"chunks": (8, 4, 4)}, "single_chunk": {"chunks": H5.shape}, "gzip": {"compression": "gzip"},
+    "gzip_shuffle": {"compression": "gzip", "shuffle": True}, "fletcher32": {"fletcher32": True},
+    "latest_chunked": {"chunks": (8, 4, 4), "libver": "latest"},
+    "latest_gzip": {"compression": "gzip", "libver": "latest"},
+    "latest_extensible": {"chunks": (8, 4, 4), "maxshape": (None, nx5, ny5), "libver": "latest"},
+    "latest_btree2": {"chunks": (8, 4, 4), "maxshape": (None, None, ny5), "libver": "latest"},
+}
+for level in (1, 9):  # tal's write_capture(..., compression_level): gzip on every array
+    layouts[f"tal_gzip{level}"] = {"compression": "gzip", "compression_opts": level,
+                                   "every_array": {"compression": "gzip", "compression_opts": level}}
+volumes = {}
+for name, kw in layouts.items():
+    path = os.path.join(tmp, f"layout_{name}.h5")
+    write_layout(path, **kw)
+    out5 = os.path.join(tmp, f"layout_{name}_conv.h5")
+    rc, out, err = run("convert", path, "-o", out5)
+    check(rc == 0, f"layout {name}: nlos convert refused a valid file: {err.strip()}")
+    if rc == 0:
+        with h5py.File(out5, "r") as f:
+            check(np.array_equal(f["H"][()], H5), f"layout {name}: H differs from the written values")
+    vol = os.path.join(tmp, f"layout_{name}_vol.h5")
+    rc, out, err = run("recon", path, "--method", "bp", "-o", vol, "--quiet", "--threads", "1")
+    check(rc == 0, f"layout {name}: nlos recon failed: {err.strip()}")
+    if rc == 0:
+        with h5py.File(vol, "r") as f:
+            volumes[name] = f["volume"][()]
+for name, v in volumes.items():
+    check(np.array_equal(v, volumes["contiguous"]), f"layout {name}: volume differs from the contiguous file's")
+lzf = os.path.join(tmp, "layout_lzf.h5")
+write_layout(lzf, compression="lzf")
+rc, out, err = run("info", lzf)
+check(rc == 2 and "'lzf'" in err and "damaged" not in err, f"lzf not refused by name: rc={rc} {err.strip()}")
 
 npass = 0 if failures else 1
 print(f"{npass} passed, {len(failures)} failed")

@@ -2,8 +2,8 @@
 // (exit 0) holding what its file holds, or be refused as bad input (InputError, exit 2) — never a
 // crash, a hang, another exception (exit 1) or a quiet wrong answer.
 //
-// Seeds (written here, valid): tal HDF5 captures (time domain confocal and exhaustive, Fourier
-// domain), a Zaragoza HDF5 capture, LCT and f-k MATLAB captures (compressed, and one uncompressed),
+// Seeds (written here, valid): tal HDF5 captures (time domain confocal, also chunked + gzip in the
+// latest file format, and exhaustive, Fourier domain), a Zaragoza HDF5 capture, LCT and f-k MATLAB captures (compressed, and one uncompressed),
 // a reconstructed volume, a glTF scene and a GLB, a render config, a dataset config and a
 // ground-truth JSON. Mutations: bit flips, byte spans overwritten, truncation at a random offset,
 // spans deleted or inserted, 32/64-bit "interesting" integers written over headers; for HDF5 files
@@ -213,6 +213,43 @@ nlohmann::json gltf_document(const Bytes& b, bool glb) {
     return j.is_discarded() ? nlohmann::json::object() : j;
 }
 
+// `src` (a tal file) rewritten in the latest HDF5 format with H chunked, shuffled and gzip'd.
+void write_chunked_gzip(const std::string& src, const std::string& dst) {
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    hid_t in = H5Fopen(src.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t out = H5Fcreate(dst.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    REQUIRE(in >= 0);
+    REQUIRE(out >= 0);
+    H5G_info_t info;
+    H5Gget_info(in, &info);
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+        char name[256];
+        H5Lget_name_by_idx(in, ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name, H5P_DEFAULT);
+        if (std::string(name) != "H") {
+            REQUIRE(H5Ocopy(in, name, out, name, H5P_DEFAULT, H5P_DEFAULT) >= 0);
+            continue;
+        }
+        hid_t d = H5Dopen2(in, name, H5P_DEFAULT), sp = H5Dget_space(d);
+        std::vector<float> h(H5Sget_simple_extent_npoints(sp));
+        REQUIRE(H5Dread(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, h.data()) >= 0);
+        hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+        hsize_t chunk[3] = {4, 2, 4};
+        H5Pset_chunk(dcpl, 3, chunk);
+        H5Pset_shuffle(dcpl);
+        H5Pset_deflate(dcpl, 6);
+        hid_t nd = H5Dcreate2(out, name, H5T_IEEE_F32LE, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+        REQUIRE(H5Dwrite(nd, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, h.data()) >= 0);
+        H5Dclose(nd);
+        H5Pclose(dcpl);
+        H5Sclose(sp);
+        H5Dclose(d);
+    }
+    H5Fclose(out);
+    H5Fclose(in);
+    H5Pclose(fapl);
+}
+
 std::vector<Seed> make_seeds(const std::string& dir) {
     std::vector<Seed> s;
     auto add = [&](const std::string& name, Kind k) {
@@ -222,6 +259,11 @@ std::vector<Seed> make_seeds(const std::string& dir) {
     };
     write_capture(dir + "/tal_time.h5", confocal(16, 4));
     add("tal_time.h5", Kind::TalTime);
+    // The same capture stored as h5py and tal write big or compressed files: H chunked with shuffle
+    // and gzip, in the latest file format (a fixed-array chunk index). A loader that refuses such
+    // a file fails the seed check below.
+    write_chunked_gzip(dir + "/tal_time.h5", dir + "/tal_chunked.h5");
+    add("tal_chunked.h5", Kind::TalTime);
     {
         Capture c = confocal(8, 3);
         c.h_format = HFormat::T_Lx_Ly_Sx_Sy;
