@@ -109,7 +109,10 @@ void add_baseline_options(CLI::App& app, ReconArgs& a, const nlos::recon::Params
     app.add_option("--log-sigma", p.log_sigma, "fbp LoG sigma, m [default: auto, 1 voxel]");
     app.add_flag("--midpoint", p.midpoint, "Non-confocal data: midpoint approximation to confocal (LCT, f-k, bp, fbp)");
     app.add_flag("--direct", p.direct,
-                 "bp, fbp: direct ellipsoidal integration also for confocal data (default: through the light cone)");
+                 "bp, fbp: direct ellipsoidal integration also for confocal data on a planar grid (default: through "
+                 "the light cone); rsd: phasor-field backprojection also on a lattice (default: the spectral "
+                 "engine). Captures off a regular planar grid (lists, irregular or non-planar walls, paired "
+                 "spots) use these by themselves");
     app.add_option("--background", p.background,
                    "The capture's constant floor (ambient + dark counts) removed first: auto (estimated from "
                    "the capture), none, or counts per bin [default: auto]");

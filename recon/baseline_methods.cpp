@@ -20,6 +20,7 @@
 #include "recon/method_memory.h"
 #include "recon/midpoint.h"
 #include "recon/pf_lct.h"
+#include "recon/phasor_bp.h"
 #include "recon/resample.h"
 #include "recon/scan_pairs.h"
 
@@ -72,7 +73,16 @@ ConfocalCube prepare_cube(const Capture& c, const Params& p, const Grid3& g, Ext
         throw InputError("--method " + m, m + " needs confocal data; this capture is " + scan_type_name(c) + " (" +
                                               to_string(c.h_format) +
                                               "); pass --midpoint to approximate confocal data at the "
-                                              "laser-sensor midpoints");
+                                              "laser-sensor midpoints, or use fbp or rsd, which reconstruct "
+                                              "any scan geometry");
+    if (confocal) {
+        const std::string off = off_lattice_reason(c);
+        if (!off.empty())
+            throw InputError("--method " + m, m + " needs confocal data on a regular planar X_Y_3 grid; this capture "
+                                                  "is confocal, but " + off +
+                                                  ". fbp (direct integration) and rsd (phasor-field backprojection) "
+                                                  "reconstruct any geometry");
+    }
     const double max_path = max_confocal_path(c, g);
     std::size_t nx, ny, n;
     double cube_bytes;
@@ -183,7 +193,14 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
         throw InputError("--filter", "unknown filter '" + p.filter + "' (known: auto, laplacian, log)");
     Grid3 g = resolve_volume(c, p.volume);
     Volume v = make_volume(g, p);
-    const bool light_cone = !p.direct && (c.is_confocal() || p.midpoint);
+    // The light cone needs confocal data on a regular planar grid (or the midpoint approximation);
+    // anything else is integrated directly, whatever the geometry.
+    const std::string off = c.is_confocal() ? off_lattice_reason(c) : std::string();
+    const bool light_cone = !p.direct && ((c.is_confocal() && off.empty()) || p.midpoint);
+    if (!light_cone)
+        v.info["backprojection_reason"] = p.direct          ? "--direct"
+                                          : c.is_confocal() ? "confocal, but " + off
+                                                            : scan_type_name(c) + " scan (no --midpoint)";
     if (light_cone) {
         cube_to_grid(
             c, p, g, lct_bytes(false),
@@ -222,8 +239,8 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
 std::vector<MethodInfo> baseline_methods() {
     return {
         {"bp",
-         "backprojection: confocal (and --midpoint) through the light cone, else (and --direct) direct "
-         "ellipsoidal integration, any scan geometry, O(voxels x pairs)",
+         "backprojection: confocal data on a regular planar grid (and --midpoint) through the light cone, "
+         "else (and --direct) direct ellipsoidal integration, any scan geometry, O(voxels x pairs)",
          [](const Capture& c, const Params& p) { return run_bp_common(c, p, false); }},
         {"fbp",
          "filtered backprojection: bp then a 3D Laplacian (--filter laplacian) or LoG (--filter log); "

@@ -39,7 +39,8 @@ RegularAxes regular_axes(const Capture& c, const std::string& method) {
             Vec3 l = a.frame.to_local(g.xyz[i * ny + j]);
             if (length(l - e) > tol)
                 throw InputError(method, "needs a regular planar sensor grid; point (" + std::to_string(i) + ", " +
-                                             std::to_string(j) + ") is off the grid");
+                                             std::to_string(j) +
+                                             ") is off the grid (fbp and rsd reconstruct any geometry)");
         }
     a.x0 = p0.x;
     a.y0 = a.flip_y ? p0.y + ay.y * (ny - 1.0) : p0.y;
@@ -50,11 +51,16 @@ void require_confocal(const Capture& c, const std::string& method) {
     if (is_fourier(c.h_format))
         throw InputError(method, "needs time-domain data; this capture is Fourier-domain (" +
                                      std::string(to_string(c.h_format)) + ")");
-    if (!c.is_confocal() || c.h_format != HFormat::T_Sx_Sy)
+    if (!c.is_confocal())
         throw InputError(method, "needs confocal data on a T_Sx_Sy grid; this capture is " + scan_type_name(c) + " (" +
                                      to_string(c.h_format) +
                                      "); pass --midpoint to approximate confocal data "
                                      "at the laser-sensor midpoints");
+    if (c.h_format != HFormat::T_Sx_Sy)
+        throw InputError(method, "needs confocal data on a T_Sx_Sy grid; this capture is confocal on a point list (" +
+                                     std::string(to_string(c.h_format)) +
+                                     "): fbp and rsd reconstruct it (direct integration, phasor-field "
+                                     "backprojection)");
 }
 
 }  // namespace

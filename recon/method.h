@@ -59,7 +59,10 @@ struct Params {
     std::string filter = "auto";
     double log_sigma = kAuto;        // fbp LoG sigma (metres; auto: 1 voxel)
     bool midpoint = false;           // non-confocal data -> midpoint confocal approximation
-    bool direct = false;             // bp / fbp: direct ellipsoidal integration even for confocal data
+    // bp / fbp: direct ellipsoidal integration even for confocal data on a regular planar grid; rsd:
+    // the phasor-field backprojection (recon/phasor_bp.h) even on a lattice. Off such a grid both are
+    // chosen by themselves.
+    bool direct = false;
     bool compensate_falloff = true;  // LCT / f-k radiometric (r^2 / r^4) correction
     // The capture's constant floor (ambient + dark counts) removed before any method reads it:
     // "auto" (estimated from the capture, recon/background.h), "none", or counts per bin.
@@ -96,8 +99,14 @@ struct Grid3 {
 // depth step half a bin. Throws InputError for empty, inverted or absurd grids (more than
 // `max_voxels` voxels).
 Grid3 resolve_volume(const Capture& c, const VolumeSpec& spec, std::size_t max_voxels = std::size_t(1) << 31);
-// Mean spacing of the sensor grid along its axes (metres).
+// Mean spacing of the sensor grid along its axes (metres); lists: the mean nearest-neighbour
+// distance of their distinct points. When every sensor point coincides (one detection spot, many
+// laser spots), the laser points'. 0 when no two points of either differ.
 double wall_spacing(const Capture& c);
+// The wall points that set the auto volume's frame and extent: the sensor points; for paired
+// non-confocal scans the sensor and laser points together (both bound what the scan sees); the
+// laser points alone when every sensor point is one point.
+WallGrid scan_points(const Capture& c);
 // The sensor points' bounding rectangle in the local x, y of `frame` (metres).
 struct WallExtent {
     double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;

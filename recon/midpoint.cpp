@@ -15,7 +15,7 @@ namespace {
 // The midpoint grid as an empty cube: frame, nx, ny, x0, y0 and dx = dy set, no bins.
 ConfocalCube midpoint_grid(const Capture& c) {
     ConfocalCube g;
-    g.frame = wall_frame_of(c.sensor_grid);
+    g.frame = wall_frame_of(scan_points(c));
     double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
     for (std::size_t p = 0; p < pair_count(c); ++p) {
         PairIndex q = pair_of(c, p);

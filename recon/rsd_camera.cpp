@@ -22,6 +22,7 @@
 #include "core/units.h"
 #include "recon/background.h"
 #include "recon/phasor.h"
+#include "recon/phasor_bp.h"
 #include "recon/rsd_cameras.h"
 #include "recon/rsd_fields.h"
 #include "recon/rsd_spectral.h"
@@ -548,6 +549,22 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
 Volume run_rsd(const Capture& c, const Params& p, const RsdOptions& o) {
     if (p.threads < 0) throw InputError("--threads", "must be >= 0");
     const ThreadLimit limit(p.threads);
+    // Off the lattice (lists, irregular or non-planar walls, paired spots), or with --direct: the
+    // same camera summed directly over the measured points (recon/phasor_bp.h).
+    const std::string off = off_lattice_reason(c);
+    if (!off.empty() || p.direct) {
+        const bool gated_rsd = o.camera == RsdCamera::Gated && o.kernel == KernelKind::Rsd && !o.perspective;
+        if (!gated_rsd)
+            throw InputError("--method", "method '" + p.method + "' needs a capture on a regular planar sensor lattice" +
+                                             (off.empty() ? std::string(" (it has no --direct form)")
+                                                          : "; this capture is not: " + off) +
+                                             ". --method rsd reconstructs any geometry (phasor-field "
+                                             "backprojection), as does fbp");
+        if (is_fourier(c.h_format) && c.is_exhaustive())
+            throw InputError("--method", "method '" + p.method + "' off the lattice needs a time-domain or "
+                                             "confocal / single-laser / paired Fourier-domain capture");
+        return limit.run([&] { return phasor_backproject(c, p, off); });
+    }
     return limit.run([&] { return run_rsd_impl(c, p, o); });
 }
 

@@ -28,13 +28,14 @@ void splat(float* h, std::size_t stride, const SynthOptions& o, double t, double
     if (k0 + 1 >= 0 && k0 + 1 < static_cast<long>(o.bins)) h[(k0 + 1) * stride] += static_cast<float>(a * f);
 }
 
-double contribution(const Vec3& y, double w, const Vec3& xl, const Vec3& xs, const SynthOptions& o, double& t) {
+double contribution(const Vec3& y, double w, const Vec3& xl, const Vec3& xs, const Vec3& nl, const Vec3& ns,
+                    const SynthOptions& o, double& t) {
     Vec3 dl = y - xl, ds = y - xs;
     double rl = length(dl), rs = length(ds);
     t = rl + rs;
     double a = w;
     if (o.falloff) a /= (rl * rl * rs * rs);
-    if (o.cosines) a *= std::max(0.0, dl.z / rl) * std::max(0.0, ds.z / rs);
+    if (o.cosines) a *= std::max(0.0, dot(dl, nl) / rl) * std::max(0.0, dot(ds, ns) / rs);
     return a;
 }
 
@@ -48,9 +49,11 @@ void synthesize(Capture& c, const std::vector<PointTarget>& pts, const SynthOpti
     for (std::size_t p = 0; p < s; ++p) {
         const PairIndex q = pair_of(c, p);
         const Vec3 &xl = c.laser_grid.xyz[q.laser], &xs = c.sensor_grid.xyz[q.sensor];
+        const Vec3 nl = c.laser_grid.normals.empty() ? Vec3(0, 0, 1) : c.laser_grid.normals[q.laser];
+        const Vec3 ns = c.sensor_grid.normals.empty() ? Vec3(0, 0, 1) : c.sensor_grid.normals[q.sensor];
         for (auto& pt : pts) {
             double t;
-            double a = contribution(pt.position, pt.weight, xl, xs, o, t);
+            double a = contribution(pt.position, pt.weight, xl, xs, nl, ns, o, t);
             splat(&c.H[p], s, o, t, a);
         }
     }
@@ -89,6 +92,18 @@ Capture synth_exhaustive(const std::vector<PointTarget>& pts, std::size_t lx, st
     c.shape = {o.bins, lx, ly, nx, ny};
     c.sensor_grid = WallGrid::regular({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, size, size, nx, ny);
     c.laser_grid = WallGrid::regular({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, size, size, lx, ly);
+    synthesize(c, pts, o);
+    return c;
+}
+
+Capture synth_layout(const std::vector<PointTarget>& pts, const Capture& layout, const SynthOptions& o) {
+    Capture c;
+    c.h_format = layout.h_format;
+    c.sensor_grid = layout.sensor_grid;
+    c.laser_grid = layout.laser_grid;
+    c.shape = layout.shape;
+    if (c.shape.empty()) c.shape = {o.bins, c.sensor_grid.size()};
+    c.shape[0] = o.bins;
     synthesize(c, pts, o);
     return c;
 }

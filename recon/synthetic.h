@@ -34,4 +34,9 @@ Capture synth_single_laser(const std::vector<PointTarget>& pts, const Vec3& lase
 Capture synth_exhaustive(const std::vector<PointTarget>& pts, std::size_t lx, std::size_t ly, std::size_t nx,
                          std::size_t ny, double size, const SynthOptions& o);
 
+// Any geometry: the spatial layout (h_format, grids: lists, irregular or non-planar points, paired
+// spots) is taken from `layout` (its H is ignored) and H is synthesised for it; the cosines, when
+// asked, use the layout's normals.
+Capture synth_layout(const std::vector<PointTarget>& pts, const Capture& layout, const SynthOptions& o);
+
 }  // namespace nlos::recon
