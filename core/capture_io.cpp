@@ -308,8 +308,9 @@ void check_mat_v5(const std::string& path);
 
 // LCT / f-k captures: a confocal (x, y, t) cube in MATLAB's column-major order, t = 0 when light
 // reaches the wall (f-k's `tofgrid` gives a per-pixel offset in picoseconds that is removed here).
-// Axis convention: MATLAB index (i, j) is wall point (x_{N0-1-i}, y_{N1-1-j}); with it the letters of
-// the authors' "S U" capture read upright and unmirrored seen from the wall (checked on data_s_u.mat).
+// Axis convention: MATLAB index (i, j) is wall point (x_i, y_{N1-1-j}); with it the letters of the
+// authors' "S U" capture read upright and unmirrored seen from the wall, as the front views are drawn
+// (core/image.h; checked on data_s_u.mat): the letters face the wall, to be read from it.
 Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOptions& opt) {
     check_mat_v5(path);
     MatFile mf(path);
@@ -369,7 +370,7 @@ Capture read_mat(const std::string& path, CaptureFileKind kind, const MatReadOpt
     c.H.assign(nt * nx * ny, 0.0f);
     for (std::size_t i = 0; i < n0; ++i)
         for (std::size_t j = 0; j < n1; ++j) {
-            std::size_t ix = n0 - 1 - i, iy = n1 - 1 - j;
+            std::size_t ix = i, iy = n1 - 1 - j;
             long sh = static_cast<long>(shift[i + n0 * j]);
             for (std::size_t t = 0; t < nt * ds; ++t) {
                 long src_t = static_cast<long>(t) + sh;

@@ -105,7 +105,8 @@ std::vector<std::string> write_volume_views(const std::string& prefix, const Vol
         return s;
     };
     std::vector<std::string> paths;
-    // front: width = x, height = y (top row = largest y)
+    // front: seen from the wall (the wall's normal n points at the viewer's back, y up): width = x
+    // running right to left (left column = largest x), height = y (top row = largest y)
     std::vector<float> front, depth;
     front_projection(v, front, depth);
     std::vector<float> img(nx * ny), dimg(nx * ny);
@@ -113,13 +114,13 @@ std::vector<std::string> write_volume_views(const std::string& prefix, const Vol
     double zmin = v.z.front(), zmax = v.z.back();
     for (std::size_t ix = 0; ix < nx; ++ix)
         for (std::size_t iy = 0; iy < ny; ++iy) {
-            std::size_t row = ny - 1 - iy;
-            img[row * nx + ix] = front[ix * ny + iy];
+            const std::size_t row = ny - 1 - iy, col = nx - 1 - ix;
+            img[row * nx + col] = front[ix * ny + iy];
             bool on = gmax > 0 && front[ix * ny + iy] >= depth_threshold * gmax;
             if (exr)  // metres, NaN where masked (as Volume.views() in Python)
-                dimg[row * nx + ix] = on ? depth[ix * ny + iy] : std::numeric_limits<float>::quiet_NaN();
+                dimg[row * nx + col] = on ? depth[ix * ny + iy] : std::numeric_limits<float>::quiet_NaN();
             else  // near = bright, masked = black
-                dimg[row * nx + ix] = on && zmax > zmin
+                dimg[row * nx + col] = on && zmax > zmin
                                           ? static_cast<float>(0.1 + 0.9 * (zmax - depth[ix * ny + iy]) / (zmax - zmin))
                                           : 0.0f;
         }
@@ -139,9 +140,13 @@ std::vector<std::string> write_volume_views(const std::string& prefix, const Vol
         write_image(prefix + suffix, view, width, height);
         paths.push_back(prefix + suffix);
     };
-    // top: width = x, height = z (top row = nearest the wall)
-    max_view("_top" + ext, nx, nz, ny, [&](std::size_t ix, std::size_t iz, std::size_t iy) { return mag(ix, iy, iz); });
-    // side: width = z, height = y (top row = largest y)
+    // top: seen from above, the wall along the bottom edge: width = x as in the front view (right to
+    // left), height = z (bottom row = nearest the wall)
+    max_view("_top" + ext, nx, nz, ny, [&](std::size_t col, std::size_t row, std::size_t iy) {
+        return mag(nx - 1 - col, iy, nz - 1 - row);
+    });
+    // side: seen from the viewer's right (from -x, facing +x), the wall along the left edge: width = z
+    // (left column = nearest the wall), height = y (top row = largest y)
     max_view("_side" + ext, nz, ny, nx,
              [&](std::size_t iz, std::size_t row, std::size_t ix) { return mag(ix, ny - 1 - row, iz); });
     return paths;

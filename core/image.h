@@ -28,12 +28,17 @@ std::vector<float> read_image(const std::string& path, std::size_t& width, std::
 // masked = black). Exr: 32-bit float values as computed, the depth map in metres (NaN masked).
 enum class ViewFormat { Png, Exr };
 
-// Maximum projections of |volume| (front: x-y seen from the wall, top: x-z, side: z-y) and a depth
-// map (z of the maximum along each wall pixel, masked where the maximum is below `depth_threshold`
-// of the global maximum). Writes <prefix>_front, _top, _side and _depth (.png or .exr); for a 4D
-// volume the projections of the time-summed magnitude. The orientation is Python's Volume.views():
-// front and depth ny x nx (row 0 the largest y), top nz x nx (row 0 nearest the wall), side
-// ny x nz. A perspective volume (info.perspective.scale) is viewed on its wall-frame resampling
+// Maximum projections of |volume| and a depth map (z of the maximum along each wall pixel, masked
+// where the maximum is below `depth_threshold` of the global maximum). Writes <prefix>_front, _top,
+// _side and _depth (.png or .exr); for a 4D volume the projections of the time-summed magnitude.
+// One convention, as a person standing at the wall sees the hidden scene (the wall's normal at
+// their back, its y axis up), so that text facing the wall reads right:
+//   front, depth: ny x nx, seen from the wall: row 0 the largest y, column 0 the largest x (x runs
+//                 right to left, since the wall frame's x, y, z are right-handed with z away from it);
+//   top:          nz x nx, seen from above with the wall along the bottom edge: row 0 the farthest
+//                 depth, columns as the front view's;
+//   side:         ny x nz, seen from the viewer's right: column 0 nearest the wall, row 0 the largest y.
+// Python's Volume.views() returns the same arrays. A perspective volume (info.perspective.scale) is viewed on its wall-frame resampling
 // (core/volume.h's wall_frame), so the images are larger than nx x ny. Returns the paths written.
 std::vector<std::string> write_volume_views(const std::string& prefix, const Volume& v, double depth_threshold = 0.2,
                                             ViewFormat format = ViewFormat::Png);

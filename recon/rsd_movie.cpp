@@ -13,7 +13,8 @@ namespace nlos::recon {
 
 namespace {
 
-// Per frame, the front maximum projection of |P| (ny x nx, top row = largest y); gmax: their maximum.
+// Per frame, the front maximum projection of |P| as seen from the wall (ny x nx, top row = largest y,
+// left column = largest x: core/image.h); gmax: their maximum.
 std::vector<float> frame_projections(const Volume& v, float& gmax) {
     const std::size_t nx = v.nx(), ny = v.ny(), nz = v.nz(), nt = v.t.size(), nvox = v.voxels();
     std::vector<float> frames(nt * nx * ny, 0.0f);
@@ -24,7 +25,7 @@ std::vector<float> frame_projections(const Volume& v, float& gmax) {
                 float m = 0;
                 const float* col = &v.data[f * nvox + (ix * ny + iy) * nz];
                 for (std::size_t iz = 0; iz < nz; ++iz) m = std::max(m, std::abs(col[iz]));
-                frames[(f * ny + (ny - 1 - iy)) * nx + ix] = m;
+                frames[(f * ny + (ny - 1 - iy)) * nx + (nx - 1 - ix)] = m;
                 gmax = std::max(gmax, m);
             }
     return frames;

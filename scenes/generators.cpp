@@ -95,11 +95,14 @@ double text_width(const TextParams& p) {
 SceneModel text_scene(const TextParams& p) {
     check_text(p);
     GlyphMetrics gm = metrics(p);
-    Placement at{p.rotation.matrix(), p.center};
     FillStep step = fill_step(p.height, p.stroke_width);
     SceneModel s;
     s.name = "text " + p.text;
     Material mat = diffuse("letter_diffuse", p.albedo);
+    // The text faces the wall and reads right from it: seen from the wall (looking along +z, y up)
+    // the wall frame's +x points left, so the glyphs' own x (left to right) runs along -x.
+    const Placement place{p.rotation.matrix(), p.center};
+    auto at = [&](double x, double y) { return place(-x, y); };
     double x0 = -0.5 * text_width(p), y0 = -0.5 * p.height;
     for (std::size_t i = 0; i < p.text.size(); ++i) {
         const Glyph* g = find_glyph(p.text[i]);
@@ -114,11 +117,11 @@ SceneModel text_scene(const TextParams& p) {
                 Vec3 a = at(t.xl0, t.y0), b = at(t.xr0, t.y0), c = at(t.xr1, t.y1), d = at(t.xl1, t.y1);
                 double eps = 1e-9 * p.height;
                 if (t.xr1 - t.xl1 <= eps)
-                    m.add_triangle(a, b, c, at.normal());
+                    m.add_triangle(a, b, c, place.normal());
                 else if (t.xr0 - t.xl0 <= eps)
-                    m.add_triangle(a, c, d, at.normal());
+                    m.add_triangle(a, c, d, place.normal());
                 else
-                    m.add_quad(a, b, c, d, at.normal());
+                    m.add_quad(a, b, c, d, place.normal());
             }
             m.weld();
             s.meshes.push_back(std::move(m));

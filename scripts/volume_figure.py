@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
-"""Front (max over z) and top (max over y) views of several nlos volumes side by side, labelled.
+"""Front (max over z) and top (max over y) views of several nlos volumes side by side, labelled,
+drawn as the project draws views (core/image.h): the front as seen from the wall (x runs right to
+left, y up), the top as seen from above with the wall along the bottom edge.
 Usage: volume_figure.py out.png label=vol.h5 [label=vol.h5 ...]   (Debian's python3 + h5py + matplotlib)"""
 import sys
 
@@ -17,11 +19,11 @@ for k, (label, path) in enumerate(items):
         x, y, z = f["x"][()], f["y"][()], f["z"][()]
     if v.ndim == 4:
         v = v.sum(axis=0)
-    front = v.max(axis=2).T  # rows = y
-    top = v.max(axis=1).T    # rows = z
-    axes[0, k].imshow(front / front.max(), origin="lower", cmap="hot", extent=[x[0], x[-1], y[0], y[-1]])
-    axes[0, k].set_title(f"{label}: front")
-    axes[1, k].imshow(top / top.max(), origin="lower", cmap="hot", aspect="auto", extent=[x[0], x[-1], z[0], z[-1]])
+    front = v.max(axis=2).T[:, ::-1]  # rows = y, columns = x from the largest
+    top = v.max(axis=1).T[:, ::-1]    # rows = z
+    axes[0, k].imshow(front / front.max(), origin="lower", cmap="hot", extent=[x[-1], x[0], y[0], y[-1]])
+    axes[0, k].set_title(f"{label}: front (from the wall)")
+    axes[1, k].imshow(top / top.max(), origin="lower", cmap="hot", aspect="auto", extent=[x[-1], x[0], z[0], z[-1]])
     axes[1, k].set_title(f"{label}: top")
     axes[1, k].set_xlabel("x (m)")
 axes[0, 0].set_ylabel("y (m)")

@@ -739,7 +739,7 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
             if (seed.kind != Kind::LctMatPlain)
                 return seed_capture && c.H == seed_capture->H && c.shape == seed_capture->shape;
             // Uncompressed: any value may have changed; compare with matio's own read, in the loader's
-            // documented axis convention (MATLAB (i, j) is wall point (N0-1-i, N1-1-j)).
+            // documented axis convention (MATLAB (i, j) is wall point (i, N1-1-j)).
             mat_t* m = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
             if (!m) return false;
             matvar_t* v = Mat_VarRead(m, "rect_data");
@@ -771,7 +771,7 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
                 for (std::size_t t = 0; ok && t < nt; ++t)
                     for (std::size_t i = 0; ok && i < n0; ++i)
                         for (std::size_t j = 0; ok && j < n1; ++j)
-                            ok = same_float(p[i + n0 * (j + n1 * t)], c.H[(t * n0 + (n0 - 1 - i)) * n1 + (n1 - 1 - j)]);
+                            ok = same_float(p[i + n0 * (j + n1 * t)], c.H[(t * n0 + i) * n1 + (n1 - 1 - j)]);
             }
             if (v) Mat_VarFree(v);
             Mat_Close(m);

@@ -145,10 +145,14 @@ def scene(kind, output=None, **params):
 def _views(self, depth_threshold=0.2):
     """The four views ``nlos recon --png`` writes, as float arrays oriented as the images are.
 
-    Returns a dict: ``front`` (ny x nx: the maximum over z of |data|, row 0 the largest y),
-    ``top`` (nz x nx: maximum over y, row 0 nearest the wall), ``side`` (ny x nz: maximum over x),
-    ``depth`` (ny x nx: the z of the front maximum, in metres, NaN where the maximum is below
-    ``depth_threshold`` of the global maximum). A transient volume is first summed over time of
+    Every view is drawn as a person standing at the wall sees the hidden scene (text facing the
+    wall reads right). Returns a dict: ``front`` (ny x nx: the maximum over z of |data|, seen from
+    the wall: row 0 the largest y, column 0 the largest x, since the wall frame's x runs right to
+    left for that viewer), ``top`` (nz x nx: maximum over y, seen from above with the wall along
+    the bottom: row 0 the farthest depth, columns as ``front``'s), ``side`` (ny x nz: maximum over
+    x, seen from the viewer's right: column 0 nearest the wall), ``depth`` (ny x nx, as ``front``:
+    the z of the front maximum, in metres, NaN where the maximum is below ``depth_threshold`` of
+    the global maximum). A transient volume is first summed over time of
     |data|, as for the PNGs. A perspective (rsd-perspective) volume, whose planes have their own
     lateral axes, is viewed on ``self.wall_frame()`` (its planes at their true positions), as the
     PNGs are, so its views are larger than nx x ny.
@@ -171,10 +175,10 @@ def _views(self, depth_threshold=0.2):
     # compared in double precision, as core/image.cpp compares
     depth[~((gmax > 0) & (front.astype(np.float64) >= depth_threshold * gmax))] = np.nan
     return {
-        "front": front.T[::-1].copy(),
-        "top": mag.max(axis=1).T.copy(),       # (nz, nx)
-        "side": mag.max(axis=0)[::-1].copy(),  # (ny, nz)
-        "depth": depth.T[::-1].copy(),
+        "front": front.T[::-1, ::-1].copy(),
+        "top": mag.max(axis=1).T[::-1, ::-1].copy(),  # (nz, nx)
+        "side": mag.max(axis=0)[::-1].copy(),         # (ny, nz)
+        "depth": depth.T[::-1, ::-1].copy(),
     }
 
 

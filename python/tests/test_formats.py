@@ -70,8 +70,8 @@ def test_lct_mat(tmp_path):
     src = write_mat5(tmp_path / "lct.mat", {"rect_data": rect, "width": 0.5})
     cap = nlos.read_capture(src)
     assert cap.h_format == "T_Sx_Sy" and cap.is_confocal and cap.H.shape == (64, 4, 5)
-    # MATLAB index (i, j) is wall point (N0-1-i, N1-1-j); 4 ps bins by default
-    assert np.array_equal(cap.H, rect[::-1, ::-1, :].transpose(2, 0, 1).astype(np.float32))
+    # MATLAB index (i, j) is wall point (i, N1-1-j); 4 ps bins by default
+    assert np.array_equal(cap.H, rect[:, ::-1, :].transpose(2, 0, 1).astype(np.float32))
     assert cap.delta_t == pytest.approx(4e-12 * C, rel=1e-9)
     x = cap.sensor_grid_xyz[..., 0]
     assert x.min() == pytest.approx(-0.5) and x.max() == pytest.approx(0.5)  # -width .. +width
@@ -90,7 +90,7 @@ def test_fk_mat_with_options(tmp_path):
     i, j = 1, 2
     shift = int(tof[i, j] // 16)
     series = meas[i, j, shift:shift + 60].reshape(30, 2).sum(axis=1)
-    assert np.allclose(cap.H[:, 4 - 1 - i, 4 - 1 - j], series, rtol=1e-6)
+    assert np.allclose(cap.H[:, i, 4 - 1 - j], series, rtol=1e-6)
     assert cap.sensor_grid_xyz[..., 1].max() == pytest.approx(0.4)
     flags = ["--bin-width-ps", "16", "--downsample-t", "2", "--max-bins", "30", "--half-width", "0.4"]
     assert_same_as_convert(cap, src, tmp_path, flags)

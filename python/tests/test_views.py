@@ -23,11 +23,13 @@ def test_views_orientation(tmp_path):
     v = nlos.read_volume(_volume_file(tmp_path / "v.h5", data, x, y, z))
     views = v.views()
     assert views["front"].shape == (ny, nx) and views["top"].shape == (nz, nx) and views["side"].shape == (ny, nz)
-    assert views["front"][0, 1] == 2.0     # row 0 is the largest y
-    assert views["front"][ny - 1, 4] == 1.0
-    assert views["top"][2, 1] == 2.0 and views["top"][5, 4] == 1.0
+    # Seen from the wall: row 0 is the largest y, column 0 the largest x (x index nx - 1).
+    assert views["front"][0, nx - 1 - 1] == 2.0
+    assert views["front"][ny - 1, nx - 1 - 4] == 1.0
+    # Seen from above with the wall along the bottom: row 0 the farthest depth, columns as the front's.
+    assert views["top"][nz - 1 - 2, nx - 1 - 1] == 2.0 and views["top"][nz - 1 - 5, nx - 1 - 4] == 1.0
     assert views["side"][0, 2] == 2.0 and views["side"][ny - 1, 5] == 1.0
-    assert views["depth"][0, 1] == z[2] and views["depth"][ny - 1, 4] == z[5]
+    assert views["depth"][0, nx - 1 - 1] == z[2] and views["depth"][ny - 1, nx - 1 - 4] == z[5]
     assert np.isnan(views["depth"][1, 1])  # below the threshold: no depth
 
 
