@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "core/error.h"
@@ -17,7 +18,12 @@ nlohmann::json Background::info() const {
         j["min_counts_per_bin"] = *lo;
         j["max_counts_per_bin"] = *hi;
     }
-    if (mode == "auto") j["quiet_bins_per_point"] = quiet_bins;
+    if (mode == "auto") {
+        j["quiet_bins_per_point"] = quiet_bins;
+        if (!estimate.empty()) j["estimate"] = estimate;
+        if (!reason.empty()) j["no_floor_because"] = reason;
+        if (!tail.is_null()) j["tail_fit"] = tail;
+    }
     if (std::isfinite(signal_end)) j["signal_end_path"] = signal_end;
     j["model"] = "constant floor per scan point (ambient + dark), subtracted before reconstruction";
     return j;
@@ -53,9 +59,15 @@ Background estimate_background(const Capture& c, const std::string& spec) {
     while (t0 < T && !live[t0]) ++t0;
     for (std::size_t t = t0, run = 0; t < T; ++t) {
         run = live[t] ? 0 : run + 1;
-        if (run >= 8) return b;
+        if (run >= 8) {
+            b.reason = "8 bins in a row are zero at every scan point: no floor (noiseless, or already removed)";
+            return b;
+        }
     }
-    if (T - t0 < 16) return b;
+    if (T - t0 < 16) {
+        b.reason = "fewer than 16 bins after the leading zero bins";
+        return b;
+    }
     // Counts (every value an integer) have Poisson errors; other data are held to 1e-3.
     bool counts = true;
     const std::size_t n = c.H.size(), step = std::max<std::size_t>(1, n / 1000000);
@@ -71,44 +83,137 @@ Background estimate_background(const Capture& c, const std::string& spec) {
         mean[k] = s / (static_cast<double>(seg) * P);
     });
     const double lowest = *std::min_element(mean.begin(), mean.end());
-    if (!(lowest > 0)) return b;
+    if (!(lowest > 0)) {
+        b.reason = "a time segment sums to zero over the wall";
+        return b;
+    }
     const double se = counts ? std::sqrt(lowest / (static_cast<double>(seg) * P)) : 1e-3 * lowest;
+    // The level a segment may lie above the lowest and still hold no signal: three standard errors,
+    // or the floor's own drift (kFloorDrift of it), whichever is larger. With thousands of points
+    // a segment's standard error is a fraction of a percent, below the few percent by which a real
+    // floor wanders over a window (ambient light, detector drift: +-2.5 % on a real capture).
+    const double tol = std::max(3 * se, kFloorDrift * lowest);
     std::vector<std::size_t> quiet;
     for (std::size_t k = 0; k < K; ++k)
-        if (mean[k] <= lowest + 3 * se) quiet.push_back(k);
-    // A constant floor shows in several segments; one or two lowest segments are a decaying signal.
-    if (quiet.size() < 3) return b;
-    b.quiet_bins = quiet.size() * seg;
-    // Each point's mean over the quiet bins, accumulated row by row (H has time on axis 0).
-    std::vector<double> sum(P, 0.0);
-    const std::size_t block = 4096;
-    tbb::parallel_for(std::size_t(0), (P + block - 1) / block, [&](std::size_t blk) {
-        const std::size_t p0 = blk * block, p1 = std::min(P, p0 + block);
-        for (std::size_t k : quiet)
-            for (std::size_t t = t0 + k * seg; t < t0 + (k + 1) * seg; ++t) {
-                const float* row = &c.H[t * P];
-                for (std::size_t p = p0; p < p1; ++p) sum[p] += row[p];
+        if (mean[k] <= lowest + tol) quiet.push_back(k);
+    double level = 0;
+    // Each point's mean over the given segments, accumulated row by row (H has time on axis 0). A
+    // segment that holds the point's own late signal (one far corner's last arrival can sit in a
+    // segment quiet on the wall's mean) is left out: above the point's median segment by 4 of its
+    // standard errors and the drift. Pure floor segments are left out with probability 3e-5.
+    auto point_means = [&](const std::vector<std::size_t>& segs) {
+        const std::size_t ns = segs.size();
+        std::vector<double> out(P, 0.0);
+        const std::size_t block = 4096;
+        tbb::parallel_for(std::size_t(0), (P + block - 1) / block, [&](std::size_t blk) {
+            const std::size_t p0 = blk * block, p1 = std::min(P, p0 + block), np = p1 - p0;
+            std::vector<double> sums(np * ns, 0.0), v(ns);
+            for (std::size_t i = 0; i < ns; ++i)
+                for (std::size_t t = t0 + segs[i] * seg; t < t0 + (segs[i] + 1) * seg; ++t) {
+                    const float* row = &c.H[t * P];
+                    for (std::size_t p = p0; p < p1; ++p) sums[(p - p0) * ns + i] += row[p];
+                }
+            for (std::size_t q = 0; q < np; ++q) {
+                for (std::size_t i = 0; i < ns; ++i) v[i] = sums[q * ns + i] / static_cast<double>(seg);
+                std::vector<double> sorted = v;
+                std::nth_element(sorted.begin(), sorted.begin() + ns / 2, sorted.end());
+                const double med = sorted[ns / 2];
+                const double cut = med + std::max(counts ? 4 * std::sqrt(std::max(med, 0.0) / seg) : 0.0,
+                                                  kFloorDrift * med);
+                double sum = 0;
+                std::size_t used = 0;
+                for (double x : v)
+                    if (x <= cut) sum += x, ++used;
+                out[p0 + q] = used ? sum / static_cast<double>(used) : med;
             }
-    });
+        });
+        return out;
+    };
+    std::vector<double> own;  // each point's level where the floor is measured
+    double scale = 1;         // floor / that level (1: the level is the floor)
+    std::size_t last = K;     // the last segment holding signal
+    // The light's slow tail (multibounce, the scene around the target) may not have decayed when the
+    // window ends, and a few slowly falling segments then look like a plateau. So after the
+    // brightest segment the wall-mean is first fitted as floor + A r^j (j segments after it; least
+    // squares for the floor and A at each r, r on a grid): the fit holds when it matches to the
+    // tolerance above with a positive floor and tail.
+    const std::size_t kmax = static_cast<std::size_t>(std::max_element(mean.begin(), mean.end()) - mean.begin());
+    // The fit starts one to three segments after the brightest (the target's own return may reach
+    // into the next ones), keeping at least 6 segments; the best start is the one that fits best.
+    double fit_rms = 1e300, fit_b = 0, fit_a = 0, fit_r = 0;
+    std::size_t fit_k0 = K, nt = 0;
+    for (std::size_t k0 = kmax + 1; k0 <= kmax + 3 && k0 + 6 <= K; ++k0) {
+        const std::size_t n_fit = K - k0;
+        for (int ri = 30; ri <= 97; ++ri) {
+            const double r = ri / 100.0;
+            double sx = 0, sxx = 0, sy = 0, sxy = 0;
+            for (std::size_t j = 0; j < n_fit; ++j) {
+                const double x = std::pow(r, static_cast<double>(j)), y = mean[k0 + j];
+                sx += x, sxx += x * x, sy += y, sxy += x * y;
+            }
+            const double det = n_fit * sxx - sx * sx;
+            if (!(std::abs(det) > 0)) continue;
+            const double a = (n_fit * sxy - sx * sy) / det, f = (sy - a * sx) / n_fit;
+            if (!(a > 0) || !(f > 0)) continue;
+            double ss = 0;
+            for (std::size_t j = 0; j < n_fit; ++j) {
+                const double e = mean[k0 + j] - f - a * std::pow(r, static_cast<double>(j));
+                ss += e * e;
+            }
+            const double rms = std::sqrt(ss / n_fit);
+            if (rms < fit_rms) fit_rms = rms, fit_b = f, fit_a = a, fit_r = r, fit_k0 = k0, nt = n_fit;
+        }
+    }
+    const double fit_tol = std::max(3 * se, kFloorDrift * fit_b);
+    const bool fits = fit_b > 5 * se && fit_rms <= fit_tol;
+    // The fitted tail still above the tolerance at the window's end: the plateau would be its slope.
+    const bool tail_left = fits && fit_a * std::pow(fit_r, static_cast<double>(nt - 1)) > fit_tol;
+    if (quiet.size() >= 3 && !tail_left) {
+        // A plateau: the floor is each point's own mean over the quiet segments.
+        b.estimate = "plateau";
+        b.quiet_bins = quiet.size() * seg;
+        own = point_means(quiet);
+        for (std::size_t k : quiet) level += mean[k] / quiet.size();
+        // The last segment holding signal: above the quiet level by more than 5 standard errors and
+        // twice the drift (a pure floor segment exceeds 5 standard errors with probability 3e-7).
+        for (std::size_t k = 0; k < K; ++k)
+            if (mean[k] > level + std::max(5 * se, 2 * kFloorDrift * level)) last = k;
+    } else if (fits) {
+        b.estimate = "tail fit";
+        // The floor's share of the last three segments, applied to each point's own mean there.
+        own = point_means({K - 3, K - 2, K - 1});
+        const double m_tail = (mean[K - 3] + mean[K - 2] + mean[K - 1]) / 3;
+        scale = fit_b / m_tail;
+        level = fit_b;
+        b.quiet_bins = 3 * seg;
+        b.tail = {{"floor", fit_b}, {"amplitude", fit_a}, {"ratio_per_segment", fit_r}, {"rms", fit_rms}};
+        // The signal ends where the fitted tail falls below 5 standard errors and twice the drift.
+        last = fit_k0 - 1;
+        for (std::size_t j = 0; j < nt; ++j)
+            if (fit_a * std::pow(fit_r, static_cast<double>(j)) > std::max(5 * se, 2 * kFloorDrift * fit_b))
+                last = fit_k0 + j;
+        if (last == K - 1) last = K;  // still above it at the end: unknown
+    } else {
+        char why[256];
+        std::snprintf(why, sizeof why,
+                      "no plateau (%zu of 16 segments within %.3g of the lowest, 3 needed) and the tail after "
+                      "the brightest segment does not fit floor + decay to that tolerance%s",
+                      quiet.size(), tol, kmax + 7 <= K ? "" : " (fewer than 6 segments after it)");
+        b.reason = why;
+        return b;
+    }
     b.floor.resize(P);
     double total = 0;
     for (std::size_t p = 0; p < P; ++p) {
-        b.floor[p] = static_cast<float>(sum[p] / static_cast<double>(b.quiet_bins));
+        b.floor[p] = static_cast<float>(own[p] * scale);
         total += b.floor[p];
     }
     b.mean = total / P;
     if (!(b.mean > 0)) {
         b.floor.clear();
+        b.reason = "the estimated floor is zero";
         return b;
     }
-    // The last segment holding signal, 5 standard errors above the quiet segments' mean level (not
-    // above the lowest, a minimum of 16 that sits about 1.8 standard errors low; a pure floor
-    // segment exceeds it with probability 3e-7): the path where it ends, in wall-to-wall metres.
-    double level = 0;
-    for (std::size_t k : quiet) level += mean[k] / quiet.size();
-    std::size_t last = K;
-    for (std::size_t k = 0; k < K; ++k)
-        if (mean[k] > level + 5 * se) last = k;
     if (last < K) {
         double legs = 0;
         if (c.t_accounts_first_and_last_bounces) {

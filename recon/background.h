@@ -3,14 +3,26 @@
 // method reads it (`--background auto | none | <counts>`).
 //
 // Estimate (auto). A floor makes every bin live (nonzero at some scan point): leading dead bins are
-// the window before light or bins zeroed by --skip-bins and are skipped, and a run of 8 dead bins
-// after them means there is no floor (a noiseless render; nothing changes). The rest of the time
-// axis is cut into 16 segments; the mean over every scan point of each segment is the floor plus
-// what signal reaches that time, averaged over the wall. The segments whose mean lies within three
-// standard errors of the lowest (the Poisson error of a mean of P x bins counts when every value is
-// an integer, else 1e-3 of it) hold no signal to that precision: the quiet segments; fewer than
-// three means a decaying signal, not a floor, and nothing is removed. Each scan point's floor is the
-// mean of its own bins in the quiet segments (hundreds of bins: a standard error of sqrt(b / n)).
+// the window before light or bins zeroed by a preparer or --skip-bins and are skipped, and a run of
+// 8 dead bins after them means there is no floor (a noiseless render; nothing changes). The rest of
+// the time axis is cut into 16 segments; the mean over every scan point of each segment is the
+// floor plus what signal reaches that time, averaged over the wall. Two models of it:
+//  - plateau: the segments within a tolerance of the lowest hold no signal (the quiet segments; at
+//    least three needed). The tolerance is three standard errors (the Poisson error of a mean of
+//    P x bins counts when every value is an integer, else 1e-3 of it) or kFloorDrift (5 %) of the
+//    floor, whichever is larger: with thousands of points a segment's standard error is a fraction
+//    of a percent, below the few percent by which a real floor wanders over a window.
+//  - tail fit: after the brightest segment the wall-mean is floor + A r^j, the slow tail of light
+//    (multibounce, the scene around the target) that has not decayed when the window ends. Fitted
+//    by least squares (r on a grid), it holds when it matches to the same tolerance with a positive
+//    floor. Where the fitted tail is still above the tolerance at the window's end, the plateau
+//    (which would be its slope) gives way to it.
+// The plateau's floor is each point's mean over the quiet segments (hundreds of bins: a standard
+// error of sqrt(b / n)), leaving out a segment that holds the point's own late signal; the tail
+// fit's is each point's mean over the last three segments times the fitted floor's share there.
+// Neither model fitting, no floor is removed and `reason` says why (recorded in info). Tested on
+// synthetic captures with drifting floors, floors 2x apart, hot points, tails, non-counts and low
+// floors against their truth (tests/test_recon_background.cpp).
 // The floor is subtracted, so the data the methods see have zero mean where they hold no signal;
 // their noise remains (Poisson: variance b per bin). A method that compensates the 1/r^4 falloff
 // multiplies that noise by t^4; past `signal_end` there is nothing to compensate, so the weight is
@@ -27,8 +39,15 @@
 
 namespace nlos::recon {
 
+// How far a real floor wanders over a capture's window, as a fraction of it (ambient light and
+// detector drift): segments within this of the lowest hold no signal.
+constexpr double kFloorDrift = 0.05;
+
 struct Background {
     std::string mode = "none";   // "auto", "none" or "value"
+    std::string estimate;        // auto: "plateau" or "tail fit" (empty: no floor found)
+    std::string reason;          // auto without a floor: why
+    nlohmann::json tail;         // auto, tail fit: floor, amplitude, ratio per segment, rms
     std::vector<float> floor;    // per spatial index of H (empty: nothing to subtract)
     double mean = 0;             // mean floor, counts per bin
     std::size_t quiet_bins = 0;  // bins per scan point the estimate averaged (auto)

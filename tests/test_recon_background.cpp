@@ -121,3 +121,118 @@ TEST_CASE("a given floor and bad --background values", "[background]") {
     p.background = "loud";
     CHECK_THROWS_AS(find_method("lct").run(c, p), InputError);
 }
+
+namespace {
+
+// Poisson counts of `photons` signal per point on a floor b_p(t) = floor_of(p) * (1 + drift(t)) plus
+// a slow tail tail_of(p) * exp(-t / tau) (the light of multibounce and of the scene around the
+// target, still arriving at the end of the window), bins before `zeroed` set to 0 as a preparer does.
+struct RealLike {
+    double photons = 300, floor = 2.0, tail = 0.0, tau_bins = 150, drift = 0.0;
+    double floor_spread = 0.0;  // floors from floor * (1 - spread/2) to floor * (1 + spread/2) across x
+    std::size_t zeroed = 0, hot = 0;  // hot: points with 20x the floor
+    bool counts = true;
+};
+
+Capture real_like(const RealLike& o, std::vector<double>& truth, unsigned seed = 9) {
+    Capture c = noiseless();
+    const std::size_t P = c.spatial_size(), T = c.nt();
+    double mean_total = 0;
+    for (std::size_t i = 0; i < c.H.size(); ++i) mean_total += c.H[i] / P;
+    truth.assign(P, 0.0);
+    for (std::size_t p = 0; p < P; ++p) {
+        const double u = c.sensor_grid.xyz[p].x / 0.6 + 0.5;  // 0 .. 1 across the wall
+        truth[p] = o.floor * (1 + o.floor_spread * (u - 0.5)) * (p < o.hot ? 20.0 : 1.0);
+    }
+    std::mt19937_64 rng(seed);
+    for (std::size_t t = 0; t < T; ++t)
+        for (std::size_t p = 0; p < P; ++p) {
+            const double wander = o.drift * std::sin(6.283 * t / 97.0);
+            const double mu = c.H[t * P + p] * o.photons / mean_total + truth[p] * (1 + wander) +
+                              o.tail * truth[p] / o.floor * std::exp(-double(t) / o.tau_bins);
+            std::poisson_distribution<int> d(mu);
+            c.H[t * P + p] = t < o.zeroed ? 0.0f : static_cast<float>(o.counts ? d(rng) : mu * 0.37);
+        }
+    if (!o.counts)
+        for (double& v : truth) v *= 0.37;
+    return c;
+}
+
+double mean_of(const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x / v.size();
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("the floor survives what real captures hold", "[background]") {
+    struct Case {
+        const char* name;
+        RealLike o;
+        double tol;  // relative error allowed on the mean floor, and per point beyond its Poisson error
+    };
+    RealLike drift;  // a floor that wanders by +-2.5 %, as measured on a real low-photon capture
+    drift.drift = 0.025;
+    drift.zeroed = 60;
+    RealLike spread;  // floors differing by 2x across the wall
+    spread.floor_spread = 0.667;
+    RealLike hot;  // a few points at 20x the floor
+    hot.hot = 5;
+    RealLike tail;  // a tail of light still 1/3 of the floor at the end of the window
+    tail.tail = 2.0;
+    tail.tau_bins = 220;
+    RealLike floats;  // calibrated (non-integer) data
+    floats.counts = false;
+    RealLike low;  // a floor of 0.5 counts a bin, 20 signal photons a point
+    low.floor = 0.5;
+    low.photons = 20;
+    // Tolerances: the plateau's mean is exact to its Poisson error (below 0.5 % here) plus the drift
+    // it averages (the quiet segments sample the wander unevenly: at most its 2.5 %); the tail fit
+    // to the fit's own tolerance (5 % of the floor).
+    for (const Case& k : {Case{"drifting floor, leading bins zeroed", drift, 0.03},
+                          Case{"floors 2x apart", spread, 0.01}, Case{"hot points", hot, 0.01},
+                          Case{"decaying tail at the window's end", tail, 0.06}, Case{"non-counts", floats, 0.01},
+                          Case{"0.5 counts, 20 photons", low, 0.02}}) {
+        std::vector<double> truth;
+        Capture c = real_like(k.o, truth);
+        Background bg = estimate_background(c, "auto");
+        INFO(k.name << ": estimate '" << bg.estimate << "', mean " << bg.mean << " against " << mean_of(truth) << " ("
+                    << bg.reason << ")");
+        REQUIRE(bg.floor.size() == c.spatial_size());
+        CHECK(std::abs(bg.mean - mean_of(truth)) < k.tol * mean_of(truth));
+        // Per point: within 4 Poisson standard errors of its mean over the bins averaged, plus the
+        // allowed relative error or the drift the quiet segments may hold (a point's own signal
+        // within the tolerance of a quiet segment).
+        std::size_t bad = 0;
+        for (std::size_t p = 0; p < truth.size(); ++p) {
+            const double se = k.o.counts ? std::sqrt(truth[p] / double(bg.quiet_bins)) : 0.0;
+            bad += std::abs(bg.floor[p] - truth[p]) > 4 * se + std::max(k.tol, kFloorDrift) * truth[p];
+        }
+        std::size_t worst = 0;
+        for (std::size_t p = 0; p < truth.size(); ++p)
+            if (std::abs(bg.floor[p] - truth[p]) > std::abs(bg.floor[worst] - truth[worst])) worst = p;
+        INFO("worst point " << worst << ": " << bg.floor[worst] << " against " << truth[worst] << ", quiet bins "
+                            << bg.quiet_bins);
+        CHECK(bad <= truth.size() / 1000);
+        // The falloff cap is set, unless the tail is still above the tolerance at the window's end.
+        if (k.o.tail == 0) CHECK(bg.signal_end < c.t_start + c.nt() * c.delta_t);
+    }
+}
+
+TEST_CASE("a signal filling the window is not taken for a floor, and info says why", "[background]") {
+    // No floor, and light at every time of the window (S U's case): no plateau, no floor + decay.
+    Capture c = noiseless();
+    const std::size_t P = c.spatial_size(), T = c.nt();
+    std::mt19937_64 rng(2);
+    for (std::size_t t = 0; t < T; ++t)
+        for (std::size_t p = 0; p < P; ++p) {
+            const double mu = 5 * (1.2 + std::sin(6.283 * t / 180.0)) + c.H[t * P + p] * 1e3;
+            std::poisson_distribution<int> d(mu);
+            c.H[t * P + p] = static_cast<float>(d(rng));
+        }
+    Background bg = estimate_background(c, "auto");
+    CHECK(bg.floor.empty());
+    CHECK(bg.reason.find("no plateau") != std::string::npos);
+    CHECK(bg.info()["no_floor_because"].get<std::string>() == bg.reason);
+}

@@ -61,6 +61,9 @@ void compare(const Capture& c, bool compensate) {
     p.quiet = true;
     p.direct = true;  // confocal bp goes through the light cone unless asked (tested below)
     p.compensate_falloff = compensate;
+    // Random values in every bin are what a constant floor looks like (recon/background.h): the
+    // brute-force sum below reads the data as they are.
+    p.background = "none";
     p.volume.x_min = -0.2;
     p.volume.x_max = 0.2;
     p.volume.y_min = -0.1;
