@@ -34,7 +34,10 @@ std::function<int()> setup(CLI::App& app) {
     // Set after the kinds are added, which would otherwise inherit it.
     app.footer(nlos::scenes::scene_kinds_help() +
                "World frame: metres, y up; relay wall at z = 0 (normal +z), hidden scene at z > 0.\n"
-               "Example: nlos scene text --text NLOS --center 0,0,1 -o nlos.gltf");
+               "patch, text and bars may add the relay wall as a node of any shape (--wall plane, step or\n"
+               "cylinder): the renderer then scans its frame's grid projected onto it (scenes/README.md).\n"
+               "Example: nlos scene text --text NLOS --center 0,0,1 -o nlos.gltf\n"
+               "Example: nlos scene patch --width 0.04 --height 0.04 --wall step --wall_step 0.15 -o step.gltf");
     return std::function<int()>([kinds]() {
         for (auto& ko : *kinds) {
             if (!ko->app->parsed()) continue;

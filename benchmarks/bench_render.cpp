@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
         cfg.gt_resolution = 4;
         cfg.bins = 512;
         Scene scene = Scene::load_gltf(scene_path, cfg.wall, false);
-        ScanGeometry scan = make_scan(cfg, scene.wall());
+        ScanGeometry scan = make_scan(cfg, scene);
         std::size_t hits = 0, thits = 0;
         // Raw rates measured before and after the render, to bracket load changes.
         double raw = raw_embree_rays_per_s(scene, scan, 4096, false, hits);

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "core/config.h"
 #include "core/error.h"
 #include "core/memory.h"
+#include "render/wall_surface.h"
 
 namespace nlos::render {
 
@@ -211,27 +214,90 @@ RenderConfig load_render_config(const std::string& path) {
     return parse_render_config(n.json(), path, base);
 }
 
-ScanGeometry make_scan(const RenderConfig& c, const WallSpec& wall) {
+namespace {
+
+std::string point_text(const Vec3& p) {
+    char b[128];
+    std::snprintf(b, sizeof b, "(%.6g, %.6g, %.6g)", p.x, p.y, p.z);
+    return b;
+}
+
+// Puts the grid's points on the wall mesh: projected along the normal onto it with its normals
+// (`move`), or only checked to have wall under them (planar walls, whose points stay on the plane).
+void place_grid(const WallSurface& surf, WallGrid& g, bool move, const RenderConfig& c, const Scene& scene,
+                const std::string& key) {
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        WallPoint w;
+        if (!surf.front(g.xyz[i], w)) {
+            std::size_t ix = i / g.ny(), iy = i % g.ny();
+            throw InputError(c.file + ": " + key,
+                             "grid point [" + std::to_string(ix) + ", " + std::to_string(iy) + "] at " +
+                                 point_text(g.xyz[i]) + " has no relay-wall surface of " + scene.source() +
+                                 " under it along the wall normal: the wall mesh must cover the scanned area "
+                                 "(scan.size, or the wall frame's size)");
+        }
+        if (move) {
+            g.xyz[i] = w.p;
+            g.normals[i] = w.n;
+        }
+    }
+}
+
+}  // namespace
+
+ScanGeometry make_scan(const RenderConfig& c, const Scene& scene) {
+    const WallSpec& wall = scene.wall();
     ScanGeometry g;
     g.type = c.scan_type;
     Vec3 n = normalize(wall.normal), u = wall.u(), v = wall.v();
     g.wall_normal = n;
     double su = c.scan_size_u > 0 ? c.scan_size_u : wall.size_u;
     double sv = c.scan_size_v > 0 ? c.scan_size_v : wall.size_v;
+    const bool mesh = scene.wall_is_mesh(), planar = scene.wall_is_planar();
+    std::unique_ptr<WallSurface> surf;
+    if (mesh) surf = std::make_unique<WallSurface>(scene);
     g.sensor_grid = WallGrid::regular(wall.center, u, v, n, su, sv, c.sensor_nx, c.sensor_ny);
+    if (mesh) place_grid(*surf, g.sensor_grid, !planar, c, scene, "scan.sensor_grid");
     if (c.scan_type == ScanType::Confocal) {
         g.laser_grid = g.sensor_grid;
     } else if (c.scan_type == ScanType::Exhaustive) {
         g.laser_grid = WallGrid::regular(wall.center, u, v, n, su, sv, c.laser_nx, c.laser_ny);
+        if (mesh) place_grid(*surf, g.laser_grid, !planar, c, scene, "scan.laser_grid");
     } else {
         std::vector<Vec3> pts = c.laser_points.empty() ? std::vector<Vec3>{wall.center} : c.laser_points;
-        for (auto& p : pts) {
+        std::vector<Vec3> normals(pts.size(), n);
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            Vec3& p = pts[i];
+            std::string what = c.laser_points.empty() ? "the default laser point (the wall's centre) "
+                                                      : "point " + std::to_string(i) + " " + point_text(p) + " ";
+            WallPoint w;
+            if (mesh && !planar) {
+                bool hit = c.laser_points.empty() ? surf->front(p, w) : surf->nearest(p, w);
+                if (!hit)
+                    throw InputError(
+                        c.file + ": scan.laser_points",
+                        what + "has no relay-wall surface of " + scene.source() + " under it along the wall normal");
+                double off = dot(p - w.p, n);
+                if (!c.laser_points.empty() && std::abs(off) > kLaserPointTolerance) {
+                    char b[64];
+                    std::snprintf(b, sizeof b, "%.4g m", std::abs(off));
+                    throw InputError(c.file + ": scan.laser_points",
+                                     what + "lies " + b + " from the relay-wall mesh along the wall normal " +
+                                         "(at most 1 mm): points must lie on the relay wall");
+                }
+                p = w.p;
+                normals[i] = w.n;
+                continue;
+            }
             double off = dot(p - wall.center, n);
             if (std::abs(off) > 1e-6)
                 throw InputError(c.file + ": scan.laser_points", "points must lie on the relay wall");
             p = p - n * off;
+            if (mesh && !surf->front(p, w))
+                throw InputError(c.file + ": scan.laser_points",
+                                 what + "has no relay-wall surface of " + scene.source() + " under it");
         }
-        g.laser_grid = WallGrid::list(pts, std::vector<Vec3>(pts.size(), n));
+        g.laser_grid = WallGrid::list(pts, normals);
         if (pts.size() > 1) {
             // Several laser points: tal's T_Li_Si, with the sensor grid as a list.
             g.sensor_grid = WallGrid::list(g.sensor_grid.xyz, g.sensor_grid.normals);

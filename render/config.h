@@ -63,14 +63,24 @@ RenderConfig parse_render_config(const nlohmann::json& j, const std::string& fil
 RenderConfig load_render_config(const std::string& path);
 
 // The scan's wall points. Confocal: laser i pairs with sensor i. Single and exhaustive: every
-// laser point pairs with every sensor point.
+// laser point pairs with every sensor point. Each point carries its own position and normal.
 struct ScanGeometry {
     ScanType type = ScanType::Confocal;
     WallGrid laser_grid, sensor_grid;
-    Vec3 wall_normal;
+    Vec3 wall_normal;  // the frame's
     std::size_t sensors_per_laser() const { return type == ScanType::Confocal ? 1 : sensor_grid.size(); }
 };
-ScanGeometry make_scan(const RenderConfig& c, const WallSpec& wall);
+// Grids: the regular grid of the wall's frame (centre, u, v; scan.size, else the wall's size) at
+// cell centres. On the quad, or on a wall mesh in the frame's plane (Scene::wall_is_planar), the
+// points lie on that plane with the frame normal; on any other wall mesh each is projected along
+// the frame normal onto the front-most wall surface (render/wall_surface.h) and takes that
+// surface's normal. A grid point with no wall surface under it is an InputError naming the grid
+// key and the point. Single-scan laser points must lie on the wall: within 1e-6 m of the plane
+// (planar walls), or within 1 mm of the mesh along the frame normal (moved onto it); the default
+// is the wall's centre, projected onto the mesh.
+ScanGeometry make_scan(const RenderConfig& c, const Scene& scene);
+// How far (metres, along the frame normal) a laser point may lie from a wall mesh.
+constexpr double kLaserPointTolerance = 1e-3;
 
 // Path-length bounds [lo, hi] (metres) of every path up to `max_bounces` between the scan's laser
 // and sensor points through the scene's hidden bounding boxes (wall legs excluded).

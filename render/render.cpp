@@ -1,5 +1,6 @@
 #include "render/render.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
@@ -22,7 +23,12 @@ nlohmann::json ground_truth(const Scene& scene, std::size_t res) {
             double a = ((i + 0.5) / res - 0.5) * w.size_u, b = ((j + 0.5) / res - 0.5) * w.size_v;
             Vec3 p = w.center + u * a + v * b;
             Hit h;
-            bool hit = scene.intersect(p + n * 1e-5, n, 0.0, 1e30, h) && !scene.triangles()[h.prim].wall;
+            bool hit = scene.intersect(p + n * 1e-5, n, 0.0, 1e30, h);
+            // A wall mesh standing out of the frame's plane (a step, a concave curve) is looked
+            // through: the map shows the hidden scene.
+            for (int k = 0; hit && scene.triangles()[h.prim].wall && k < 64; ++k)
+                hit = scene.intersect(h.p + n * 1e-5, n, 0.0, 1e30, h);
+            hit = hit && !scene.triangles()[h.prim].wall;
             if (hit) {
                 const Triangle& t = scene.triangles()[h.prim];
                 Vec3 nn = dot(t.n, n) > 0 ? -t.n : t.n;  // the face seen from the wall
@@ -47,6 +53,8 @@ nlohmann::json ground_truth(const Scene& scene, std::size_t res) {
     gt["extent"] = {w.size_u, w.size_v};
     gt["axes"] = "X along the wall's u axis, Y along its v axis; pixel centres";
     gt["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(res * res);
+    if (scene.wall_is_mesh() && !scene.wall_is_planar())
+        gt["depth_from"] = "the plane of the relay wall's frame (scene_info.relay_wall center and normal)";
     gt["depth"] = std::move(depth);
     gt["normals"] = std::move(normals);
     gt["albedo"] = std::move(albedo);
@@ -82,7 +90,7 @@ RenderPlan plan_render(const Scene& scene, RenderConfig cfg, const RenderRun& ru
         cfg.laser_position = w.center + normalize(w.normal) * 1.0 - w.u() * (0.5 * w.size_u + 0.5);
         cfg.sensor_position = cfg.laser_position;
     }
-    ScanGeometry scan = make_scan(cfg, w);
+    ScanGeometry scan = make_scan(cfg, scene);
     resolve_time_window(cfg, scene, scan);
 
     RenderPlan plan;
@@ -127,7 +135,8 @@ IntegratorResult integrate_range(const Scene& scene, const RenderPlan& plan, std
 
 // The parts of finish_render (defined below it).
 static Capture capture_layout(const RenderConfig& cfg, const ScanGeometry& scan, const IntegratorResult& R);
-static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, const IntegratorResult& R);
+static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, const ScanGeometry& scan,
+                                  const IntegratorResult& R);
 static SensorModel sensor_model(const RenderConfig& cfg);
 static Capture slot_capture(const Capture& base, const nlohmann::json& info, const RenderPlan& plan,
                             const IntegratorResult& R, SensorModel& sm, int slot_lo, int slot_hi, int order);
@@ -139,7 +148,7 @@ RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const Int
     if (R.laser_begin != 0 || R.lasers != scan.laser_grid.size()) throw Error("finish_render: needs every laser point");
 
     const Capture base = capture_layout(cfg, scan, R);
-    const nlohmann::json info = render_info(scene, cfg, R);
+    const nlohmann::json info = render_info(scene, cfg, scan, R);
     SensorModel sm = sensor_model(cfg);
     // One capture per slot (per bounce order), plus the total.
     RenderOutput out;
@@ -188,7 +197,8 @@ static const char* first_vertex_name(FirstVertex f) {
 
 // The scene_info shared by every capture of a render: the config, the scene, the units, the
 // render's statistics and the ground truth.
-static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, const IntegratorResult& R) {
+static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, const ScanGeometry& scan,
+                                  const IntegratorResult& R) {
     const WallSpec& w = cfg.wall;
     nlohmann::json info;
     info["tool"] = "nlos render";
@@ -205,6 +215,24 @@ static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, c
                           {"up", vec_json(w.up)},
                           {"size", {w.size_u, w.size_v}},
                           {"albedo", w.albedo}};
+    if (scene.wall_is_mesh() && !scene.wall_is_planar()) {
+        // A wall of any shape: the scan points are off the frame's plane.
+        double lo = 1e300, hi = -1e300;
+        Vec3 n = normalize(w.normal);
+        for (const WallGrid* g : {&scan.sensor_grid, &scan.laser_grid})
+            for (auto& p : g->xyz) {
+                lo = std::min(lo, dot(p - w.center, n));
+                hi = std::max(hi, dot(p - w.center, n));
+            }
+        info["relay_wall"]["surface"] = "mesh";
+        info["relay_wall"]["u"] = vec_json(w.u());
+        info["relay_wall"]["v"] = vec_json(w.v());
+        info["relay_wall"]["triangles"] = scene.triangles().size() - scene.hidden_triangle_count();
+        info["relay_wall"]["vertex_normals"] = !scene.wall_vertex_normals().empty();
+        info["relay_wall"]["scan_points"] =
+            "the frame's regular grid projected along its normal onto the wall mesh; grid normals are the mesh's";
+        info["relay_wall"]["scan_depth_range"] = {lo, hi};
+    }
     info["H_units"] =
         "unit laser power; each time bin holds the integral of H over the bin; t in metres of optical path";
     info["t_includes_wall_legs"] = cfg.include_wall_legs;

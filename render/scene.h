@@ -2,6 +2,7 @@
 // triangles, pbrMetallicRoughness materials) plus the relay wall as a Lambertian surface, all in
 // one Embree 3 scene so that wall->hidden->wall->hidden paths exist.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -57,10 +58,13 @@ struct Hit {
 class Scene {
 public:
     // Loads a .gltf or .glb file. A node named `relay_wall` (and its subtree) becomes the wall's
-    // geometry; when `wall_given` is false the wall's frame and size are derived from it, and
-    // `wall` is updated. Without such a node the wall is the quad described by `wall`.
-    // Throws InputError naming the file for a missing/malformed file, no triangles or
-    // non-finite vertices.
+    // geometry, a mesh of any shape; when `wall_given` is false the wall's frame and size come from
+    // the node's `extras.relay_wall_frame` ({center, normal, up, size}, world coordinates) or, without
+    // it, are derived from its triangles, and `wall` is updated. Without such a node the wall is the
+    // quad described by `wall`. Wall triangles face the hidden side: one turned away from the frame
+    // normal (cos < -1e-6) is turned round; one edge-on to it (a step's riser) keeps the face its
+    // winding gives. Throws InputError naming the file for a missing/malformed file, no triangles,
+    // non-finite vertices or normals, or a malformed frame.
     static Scene load_gltf(const std::string& path, WallSpec& wall, bool wall_given);
     // A scene from triangles already in world space (materials indexed by Triangle::material);
     // the wall quad from `wall` is appended.
@@ -88,6 +92,18 @@ public:
     const std::vector<Material>& materials() const { return materials_; }
     const Material& material_of(std::uint32_t prim) const { return materials_[tris_[prim].material]; }
     const WallSpec& wall() const { return wall_; }
+    // The wall is a glTF node's mesh (wall triangles: triangles()[hidden_triangle_count()...]);
+    // false: the quad of wall().
+    bool wall_is_mesh() const { return wall_mesh_; }
+    // The wall lies in the plane of wall()'s frame: every vertex within 1e-6 m (of 1 m of extent)
+    // of it, every face normal and vertex normal within 1e-6 of the frame normal. Scan points then
+    // lie on the frame's plane with its normal, exactly as on the quad; otherwise they are
+    // projected onto the mesh (render/wall_surface.h). True for the quad.
+    bool wall_is_planar() const { return wall_planar_; }
+    // The glTF vertex normals (NORMAL, in world space, unit) of each wall triangle, in the order of
+    // its vertices p0, p0 + e1, p0 + e2; zero vectors for a primitive without them. Empty when no
+    // wall primitive has normals.
+    const std::vector<std::array<Vec3, 3>>& wall_vertex_normals() const { return wall_normals_; }
     // Bounding boxes of the hidden meshes (one per glTF mesh instance) and of all hidden geometry.
     const std::vector<Box>& object_boxes() const { return boxes_; }
     Box hidden_bounds() const;
@@ -107,6 +123,8 @@ private:
     std::vector<Material> materials_;
     std::vector<Box> boxes_;
     WallSpec wall_;
+    bool wall_mesh_ = false, wall_planar_ = true;
+    std::vector<std::array<Vec3, 3>> wall_normals_;
     std::string source_;
     RTCScene scene_ = nullptr;
 };

@@ -39,6 +39,14 @@ Vec3 transform_point(const Mat4& m, const Vec3& p) {
             m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14]};
 }
 
+// The normal matrix's action (the inverse transpose of m's 3 x 3 part) on n, unnormalised: the
+// cofactors of m's columns c0, c1, c2 divided by its determinant.
+Vec3 transform_normal(const Mat4& m, const Vec3& n) {
+    Vec3 c0(m[0], m[1], m[2]), c1(m[4], m[5], m[6]), c2(m[8], m[9], m[10]);
+    double det = dot(c0, cross(c1, c2));
+    return (cross(c1, c2) * n.x + cross(c2, c0) * n.y + cross(c0, c1) * n.z) / det;
+}
+
 Mat4 local_matrix(const tinygltf::Node& n) {
     if (n.matrix.size() == 16) {
         Mat4 m;
@@ -94,8 +102,11 @@ struct Loader {
     const tinygltf::Model& model;
     const std::string& path;
     std::vector<Triangle> hidden, wall;
+    std::vector<std::array<Vec3, 3>> wall_normals;  // per wall triangle; zero without NORMAL
+    bool wall_has_normals = false;
     std::vector<Box> boxes;
-    std::vector<int> material_map;  // glTF material -> our material (or -1)
+    bool frame_given = false;  // a relay_wall node's extras.relay_wall_frame
+    WallSpec frame;
 
     [[noreturn]] void fail(const std::string& field, const std::string& what) const {
         throw InputError(path + (field.empty() ? "" : ": " + field), what);
@@ -158,6 +169,25 @@ struct Loader {
             pos[i] = transform_point(m, p);
             if (!is_finite(pos[i])) fail(where, "transformed vertex is not finite");
         }
+        // The wall's vertex normals (NORMAL), in world space: the scan points' normals.
+        std::vector<Vec3> nrm;
+        auto nit = prim.attributes.find("NORMAL");
+        if (is_wall && nit != prim.attributes.end()) {
+            std::size_t nn, nstride;
+            int ncomp;
+            const unsigned char* np = access(nit->second, TINYGLTF_TYPE_VEC3, nn, nstride, ncomp);
+            if (ncomp != TINYGLTF_COMPONENT_TYPE_FLOAT) fail(where, "NORMAL must be float");
+            if (nn != nv) fail(where, "NORMAL and POSITION differ in count");
+            nrm.resize(nv);
+            for (std::size_t i = 0; i < nv; ++i) {
+                float f[3];
+                std::memcpy(f, np + i * nstride, sizeof f);
+                Vec3 q = normalize(transform_normal(m, Vec3(f[0], f[1], f[2])));
+                if (!is_finite(q)) fail(where, "NORMAL holds a non-finite normal");
+                nrm[i] = q;
+            }
+            wall_has_normals = true;
+        }
         std::vector<std::uint32_t> idx;
         if (prim.indices >= 0) {
             std::size_t ni, istride;
@@ -204,7 +234,48 @@ struct Loader {
             box.expand(pos[t[1]]);
             box.expand(pos[t[2]]);
             (is_wall ? wall : hidden).push_back(T);
+            if (is_wall) {
+                std::array<Vec3, 3> tn{};
+                if (!nrm.empty())
+                    tn = det < 0 ? std::array<Vec3, 3>{nrm[t[0]], nrm[t[2]], nrm[t[1]]}
+                                 : std::array<Vec3, 3>{nrm[t[0]], nrm[t[1]], nrm[t[2]]};
+                wall_normals.push_back(tn);
+            }
         }
+    }
+
+    // extras.relay_wall_frame of a relay_wall node: {center, normal, up, size}, world coordinates,
+    // every key required and no other.
+    void read_frame(const tinygltf::Value& v, const std::string& field) {
+        if (frame_given) fail(field, "a second relay_wall node gives a frame (one frame per scene)");
+        if (!v.IsObject()) fail(field, "must be an object {center, normal, up, size}");
+        for (const std::string& k : v.Keys())
+            if (k != "center" && k != "normal" && k != "up" && k != "size")
+                fail(field + "." + k, "unknown key (known: center, normal, up, size)");
+        auto numbers = [&](const std::string& k, int count) {
+            if (!v.Has(k)) fail(field + "." + k, "is missing");
+            const tinygltf::Value& a = v.Get(k);
+            std::vector<double> out;
+            if (a.IsArray() && static_cast<int>(a.ArrayLen()) == count)
+                for (int i = 0; i < count; ++i)
+                    if (a.Get(i).IsNumber() && std::isfinite(a.Get(i).GetNumberAsDouble()))
+                        out.push_back(a.Get(i).GetNumberAsDouble());
+            if (static_cast<int>(out.size()) != count)
+                fail(field + "." + k, "must be an array of " + std::to_string(count) + " finite numbers");
+            return out;
+        };
+        auto c = numbers("center", 3), n = numbers("normal", 3), u = numbers("up", 3), sz = numbers("size", 2);
+        frame.center = Vec3(c[0], c[1], c[2]);
+        frame.normal = Vec3(n[0], n[1], n[2]);
+        frame.up = Vec3(u[0], u[1], u[2]);
+        if (!(length(frame.normal) > 0)) fail(field + ".normal", "must be a non-zero vector");
+        frame.normal = normalize(frame.normal);
+        if (!(length(cross(frame.up, frame.normal)) > 1e-9 * length(frame.up)))
+            fail(field + ".up", "must not be parallel to the normal");
+        if (!(sz[0] > 0 && sz[1] > 0)) fail(field + ".size", "must be positive");
+        frame.size_u = sz[0];
+        frame.size_v = sz[1];
+        frame_given = true;
     }
 
     void visit(int node, const Mat4& parent, bool is_wall, int depth) {
@@ -216,6 +287,8 @@ struct Loader {
         for (int k = 0; k < 16; ++k)
             if (!std::isfinite(m[k])) fail("nodes[" + std::to_string(node) + "]", "transform is not finite");
         bool w = is_wall || n.name == "relay_wall";
+        if (n.name == "relay_wall" && n.extras.Has("relay_wall_frame"))
+            read_frame(n.extras.Get("relay_wall_frame"), "nodes[" + std::to_string(node) + "].extras.relay_wall_frame");
         if (n.mesh >= 0) {
             if (n.mesh >= static_cast<int>(model.meshes.size()))
                 fail("nodes[" + std::to_string(node) + "].mesh", "out of range");
@@ -375,13 +448,24 @@ void derive_wall_frame(const std::vector<Triangle>& tris, const std::string& pat
     wall.size_v = 2 * mv;
 }
 
+// The wall mesh lies in the plane of the frame: every vertex within 1e-6 m per metre of extent
+// (at least 1 m) of it.
+bool wall_in_frame_plane(const std::vector<Triangle>& tris, const WallSpec& wall) {
+    const Vec3 n = normalize(wall.normal);
+    const double tol = 1e-6 * std::max({1.0, wall.size_u, wall.size_v});
+    for (auto& t : tris)
+        for (const Vec3& p : {t.p0, t.p0 + t.e1, t.p0 + t.e2})
+            if (std::abs(dot(p - wall.center, n)) > tol) return false;
+    return true;
+}
+
 }  // namespace
 
 Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given) {
     const bool glb = is_glb(path);
     tinygltf::Model model = read_model(path, glb);
     check_material_types(path, glb);
-    Loader L{model, path, {}, {}, {}, {}};
+    Loader L{model, path, {}, {}, {}, false, {}, false, {}};
     for (int r : root_nodes(model)) L.visit(r, identity(), false, 0);
     if (L.hidden.empty()) throw InputError(path, "the scene has no hidden triangles (meshes with area)");
 
@@ -398,7 +482,15 @@ Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given)
     def.alpha = 1.0;
     s.materials_.push_back(def);
 
-    if (!L.wall.empty() && !wall_given) derive_wall_frame(L.wall, path, wall);
+    if (!L.wall.empty() && !wall_given) {
+        if (L.frame_given) {
+            double albedo = wall.albedo;
+            wall = L.frame;
+            wall.albedo = albedo;
+        } else {
+            derive_wall_frame(L.wall, path, wall);
+        }
+    }
     Material wm;
     wm.name = "relay_wall";
     wm.albedo = wall.albedo;
@@ -414,11 +506,16 @@ Scene Scene::load_gltf(const std::string& path, WallSpec& wall, bool wall_given)
     if (L.wall.empty()) {
         append_wall_quad(s.tris_, wall, wall_mat);
     } else {
-        for (auto t : L.wall) {
+        s.wall_mesh_ = true;
+        for (std::size_t i = 0; i < L.wall.size(); ++i) {
+            Triangle t = L.wall[i];
             t.material = wall_mat;
-            if (dot(t.n, wall.normal) < 0) t.n = -t.n;  // the wall reflects towards the hidden side
+            // The wall reflects towards the hidden side; faces edge-on to the normal keep their winding.
+            if (dot(t.n, wall.normal) < -1e-6) t.n = -t.n;
             s.tris_.push_back(t);
         }
+        s.wall_planar_ = wall_in_frame_plane(L.wall, wall);
+        if (L.wall_has_normals) s.wall_normals_ = std::move(L.wall_normals);
     }
     s.boxes_ = std::move(L.boxes);
     s.build();

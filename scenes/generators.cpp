@@ -1,5 +1,6 @@
 #include "scenes/generators.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -202,6 +203,119 @@ SceneModel three_patches_scene(const ThreePatchesParams& p) {
             throw InputError("scene three_patches: offset", "a normal line of patch c hits the aperture");
     }
     return s;
+}
+
+namespace {
+
+const char* wall_param(WallShape s) {
+    return s == WallShape::Step ? "wall_step" : s == WallShape::Cylinder ? "wall_radius" : "wall";
+}
+
+void check_wall(const RelayWallParams& p, const std::string& kind) {
+    require_positive(kind, {{"wall_size", p.width}, {"wall_size", p.height}});
+    if (p.shape == WallShape::Step) {
+        if (!(std::isfinite(p.step) && p.step != 0))
+            throw InputError(param_where(kind, "wall_step"), "must be a non-zero depth (m), got " + num(p.step));
+        if (!(std::abs(p.step_x) < 0.5 * p.width))
+            throw InputError(param_where(kind, "wall_step_x"),
+                             "must lie inside the wall, |x| < " + num(0.5 * p.width) + ", got " + num(p.step_x));
+    } else if (p.shape == WallShape::Cylinder) {
+        if (!(std::isfinite(p.radius) && std::abs(p.radius) > 0.5 * p.width))
+            throw InputError(param_where(kind, "wall_radius"), "|radius| must exceed half the wall width (" +
+                                                                   num(0.5 * p.width) + " m), got " + num(p.radius));
+        if (p.segments < 1 || p.segments > 4096)
+            throw InputError(param_where(kind, "wall_segments"), "must be between 1 and 4096");
+    }
+}
+
+// The cylinder's point and normal at angle theta (radius signed: positive convex).
+void cylinder_at(const RelayWallParams& p, double theta, double y, Vec3& pos, Vec3& n) {
+    double r = std::abs(p.radius), s = p.radius > 0 ? 1.0 : -1.0;
+    pos = Vec3(r * std::sin(theta), y, s * r * (std::cos(theta) - 1));
+    n = Vec3(s * std::sin(theta), 0, std::cos(theta));
+}
+
+double theta_max(const RelayWallParams& p) { return std::asin(0.5 * p.width / std::abs(p.radius)); }
+
+}  // namespace
+
+Mesh make_relay_wall(const RelayWallParams& p, const std::string& kind) {
+    check_wall(p, kind);
+    Mesh m;
+    m.name = "relay_wall";
+    m.material = diffuse("relay_wall_diffuse", 0.8, false);
+    m.has_wall_frame = true;
+    m.wall_frame.size_u = p.width;
+    m.wall_frame.size_v = p.height;
+    const double hx = 0.5 * p.width, hy = 0.5 * p.height;
+    const Vec3 nz(0, 0, 1);
+    switch (p.shape) {
+        case WallShape::None: break;
+        case WallShape::Plane: m.add_quad({-hx, -hy, 0}, {hx, -hy, 0}, {hx, hy, 0}, {-hx, hy, 0}, nz); break;
+        case WallShape::Step: {
+            const double x = p.step_x, d = p.step;
+            m.add_quad({-hx, -hy, 0}, {x, -hy, 0}, {x, hy, 0}, {-hx, hy, 0}, nz);
+            m.add_quad({x, -hy, d}, {hx, -hy, d}, {hx, hy, d}, {x, hy, d}, nz);
+            // The riser faces the open side: -x when the far part stands out, +x when it is recessed.
+            m.add_quad({x, -hy, 0}, {x, -hy, d}, {x, hy, d}, {x, hy, 0}, Vec3(d > 0 ? -1 : 1, 0, 0));
+            break;
+        }
+        case WallShape::Cylinder: {
+            const double tm = theta_max(p);
+            for (int k = 0; k <= p.segments; ++k) {
+                double th = -tm + 2 * tm * k / p.segments;
+                for (double y : {-hy, hy}) {
+                    Vec3 pos, n;
+                    cylinder_at(p, th, y, pos, n);
+                    m.positions.push_back(pos);
+                    m.normals.push_back(n);
+                }
+            }
+            for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(p.segments); ++k) {
+                // (k, bottom), (k + 1, bottom), (k + 1, top), (k, top): counter-clockwise from the front.
+                std::uint32_t b0 = 2 * k, t0 = 2 * k + 1, b1 = 2 * k + 2, t1 = 2 * k + 3;
+                for (std::uint32_t i : {b0, b1, t1, b0, t1, t0}) m.indices.push_back(i);
+            }
+            break;
+        }
+    }
+    return m;
+}
+
+double relay_wall_z(const RelayWallParams& p, double x) {
+    switch (p.shape) {
+        case WallShape::None:
+        case WallShape::Plane: return 0;
+        case WallShape::Step: return x < p.step_x ? 0 : x > p.step_x ? p.step : std::max(0.0, p.step);
+        case WallShape::Cylinder: {
+            // The facet under x: linear between its end points.
+            const double tm = theta_max(p), r = std::abs(p.radius);
+            double th = std::asin(std::clamp(x / r, -1.0, 1.0));
+            int k = static_cast<int>(std::floor((th + tm) / (2 * tm) * p.segments));
+            k = std::clamp(k, 0, p.segments - 1);
+            Vec3 a, b, n;
+            cylinder_at(p, -tm + 2 * tm * k / p.segments, 0, a, n);
+            cylinder_at(p, -tm + 2 * tm * (k + 1) / p.segments, 0, b, n);
+            double t = (b.x - a.x) != 0 ? (x - a.x) / (b.x - a.x) : 0;
+            return a.z + t * (b.z - a.z);
+        }
+    }
+    return 0;
+}
+
+void add_relay_wall(SceneModel& s, const RelayWallParams& p, const std::string& kind) {
+    if (p.shape == WallShape::None) return;
+    Mesh wall = make_relay_wall(p, kind);
+    for (const Mesh& m : s.meshes)
+        for (const Vec3& q : m.positions) {
+            if (std::abs(q.x) > 0.5 * p.width || std::abs(q.y) > 0.5 * p.height) continue;
+            double z = relay_wall_z(p, q.x);
+            if (!(q.z > z))
+                throw InputError(param_where(kind, wall_param(p.shape)),
+                                 "the wall (z = " + num(z) + " at x = " + num(q.x) + ") does not lie behind " + m.name +
+                                     " (a vertex at z = " + num(q.z) + ")");
+        }
+    s.meshes.push_back(std::move(wall));
 }
 
 }  // namespace nlos::scenes

@@ -81,6 +81,36 @@ struct ShelfParams {
 };
 SceneModel shelf_scene(const ShelfParams& p);
 
+// A relay wall of any shape, written as a node named `relay_wall` (render/scene.h) with its frame
+// in extras.relay_wall_frame: centre at the origin, normal +z, up +y, size width x height. The
+// renderer projects the frame's scan grid along +z onto it. Shapes (x right, y up, the hidden
+// scene at z > 0):
+//   plane:    the rectangle |x| <= width/2, |y| <= height/2 at z = 0 (one quad);
+//   step:     z = 0 for x < step_x and z = step for x > step_x (positive: toward the hidden
+//             scene), joined by a riser at x = step_x facing the open side; flat face normals;
+//   cylinder: a section of a cylinder with axis along y through (0, 0, -radius), touching z = 0
+//             at x = 0: positive radius is convex (a column: z = sqrt(r^2 - x^2) - r), negative
+//             concave (z = |r| - sqrt(r^2 - x^2)); `segments` flat facets between the angles
+//             theta_k = -theta_m + 2 theta_m k / segments (x = |r| sin theta, theta_m =
+//             asin(width / 2|r|)), with the cylinder's own normals as vertex normals (the scan
+//             points' normals interpolate them).
+// The wall is one-sided (its front faces the hidden scene); its albedo is the capture config's.
+enum class WallShape { None, Plane, Step, Cylinder };
+struct RelayWallParams {
+    WallShape shape = WallShape::None;
+    double width = 2, height = 2;
+    double step = 0.15, step_x = 0;
+    double radius = 2;
+    int segments = 64;
+};
+// The wall mesh; InputError ("scene <kind>: wall_...") for impossible parameters.
+Mesh make_relay_wall(const RelayWallParams& p, const std::string& kind);
+// z of the wall mesh at x (|x| <= width / 2; on the step's edge, the front level).
+double relay_wall_z(const RelayWallParams& p, double x);
+// Appends the wall (nothing for None) after checking that every vertex of the scene's objects
+// within the wall's extent lies in front of it (InputError naming `kind` otherwise).
+void add_relay_wall(SceneModel& s, const RelayWallParams& p, const std::string& kind);
+
 // Mesh helpers shared by the generators.
 Mesh make_box(const std::string& name, const Vec3& center, const Vec3& size, const Material& m);
 Mesh make_sphere(const std::string& name, const Vec3& center, double radius, int rings, const Material& m);

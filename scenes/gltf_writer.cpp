@@ -134,7 +134,17 @@ std::string gltf_json(const SceneModel& scene) {
                              {"indices", idx},
                              {"material", mat_index},
                              {"mode", kTriangles}}}}});
-        nodes.push_back({{"name", m.name}, {"mesh", i}});
+        json node = {{"name", m.name}, {"mesh", i}};
+        if (m.has_wall_frame) {
+            const WallFrame& f = m.wall_frame;
+            auto v3 = [](const Vec3& v) { return json::array({v.x, v.y, v.z}); };
+            node["extras"] = {{"relay_wall_frame",
+                               {{"center", v3(f.center)},
+                                {"normal", v3(f.normal)},
+                                {"up", v3(f.up)},
+                                {"size", {f.size_u, f.size_v}}}}};
+        }
+        nodes.push_back(node);
         scene_nodes.push_back(i);
     }
     pad4(buf);

@@ -19,6 +19,12 @@ struct Material {
     bool double_sided = true;  // thin plates reflect on both faces
 };
 
+// The relay wall's frame (render/scene.h): written as the node's extras.relay_wall_frame.
+struct WallFrame {
+    Vec3 center{0, 0, 0}, normal{0, 0, 1}, up{0, 1, 0};
+    double size_u = 2, size_v = 2;
+};
+
 // One glTF mesh with one primitive, written as one node called `name`. Normals are per vertex;
 // every triangle's winding (counter-clockwise seen from the front) agrees with its normals.
 struct Mesh {
@@ -27,6 +33,8 @@ struct Mesh {
     std::vector<Vec3> normals;
     std::vector<std::uint32_t> indices;  // triangles, three per face
     Material material;
+    bool has_wall_frame = false;  // the node carries `wall_frame` (a relay_wall node)
+    WallFrame wall_frame;
 
     std::size_t triangle_count() const { return indices.size() / 3; }
     // Appends a flat quad p0 p1 p2 p3 (in order around its boundary) facing `normal`.

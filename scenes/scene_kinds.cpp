@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <initializer_list>
+#include <set>
 #include <sstream>
 #include <utility>
 
@@ -23,8 +24,19 @@ const std::vector<ParamSpec> kPlacement = {
     {"albedo", "0.8", "diffuse albedo in [0, 1]"},
 };
 
+// The relay wall a flat kind may emit as a `relay_wall` node (scenes/generators.h RelayWallParams).
+const std::vector<ParamSpec> kWall = {
+    {"wall", "none", "relay wall node: none (the capture config's plane), plane, step or cylinder"},
+    {"wall_size", "2,2", "relay wall width, height (m), centred at the origin, frame normal +z"},
+    {"wall_step", "0.15", "step: depth (m) of the wall at x > wall_step_x; positive toward the hidden scene"},
+    {"wall_step_x", "0", "step: x of the step's edge (m)"},
+    {"wall_radius", "2", "cylinder: section radius (m), axis along y; positive convex (a column), negative concave"},
+    {"wall_segments", "64", "cylinder: flat facets across the section", true},
+};
+
 std::vector<ParamSpec> with_placement(std::vector<ParamSpec> own) {
     own.insert(own.end(), kPlacement.begin(), kPlacement.end());
+    own.insert(own.end(), kWall.begin(), kWall.end());
     return own;
 }
 
@@ -43,9 +55,11 @@ public:
                 throw InputError(param_where(kind.name, k), "unknown parameter (known: " + known + ")");
             }
             v_[k] = val;
+            given_.insert(k);
         }
     }
     std::string text(const std::string& k) const { return v_.at(k); }
+    bool given(const std::string& k) const { return given_.count(k) > 0; }
     double number(const std::string& k) const { return parse(k, v_.at(k)); }
     int integer(const std::string& k) const {
         double d = number(k);
@@ -79,6 +93,7 @@ private:
     }
     const SceneKind& kind_;
     std::map<std::string, std::string> v_;
+    std::set<std::string> given_;
 };
 
 namespace {
@@ -99,6 +114,45 @@ P placed(P p, const SceneArgs& a) {
     return p;
 }
 
+// The relay wall of kWall; a parameter given for another shape than the one asked is refused.
+RelayWallParams wall_params(const SceneArgs& a, const std::string& kind) {
+    RelayWallParams w;
+    const std::string shape = a.text("wall");
+    if (shape == "none")
+        w.shape = WallShape::None;
+    else if (shape == "plane")
+        w.shape = WallShape::Plane;
+    else if (shape == "step")
+        w.shape = WallShape::Step;
+    else if (shape == "cylinder")
+        w.shape = WallShape::Cylinder;
+    else
+        throw InputError(param_where(kind, "wall"), "must be none, plane, step or cylinder, got '" + shape + "'");
+    auto only = [&](const char* name, bool used, const char* what) {
+        if (a.given(name) && !used) throw InputError(param_where(kind, name), std::string("only ") + what);
+    };
+    only("wall_size", w.shape != WallShape::None, "a relay wall (--wall plane, step or cylinder) has a size");
+    only("wall_step", w.shape == WallShape::Step, "a step wall (--wall step) takes a step depth");
+    only("wall_step_x", w.shape == WallShape::Step, "a step wall (--wall step) takes a step position");
+    only("wall_radius", w.shape == WallShape::Cylinder, "a cylinder wall (--wall cylinder) takes a radius");
+    only("wall_segments", w.shape == WallShape::Cylinder, "a cylinder wall (--wall cylinder) takes segments");
+    auto size = a.list("wall_size");
+    if (size.size() != 2) throw InputError(param_where(kind, "wall_size"), "expected two numbers width,height");
+    w.width = size[0];
+    w.height = size[1];
+    w.step = a.number("wall_step");
+    w.step_x = a.number("wall_step_x");
+    w.radius = a.number("wall_radius");
+    w.segments = a.integer("wall_segments");
+    return w;
+}
+
+// A flat kind's scene with the relay wall its parameters ask for.
+SceneModel with_wall(SceneModel s, const SceneArgs& a, const std::string& kind) {
+    add_relay_wall(s, wall_params(a, kind), kind);
+    return s;
+}
+
 }  // namespace
 
 const Registry<SceneKind>& scene_kinds() {
@@ -109,7 +163,9 @@ const Registry<SceneKind>& scene_kinds() {
          [](const SceneArgs& a) {
              using P = PatchParams;
              P p;
-             return patch_scene(placed(read_numbers(a, p, {{"width", &P::width}, {"height", &P::height}}), a));
+             return with_wall(
+                 patch_scene(placed(read_numbers(a, p, {{"width", &P::width}, {"height", &P::height}}), a)), a,
+                 "patch");
          }},
         {"text", "letters and digits as thin two-sided plates (stroke font: A-Z, 0-9, i, space)",
          with_placement({{"text", "4", "the characters, e.g. 4, 44i, NLOS, S"},
@@ -121,7 +177,7 @@ const Registry<SceneKind>& scene_kinds() {
              P p;
              p.text = a.text("text");
              read_numbers(a, p, {{"height", &P::height}, {"stroke_width", &P::stroke_width}, {"spacing", &P::spacing}});
-             return text_scene(placed(p, a));
+             return with_wall(text_scene(placed(p, a)), a, "text");
          }},
         {"bars", "a resolution bar chart: groups of equal bars and gaps, widths decreasing",
          with_placement({{"widths", "0.08,0.06,0.04,0.03,0.02", "bar (= gap) width of each group (m)"},
@@ -134,7 +190,7 @@ const Registry<SceneKind>& scene_kinds() {
              p.widths = a.list("widths");
              p.bars = a.integer("bars");
              read_numbers(a, p, {{"length", &P::length}, {"group_gap", &P::group_gap}});
-             return bars_scene(placed(p, a));
+             return with_wall(bars_scene(placed(p, a)), a, "bars");
          }},
         {"three_patches",
          "the three patches of the thesis's Fig. 1.2: a and c parallel, c's normals miss the aperture",
