@@ -222,9 +222,8 @@ std::string point_text(const Vec3& p) {
     return b;
 }
 
-// Puts the grid's points on the wall mesh: projected along the normal onto it with its normals
-// (`move`), or only checked to have wall under them (planar walls, whose points stay on the plane).
-void place_grid(const WallSurface& surf, WallGrid& g, bool move, const RenderConfig& c, const Scene& scene,
+// Puts the grid's points on the wall mesh: projected along the normal onto it, with its normals.
+void place_grid(const WallSurface& surf, WallGrid& g, const RenderConfig& c, const Scene& scene,
                 const std::string& key) {
     for (std::size_t i = 0; i < g.size(); ++i) {
         WallPoint w;
@@ -236,10 +235,8 @@ void place_grid(const WallSurface& surf, WallGrid& g, bool move, const RenderCon
                                  " under it along the wall normal: the wall mesh must cover the scanned area "
                                  "(scan.size, or the wall frame's size)");
         }
-        if (move) {
-            g.xyz[i] = w.p;
-            g.normals[i] = w.n;
-        }
+        g.xyz[i] = w.p;
+        g.normals[i] = w.n;
     }
 }
 
@@ -253,49 +250,47 @@ ScanGeometry make_scan(const RenderConfig& c, const Scene& scene) {
     g.wall_normal = n;
     double su = c.scan_size_u > 0 ? c.scan_size_u : wall.size_u;
     double sv = c.scan_size_v > 0 ? c.scan_size_v : wall.size_v;
-    const bool mesh = scene.wall_is_mesh(), planar = scene.wall_is_planar();
+    // A wall mesh off the frame's plane: points projected onto it. The quad and planar meshes:
+    // points on the plane, with the frame normal.
     std::unique_ptr<WallSurface> surf;
-    if (mesh) surf = std::make_unique<WallSurface>(scene);
+    if (scene.wall_is_mesh() && !scene.wall_is_planar()) surf = std::make_unique<WallSurface>(scene);
     g.sensor_grid = WallGrid::regular(wall.center, u, v, n, su, sv, c.sensor_nx, c.sensor_ny);
-    if (mesh) place_grid(*surf, g.sensor_grid, !planar, c, scene, "scan.sensor_grid");
+    if (surf) place_grid(*surf, g.sensor_grid, c, scene, "scan.sensor_grid");
     if (c.scan_type == ScanType::Confocal) {
         g.laser_grid = g.sensor_grid;
     } else if (c.scan_type == ScanType::Exhaustive) {
         g.laser_grid = WallGrid::regular(wall.center, u, v, n, su, sv, c.laser_nx, c.laser_ny);
-        if (mesh) place_grid(*surf, g.laser_grid, !planar, c, scene, "scan.laser_grid");
+        if (surf) place_grid(*surf, g.laser_grid, c, scene, "scan.laser_grid");
     } else {
         std::vector<Vec3> pts = c.laser_points.empty() ? std::vector<Vec3>{wall.center} : c.laser_points;
         std::vector<Vec3> normals(pts.size(), n);
         for (std::size_t i = 0; i < pts.size(); ++i) {
             Vec3& p = pts[i];
+            if (!surf) {
+                double off = dot(p - wall.center, n);
+                if (std::abs(off) > 1e-6)
+                    throw InputError(c.file + ": scan.laser_points", "points must lie on the relay wall");
+                p = p - n * off;
+                continue;
+            }
             std::string what = c.laser_points.empty() ? "the default laser point (the wall's centre) "
                                                       : "point " + std::to_string(i) + " " + point_text(p) + " ";
             WallPoint w;
-            if (mesh && !planar) {
-                bool hit = c.laser_points.empty() ? surf->front(p, w) : surf->nearest(p, w);
-                if (!hit)
-                    throw InputError(
-                        c.file + ": scan.laser_points",
-                        what + "has no relay-wall surface of " + scene.source() + " under it along the wall normal");
-                double off = dot(p - w.p, n);
-                if (!c.laser_points.empty() && std::abs(off) > kLaserPointTolerance) {
-                    char b[64];
-                    std::snprintf(b, sizeof b, "%.4g m", std::abs(off));
-                    throw InputError(c.file + ": scan.laser_points",
-                                     what + "lies " + b + " from the relay-wall mesh along the wall normal " +
-                                         "(at most 1 mm): points must lie on the relay wall");
-                }
-                p = w.p;
-                normals[i] = w.n;
-                continue;
-            }
-            double off = dot(p - wall.center, n);
-            if (std::abs(off) > 1e-6)
-                throw InputError(c.file + ": scan.laser_points", "points must lie on the relay wall");
-            p = p - n * off;
-            if (mesh && !surf->front(p, w))
+            bool hit = c.laser_points.empty() ? surf->front(p, w) : surf->nearest(p, w);
+            if (!hit)
+                throw InputError(
+                    c.file + ": scan.laser_points",
+                    what + "has no relay-wall surface of " + scene.source() + " under it along the wall normal");
+            double off = dot(p - w.p, n);
+            if (!c.laser_points.empty() && std::abs(off) > kLaserPointTolerance) {
+                char b[64];
+                std::snprintf(b, sizeof b, "%.4g m", std::abs(off));
                 throw InputError(c.file + ": scan.laser_points",
-                                 what + "has no relay-wall surface of " + scene.source() + " under it");
+                                 what + "lies " + b + " from the relay-wall mesh along the wall normal " +
+                                     "(at most 1 mm): points must lie on the relay wall");
+            }
+            p = w.p;
+            normals[i] = w.n;
         }
         g.laser_grid = WallGrid::list(pts, normals);
         if (pts.size() > 1) {

@@ -72,12 +72,13 @@ struct ScanGeometry {
 };
 // Grids: the regular grid of the wall's frame (centre, u, v; scan.size, else the wall's size) at
 // cell centres. On the quad, or on a wall mesh in the frame's plane (Scene::wall_is_planar), the
-// points lie on that plane with the frame normal; on any other wall mesh each is projected along
-// the frame normal onto the front-most wall surface (render/wall_surface.h) and takes that
-// surface's normal. A grid point with no wall surface under it is an InputError naming the grid
-// key and the point. Single-scan laser points must lie on the wall: within 1e-6 m of the plane
-// (planar walls), or within 1 mm of the mesh along the frame normal (moved onto it); the default
-// is the wall's centre, projected onto the mesh.
+// points lie on that plane with the frame normal, as they always have (also where a planar mesh
+// does not reach). On any other wall mesh each is projected along the frame normal onto the
+// front-most wall surface (render/wall_surface.h) and takes that surface's normal; a grid point
+// with no wall surface under it is an InputError naming the grid key and the point. Single-scan
+// laser points must lie on the wall: within 1e-6 m of the plane (planar walls), or within 1 mm of
+// the mesh along the frame normal (and are moved onto it); the default is the wall's centre,
+// projected onto the mesh.
 ScanGeometry make_scan(const RenderConfig& c, const Scene& scene);
 // How far (metres, along the frame normal) a laser point may lie from a wall mesh.
 constexpr double kLaserPointTolerance = 1e-3;

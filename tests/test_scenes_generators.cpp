@@ -3,7 +3,9 @@
 // room spans its depth range, and bad parameters are InputErrors.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <map>
 #include <random>
+#include <string>
 
 #include "core/error.h"
 #include "scenes/generators.h"
@@ -365,4 +367,91 @@ TEST_CASE("build_scene applies defaults and the given values", "[scenes][kinds]"
         CHECK(!d.meshes.empty());
         CHECK(d.area() > 0);
     }
+}
+
+TEST_CASE("relay walls: steps and cylinder sections where the generator says", "[scenes][wall]") {
+    RelayWallParams w;
+    w.width = 1.0;
+    w.height = 0.8;
+    SECTION("step") {
+        w.shape = WallShape::Step;
+        for (double d : {0.15, -0.1}) {
+            w.step = d;
+            w.step_x = 0.1;
+            Mesh m = make_relay_wall(w, "patch");
+            CHECK(m.name == "relay_wall");
+            REQUIRE(m.has_wall_frame);
+            CHECK(m.wall_frame.size_u == 1.0);
+            CHECK(m.wall_frame.size_v == 0.8);
+            CHECK_FALSE(m.material.double_sided);
+            REQUIRE(m.triangle_count() == 6);
+            CHECK(m.area() == Approx(1.0 * 0.8 + std::abs(d) * 0.8));
+            for (std::size_t i = 0; i < m.positions.size(); ++i) {
+                const Vec3 &p = m.positions[i], &n = m.normals[i];
+                if (n.z == 1) {
+                    // A level: z = 0 left of the edge, z = d right of it.
+                    CHECK(((p.z == 0 && p.x <= 0.1) || (p.z == d && p.x >= 0.1)));
+                } else {
+                    // The riser faces the open side: -x when the right part stands out.
+                    CHECK(p.x == 0.1);
+                    CHECK(n.x == (d > 0 ? -1.0 : 1.0));
+                }
+            }
+            CHECK(relay_wall_z(w, -0.3) == 0.0);
+            CHECK(relay_wall_z(w, 0.3) == d);
+        }
+    }
+    SECTION("cylinder") {
+        w.shape = WallShape::Cylinder;
+        w.segments = 16;
+        for (double r : {0.7, -0.9}) {
+            w.radius = r;
+            Mesh m = make_relay_wall(w, "patch");
+            REQUIRE(m.triangle_count() == 32);
+            const Vec3 axis(0, 0, -r);  // the axis: along y through (0, 0, -r)
+            double tm = std::asin(0.5 / std::abs(r));
+            for (std::size_t i = 0; i < m.positions.size(); ++i) {
+                Vec3 q = m.positions[i] - axis;
+                q.y = 0;
+                CHECK(length(q) == Approx(std::abs(r)));
+                CHECK(length(m.normals[i]) == Approx(1.0));
+                // The normal faces the hidden side: away from the axis (convex) or toward it.
+                CHECK(dot(m.normals[i], normalize(q)) == Approx(r > 0 ? 1.0 : -1.0));
+                CHECK(std::abs(m.positions[i].x) <= 0.5 + 1e-12);
+            }
+            // The facets' chords: area = height * sum of chords = height * 2 |r| n sin(tm / n).
+            CHECK(m.area() == Approx(0.8 * 2 * std::abs(r) * 16 * std::sin(tm / 16)));
+            CHECK(relay_wall_z(w, 0) == Approx(0).margin(1e-12));
+            CHECK(relay_wall_z(w, 0.5) == Approx(r > 0 ? std::sqrt(r * r - 0.25) - r : -r - std::sqrt(r * r - 0.25)));
+        }
+    }
+}
+
+TEST_CASE("relay-wall parameters are checked", "[scenes][wall][errors]") {
+    auto error = [](const std::map<std::string, std::string>& v) {
+        try {
+            build_scene("patch", v);
+        } catch (const InputError& e) { return std::string(e.what()); }
+        return std::string();
+    };
+    auto has = [](const std::string& s, const std::string& sub) { return s.find(sub) != std::string::npos; };
+    CHECK(error({{"wall", "step"}}).empty());
+    CHECK(error({{"wall", "cylinder"}, {"wall_radius", "-1.5"}}).empty());
+    CHECK(has(error({{"wall", "stair"}}), "scene patch: wall: must be none, plane, step or cylinder"));
+    CHECK(has(error({{"wall", "step"}, {"wall_step", "0"}}), "scene patch: wall_step: must be a non-zero depth"));
+    CHECK(has(error({{"wall", "step"}, {"wall_step_x", "1"}}), "scene patch: wall_step_x: must lie inside the wall"));
+    CHECK(has(error({{"wall", "cylinder"}, {"wall_radius", "0.9"}}), "scene patch: wall_radius: |radius| must exceed"));
+    CHECK(has(error({{"wall", "cylinder"}, {"wall_segments", "0"}}), "scene patch: wall_segments"));
+    CHECK(has(error({{"wall", "step"}, {"wall_radius", "2"}}), "scene patch: wall_radius: only a cylinder wall"));
+    CHECK(has(error({{"wall", "cylinder"}, {"wall_step", "0.1"}}), "scene patch: wall_step: only a step wall"));
+    CHECK(has(error({{"wall_size", "1,1"}}), "scene patch: wall_size: only a relay wall"));
+    CHECK(has(error({{"wall", "plane"}, {"wall_size", "1"}}), "scene patch: wall_size: expected two numbers"));
+    // The wall must lie behind the object: a concave section reaching past a wide, near patch.
+    CHECK(has(error({{"wall", "cylinder"}, {"wall_radius", "-1.01"}, {"width", "1.8"}, {"center", "0,0,0.5"}}),
+              "scene patch: wall_radius: the wall"));
+    CHECK(has(error({{"wall", "step"}, {"wall_step", "0.9"}}), "does not lie behind patch"));
+    SceneModel s = build_scene("text", {{"wall", "step"}, {"wall_step", "-0.2"}});
+    REQUIRE(s.meshes.back().name == "relay_wall");
+    CHECK(build_scene("bars", {{"wall", "plane"}}).meshes.back().has_wall_frame);
+    CHECK(build_scene("patch", {}).meshes.size() == 1);  // no wall node unless asked
 }

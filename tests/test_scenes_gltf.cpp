@@ -213,6 +213,35 @@ TEST_CASE("every stock kind writes a file tinygltf reads back unchanged", "[scen
     }
 }
 
+TEST_CASE("relay-wall nodes carry their frame and consistent normals", "[scenes][gltf][wall]") {
+    const test::ScratchDir scratch("test_scenes");
+    const std::string path = scratch.path() + "/wall.gltf";
+    for (WallShape shape : {WallShape::Plane, WallShape::Step, WallShape::Cylinder}) {
+        RelayWallParams w;
+        w.shape = shape;
+        w.width = 1.2;
+        w.height = 0.9;
+        SceneModel s = patch_scene(PatchParams{});
+        add_relay_wall(s, w, "patch");
+        write_gltf(s, path);
+        tinygltf::Model model;
+        auto meshes = load(path, model);
+        REQUIRE(meshes.size() == 2);
+        CHECK(meshes[1].node_name == "relay_wall");
+        check_consistent(meshes[1]);
+        CHECK(area(meshes[1]) == Approx(s.meshes[1].area()).epsilon(1e-5));
+        CHECK_FALSE(meshes[1].mat->doubleSided);
+        CHECK_FALSE(model.nodes[0].extras.Has("relay_wall_frame"));
+        const tinygltf::Value& f = model.nodes[1].extras.Get("relay_wall_frame");
+        REQUIRE(f.IsObject());
+        CHECK(f.Keys() == std::vector<std::string>{"center", "normal", "size", "up"});
+        CHECK(f.Get("normal").Get(2).GetNumberAsDouble() == 1.0);
+        CHECK(f.Get("up").Get(1).GetNumberAsDouble() == 1.0);
+        CHECK(f.Get("size").Get(0).GetNumberAsDouble() == 1.2);
+        CHECK(f.Get("size").Get(1).GetNumberAsDouble() == 0.9);
+    }
+}
+
 TEST_CASE("base64 matches RFC 4648's test vectors", "[scenes][gltf]") {
     auto enc = [](const std::string& s) {
         return base64_encode(reinterpret_cast<const unsigned char*>(s.data()), s.size());
