@@ -95,10 +95,10 @@ public:
     // The wall is a glTF node's mesh (wall triangles: triangles()[hidden_triangle_count()...]);
     // false: the quad of wall().
     bool wall_is_mesh() const { return wall_mesh_; }
-    // The wall lies in the plane of wall()'s frame: every vertex within 1e-6 m (of 1 m of extent)
-    // of it, every face normal and vertex normal within 1e-6 of the frame normal. Scan points then
-    // lie on the frame's plane with its normal, exactly as on the quad; otherwise they are
-    // projected onto the mesh (render/wall_surface.h). True for the quad.
+    // The wall lies in the plane of wall()'s frame: every vertex within 1e-6 m per metre of the
+    // frame's size (at least 1 m) of it. Scan points then lie on the frame's plane with its normal,
+    // exactly as on the quad (vertex normals are not used); otherwise they are projected onto the
+    // mesh (render/wall_surface.h). True for the quad.
     bool wall_is_planar() const { return wall_planar_; }
     // The glTF vertex normals (NORMAL, in world space, unit) of each wall triangle, in the order of
     // its vertices p0, p0 + e1, p0 + e2; zero vectors for a primitive without them. Empty when no

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
@@ -591,4 +592,110 @@ TEST_CASE("ground truth sees the hidden scene through a wall standing out of the
         }
     CHECK(hits == 8 * 14);
     CHECK(gt.contains("depth_from"));
+}
+
+namespace {
+
+std::string b64(const std::vector<unsigned char>& d) {
+    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string o;
+    for (std::size_t i = 0; i < d.size(); i += 3) {
+        unsigned v = d[i] << 16 | (i + 1 < d.size() ? d[i + 1] << 8 : 0) | (i + 2 < d.size() ? d[i + 2] : 0);
+        o += t[(v >> 18) & 63];
+        o += t[(v >> 12) & 63];
+        o += i + 1 < d.size() ? t[(v >> 6) & 63] : '=';
+        o += i + 2 < d.size() ? t[v & 63] : '=';
+    }
+    return o;
+}
+
+// A ridge: columns x = -0.5, 0, 0.5 at z = 0, 0.1, 0, rows y = +-0.5, with vertex normals
+// (-0.4, 0, 1), (0, 0, 1), (0.4, 0, 1) (unnormalised) and no material. Node 0 is the relay wall,
+// scaled by `sx` along x, with `extras`; node 1 the same mesh as a hidden object at z = 0.8.
+void write_ridge(const std::string& path, double sx, const std::string& extras) {
+    float pos[18] = {-0.5f, -0.5f, 0, -0.5f, 0.5f, 0, 0, -0.5f, 0.1f, 0, 0.5f, 0.1f, 0.5f, -0.5f, 0, 0.5f, 0.5f, 0};
+    float nrm[18] = {-0.4f, 0, 1, -0.4f, 0, 1, 0, 0, 1, 0, 0, 1, 0.4f, 0, 1, 0.4f, 0, 1};
+    std::uint16_t idx[12] = {0, 2, 3, 0, 3, 1, 2, 4, 5, 2, 5, 3};  // counter-clockwise seen from +z
+    std::vector<unsigned char> buf(sizeof pos + sizeof nrm + sizeof idx);
+    std::memcpy(buf.data(), pos, sizeof pos);
+    std::memcpy(buf.data() + sizeof pos, nrm, sizeof nrm);
+    std::memcpy(buf.data() + sizeof pos + sizeof nrm, idx, sizeof idx);
+    char json[4096];
+    std::snprintf(json, sizeof json, R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+ "nodes": [{"name": "relay_wall", "mesh": 0, "scale": [%.17g, 1, 1]%s},
+           {"name": "object", "mesh": 0, "translation": [0, 0, 0.8]}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
+ "buffers": [{"byteLength": %zu, "uri": "data:application/octet-stream;base64,%s"}],
+ "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 72}, {"buffer": 0, "byteOffset": 72, "byteLength": 72},
+                 {"buffer": 0, "byteOffset": 144, "byteLength": 24}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 6, "type": "VEC3", "min": [-0.5, -0.5, 0], "max": [0.5, 0.5, 0.1]},
+               {"bufferView": 1, "componentType": 5126, "count": 6, "type": "VEC3"},
+               {"bufferView": 2, "componentType": 5123, "count": 12, "type": "SCALAR"}]})",
+                  sx, extras.empty() ? "" : (", \"extras\": " + extras).c_str(), buf.size(), b64(buf).c_str());
+    std::ofstream(path) << json;
+}
+
+}  // namespace
+
+TEST_CASE("wall meshes from glTF: vertex normals through node transforms, the frame in extras", "[render][wall]") {
+    const test::ScratchDir dir("test_render_wall");
+    const std::string path = dir / "ridge.gltf";
+    const std::string frame =
+        R"({"relay_wall_frame": {"center": [0, 0, 0], "normal": [0, 0, 1], "up": [0, 1, 0], "size": [2, 1]}})";
+    // Scaled by 2 along x (normals by the inverse transpose: (n.x / 2, n.y, n.z)), and mirrored
+    // too (a negative determinant swaps the triangles' vertex order): the same wall.
+    for (double sx : {2.0, -2.0}) {
+        INFO("scale x " << sx);
+        write_ridge(path, sx, frame);
+        WallSpec wall;
+        Scene scene = Scene::load_gltf(path, wall, false);
+        REQUIRE(scene.wall_is_mesh());
+        REQUIRE_FALSE(scene.wall_is_planar());
+        CHECK(wall.size_u == 2.0);
+        CHECK(wall.size_v == 1.0);
+        RenderConfig cfg = scan_config(path, ScanType::Confocal, 4, 1, 2.0, 1.0);
+        ScanGeometry g = make_scan(cfg, scene);
+        // Grid u = -0.75, -0.25, 0.25, 0.75 (world x): on the strips x in [-1, 0] and [0, 1],
+        // a quarter or three quarters of the way up the ridge.
+        const Vec3 side = normalize(Vec3(-0.2, 0, 1)), top(0, 0, 1);
+        for (std::size_t i = 0; i < 4; ++i) {
+            double u = -0.75 + 0.5 * i, t = 1 - std::abs(u);  // t: 0 at the strip's outer edge, 1 on the ridge
+            Vec3 outer = u < 0 ? side : Vec3(-side.x, 0, side.z);
+            Vec3 n = normalize(outer * (1 - t) + top * t);
+            CHECK(length(g.sensor_grid.xyz[i] - Vec3(u, 0, 0.1 * t)) < 1e-7);
+            CHECK(length(g.sensor_grid.normals[i] - n) < 1e-6);
+        }
+    }
+    // Without extras the frame is derived from the triangles (area-weighted): normal +z here too.
+    write_ridge(path, 2.0, "");
+    WallSpec derived;
+    Scene ds = Scene::load_gltf(path, derived, false);
+    CHECK(derived.normal.z == Approx(1.0));
+    CHECK(derived.size_u == Approx(2.0));
+    // A malformed frame names the node and the key.
+    auto error = [&](const std::string& extras) {
+        write_ridge(path, 2.0, extras);
+        WallSpec w;
+        try {
+            Scene::load_gltf(path, w, false);
+        } catch (const InputError& e) { return std::string(e.what()); }
+        return std::string();
+    };
+    auto has = [](const std::string& s, const std::string& sub) { return s.find(sub) != std::string::npos; };
+    CHECK(error(frame).empty());
+    CHECK(has(
+        error(R"({"relay_wall_frame": {"centre": [0, 0, 0], "normal": [0, 0, 1], "up": [0, 1, 0], "size": [2, 1]}})"),
+        "ridge.gltf: nodes[0].extras.relay_wall_frame.centre: unknown key"));
+    CHECK(has(error(R"({"relay_wall_frame": {"normal": [0, 0, 1], "up": [0, 1, 0], "size": [2, 1]}})"),
+              "nodes[0].extras.relay_wall_frame.center: is missing"));
+    CHECK(has(
+        error(R"({"relay_wall_frame": {"center": [0, 0, 0], "normal": [0, 0, 0], "up": [0, 1, 0], "size": [2, 1]}})"),
+        "relay_wall_frame.normal: must be a non-zero vector"));
+    CHECK(has(
+        error(R"({"relay_wall_frame": {"center": [0, 0, 0], "normal": [0, 0, 1], "up": [0, 0, 2], "size": [2, 1]}})"),
+        "relay_wall_frame.up: must not be parallel"));
+    CHECK(
+        has(error(R"({"relay_wall_frame": {"center": [0, 0, 0], "normal": [0, 0, 1], "up": [0, 1, 0], "size": [2]}})"),
+            "relay_wall_frame.size: must be an array of 2 finite numbers"));
+    CHECK(has(error(R"({"relay_wall_frame": 3})"), "relay_wall_frame: must be an object"));
 }
