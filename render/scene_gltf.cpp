@@ -40,10 +40,12 @@ Vec3 transform_point(const Mat4& m, const Vec3& p) {
 }
 
 // The normal matrix's action (the inverse transpose of m's 3 x 3 part) on n, unnormalised: the
-// cofactors of m's columns c0, c1, c2 divided by its determinant.
+// cofactors of m's columns c0, c1, c2 divided by its determinant; zero for a singular m (whose
+// triangles are degenerate and dropped anyway).
 Vec3 transform_normal(const Mat4& m, const Vec3& n) {
     Vec3 c0(m[0], m[1], m[2]), c1(m[4], m[5], m[6]), c2(m[8], m[9], m[10]);
     double det = dot(c0, cross(c1, c2));
+    if (det == 0) return Vec3();
     return (cross(c1, c2) * n.x + cross(c2, c0) * n.y + cross(c0, c1) * n.z) / det;
 }
 

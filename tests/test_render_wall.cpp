@@ -476,7 +476,9 @@ TEST_CASE("a cylinder-section wall: transients of a patch match quadrature with 
 
 TEST_CASE("non-planar walls: bit-identical for 1 and 2 threads", "[render][wall][determinism]") {
     const test::ScratchDir dir("test_render_wall");
-    for (auto w : {step_wall(), cylinder_wall()}) {
+    scenes::RelayWallParams concave = cylinder_wall();
+    concave.radius = -0.8;  // the inside of a column: wall -> wall light everywhere
+    for (auto w : {step_wall(), cylinder_wall(), concave}) {
         const std::string path = dir / "d.gltf";
         write_scene(path, w, Vec3(0, 0.1, 0.7), 0.3, 15, 0);
         WallSpec wall;
