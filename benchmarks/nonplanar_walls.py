@@ -12,9 +12,9 @@ frame the scene was built in) and in the capture's own frame (core/wall_frame.h 
 centre = mean scan point, normal = mean scan normal, u along the grid's first axis: the frame
 `nlos recon` puts its volumes in today). Prints one line per capture.
 
---recon also reconstructs each capture with `nlos recon --method fbp --direct` (direct ellipsoidal
-backprojection, any scan geometry) and reports where the volume's brightest voxel lies (refined by a
-parabola through its neighbours along each axis) against the truth.
+--recon also reconstructs each capture with `nlos recon --method fbp` and `--method rsd` with their
+default flags (off a planar grid fbp integrates directly and rsd backprojects the phasor field, by
+themselves) and reports where each volume's brightest voxel lies (refined by a parabola through its neighbours along each axis) against the truth.
 
 Usage: /usr/bin/python3 benchmarks/nonplanar_walls.py OUT_DIR [--build=build] [--samples=4096] [--recon]
 """
@@ -93,7 +93,7 @@ def peak(vol_path):
 os.makedirs(OUT, exist_ok=True)
 truth = {"target": {"kind": "patch", "side_m": SIDE, "facing": "the wall (normal -z)", "albedo": 0.8}, "captures": {}}
 print(f"{'capture':12s} {'target (wall frame)':>26s} {'target (capture frame)':>26s}" +
-      (f" {'fbp --direct peak (capture frame)':>36s} {'error':>8s}" if RECON else ""))
+      ("  peaks of fbp and rsd (capture frame) and their errors" if RECON else ""))
 for wall, wall_args in WALLS.items():
     for name, centre in TARGETS.items():
         stem = f"{wall}_{name}"
@@ -129,13 +129,16 @@ for wall, wall_args in WALLS.items():
                  "time_window_m": [t0, t0 + nt * dt], "scan_depth_range_m": w.get("scan_depth_range", [0, 0])}
         line = f"{stem:12s} {'(%.3f, %.3f, %.3f)' % tuple(in_wall):>26s} {'(%.3f, %.3f, %.3f)' % tuple(in_cap):>26s}"
         if RECON:
-            vol = os.path.join(OUT, stem + "_fbp.h5")
-            run([NLOS, "recon", cap, "--method", "fbp", "--direct", "-o", vol, "--quiet"])
-            q = peak(vol)
-            err = float(np.linalg.norm(q - np.array(in_cap)))
-            entry["fbp_direct_peak_in_capture_frame"] = q.tolist()
-            entry["fbp_direct_error_m"] = err
-            line += f" {'(%.3f, %.3f, %.3f)' % tuple(q):>36s} {err * 100:6.2f} cm"
+            # Default flags: off a planar grid fbp integrates directly and rsd backprojects the
+            # phasor field by themselves.
+            for method in ("fbp", "rsd"):
+                vol = os.path.join(OUT, f"{stem}_{method}.h5")
+                run([NLOS, "recon", cap, "--method", method, "-o", vol, "--quiet"])
+                q = peak(vol)
+                err = float(np.linalg.norm(q - np.array(in_cap)))
+                entry[f"{method}_peak_in_capture_frame"] = q.tolist()
+                entry[f"{method}_error_m"] = err
+                line += f" {method} {'(%.3f, %.3f, %.3f)' % tuple(q):>24s} {err * 100:5.2f} cm"
         truth["captures"][stem] = entry
         print(line, flush=True)
 with open(os.path.join(OUT, "truth.json"), "w") as f:

@@ -187,12 +187,14 @@ Background estimate_background(const Capture& c, const std::string& spec) {
         level = fit_b;
         b.quiet_bins = 3 * seg;
         b.tail = {{"floor", fit_b}, {"amplitude", fit_a}, {"ratio_per_segment", fit_r}, {"rms", fit_rms}};
-        // The signal ends where the fitted tail falls below 5 standard errors and twice the drift.
+        // The signal ends with the last segment that stands out of the smooth tail (above the fitted
+        // floor + tail by 5 standard errors and twice the drift): the tail itself is light from
+        // everywhere, spread in depth, whose compensation would only amplify it and its noise.
         last = fit_k0 - 1;
         for (std::size_t j = 0; j < nt; ++j)
-            if (fit_a * std::pow(fit_r, static_cast<double>(j)) > std::max(5 * se, 2 * kFloorDrift * fit_b))
+            if (mean[fit_k0 + j] - fit_b - fit_a * std::pow(fit_r, static_cast<double>(j)) >
+                std::max(5 * se, 2 * kFloorDrift * fit_b))
                 last = fit_k0 + j;
-        if (last == K - 1) last = K;  // still above it at the end: unknown
     } else {
         char why[256];
         std::snprintf(why, sizeof why,

@@ -215,8 +215,14 @@ TEST_CASE("the floor survives what real captures hold", "[background]") {
         INFO("worst point " << worst << ": " << bg.floor[worst] << " against " << truth[worst] << ", quiet bins "
                             << bg.quiet_bins);
         CHECK(bad <= truth.size() / 1000);
-        // The falloff cap is set, unless the tail is still above the tolerance at the window's end.
-        if (k.o.tail == 0) CHECK(bg.signal_end < c.t_start + c.nt() * c.delta_t);
+        // The falloff cap is set: where the target's return ends (the last arrival, within a segment
+        // and the pulse), also when a tail of light goes on past it.
+        double far = 0;
+        for (const Vec3& x : c.sensor_grid.xyz) far = std::max(far, 2 * length(kTarget - x));
+        const double seg = (c.nt() - k.o.zeroed) * c.delta_t / 16;
+        INFO("signal end " << bg.signal_end << " m, last arrival " << far << " m, segment " << seg << " m");
+        CHECK(bg.signal_end > 2 * kTarget.z);
+        CHECK(bg.signal_end < far + 2 * seg);
     }
 }
 
