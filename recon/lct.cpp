@@ -216,15 +216,16 @@ void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double a
     steps.advance();
     if (wiener && std::isnan(alpha)) {
         const WienerChoice w = choose_wiener_alpha(s, buf, psf);
-        const double used = std::max(w.alpha, 1.0 / kLctMaxSnr);
+        const double used = std::clamp(w.alpha, 1.0 / kLctMaxSnr, 1.0 / kLctMinSnr);
         alpha = used * w.p2_mean;
         info["wiener_auto"] = {{"alpha_discrepancy", w.alpha},
                                {"alpha_floor", 1.0 / kLctMaxSnr},
+                               {"alpha_ceiling", 1.0 / kLctMinSnr},
                                {"alpha", used},
                                {"rule",
-                                "max(Morozov's discrepancy alpha, 1 / 0.8): residual energy = the noise's, "
-                                "noise power per frequency from the 5 % of frequencies the light cone "
-                                "passes least; snr at most 0.8"},
+                                "Morozov's discrepancy alpha held within [1 / 0.8, 1 / 0.1]: residual energy = "
+                                "the noise's, noise power per frequency from the 5 % of frequencies the light "
+                                "cone passes least; snr at most 0.8 (the model's own error), at least 0.1"},
                                {"noise_fraction_of_data_energy", w.noise_fraction},
                                {"psf_cut_relative", w.p2_cut},
                                {"clipped", w.clipped}};

@@ -73,11 +73,17 @@ WienerChoice choose_wiener_alpha(const PaddedShape& s, const FftBuffer& data, co
 // Wiener term never falls below 1 / 0.8, the default of tal's LCT and of the authors' code for its
 // public captures.
 inline constexpr double kLctMaxSnr = 0.8;
+// The lowest: beyond a Wiener term of 1 / 0.1 the filter passes little but the lowest frequencies (a
+// blob). The discrepancy principle reaches it when its noise estimate nears the data's energy: on
+// a real-like letter (leading bins zeroed, floors 0.5-5 counts a bin varying 2x across the wall,
+// a slow tail; 20-2000 signal photons a point) it asked for 24 to 1e6 at 20-200 photons, where
+// snr 0.1 scores within 0.07 of the best fixed snr by IoU (benchmarks/README.md, "Real-like captures").
+inline constexpr double kLctMinSnr = 0.1;
 
 struct LctOptions {
     bool compensate_falloff = true;
     // Wiener term alpha = 1 / snr (the authors' `snr`). NaN ("auto"): chosen from the data
-    // (choose_wiener_alpha, then at least 1 / kLctMaxSnr).
+    // (choose_wiener_alpha, then held within [1 / kLctMaxSnr, 1 / kLctMinSnr]).
     double snr = std::numeric_limits<double>::quiet_NaN();
 };
 
