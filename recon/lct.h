@@ -77,7 +77,7 @@ inline constexpr double kLctMaxSnr = 0.8;
 // blob). The discrepancy principle reaches it when its noise estimate nears the data's energy: on
 // a real-like letter (leading bins zeroed, floors 0.5-5 counts a bin varying 2x across the wall,
 // a slow tail; 20-2000 signal photons a point) it asked for 24 to 1e6 at 20-200 photons, where
-// snr 0.1 scores within 0.07 of the best fixed snr by IoU (benchmarks/README.md, "Real-like captures").
+// snr 0.1 scores at least 0.89 of the best fixed snr's shape IoU (README, "Noise").
 inline constexpr double kLctMinSnr = 0.1;
 
 struct LctOptions {
