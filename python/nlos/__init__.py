@@ -17,14 +17,15 @@ import os as _os
 import tempfile as _tempfile
 
 from . import _nlos
-from ._nlos import Capture, Volume, read_capture, read_volume, methods, recon_parameters, scene_kinds
+from ._nlos import (Capture, Volume, read_capture, read_volume, load_arrays, methods, recon_parameters,
+                    scene_kinds)
 from ._progress import progress_callback as _progress_callback
 from . import analyze
 from .dataset import Dataset
 
 __version__ = _nlos.__version__
 
-__all__ = ["Capture", "Volume", "Dataset", "render", "read_capture", "recon", "read_volume", "scene",
+__all__ = ["Capture", "Volume", "Dataset", "render", "read_capture", "load_arrays", "recon", "read_volume", "scene",
            "scene_kinds", "methods", "recon_parameters", "analyze"]
 
 

@@ -26,6 +26,7 @@ PYBIND11_MODULE(_nlos, m) {
     nlos::fft_threads();
     nlos::recon::methods();
     bind_objects(m);
+    bind_arrays(m);
     bind_render(m);
     bind_recon(m);
     bind_scene(m);
