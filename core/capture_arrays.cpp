@@ -369,7 +369,7 @@ Capture capture_from_arrays(const CaptureArrays& in, const ArrayOptions& opt, co
         both.insert(both.end(), S.dims.begin(), S.dims.end());
         if (point_dims != both || opt.first_rows > 0 || gridded) {
             std::string what =
-                "H's point axes (" + dims_text(D) +
+                "its point axes (" + dims_text(D) +
                 (gridded || opt.first_rows ? ", after " + opt.name(gridded ? "grid" : "first_rows") : "") +
                 ") match neither " + in.sensor_points.where + " (" + dims_text(in.sensor_points.array.shape) +
                 ") and " + in.laser_points->where + " (" + dims_text(in.laser_points->array.shape) +

@@ -2,6 +2,7 @@
 # the libraries it links: test_render_* (render), test_recon_* (recon), test_analysis_* (analysis),
 # test_scenes_* (scenes), test_cli_* (all, and runs the nlos executable), anything else core only.
 add_library(nlos_catch_main STATIC catch_main.cpp)
+find_package(ZLIB REQUIRED)  # tests/npz_file.h writes .npz members
 target_link_libraries(nlos_catch_main PUBLIC Catch2::Catch2)
 file(GLOB NLOS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${NLOS_TEST_SOURCES})
@@ -23,10 +24,13 @@ foreach(src ${NLOS_TEST_SOURCES})
     add_dependencies(${name} nlos)
   endif()
   target_link_libraries(${name} PRIVATE nlos_catch_main nlos_core ${libs})
-  if(name MATCHES "^test_capture_io|^test_cli_fuzz")
-    # They write damaged files through the HDF5 and matio APIs directly.
+  if(name MATCHES "^test_capture_io|^test_capture_arrays|^test_cli_fuzz")
+    # They write damaged files through the HDF5 and matio APIs directly (and .npz files with zlib).
     target_include_directories(${name} PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-    target_link_libraries(${name} PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES} PkgConfig::MATIO)
+    target_link_libraries(${name} PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES} PkgConfig::MATIO ZLIB::ZLIB)
+  endif()
+  if(name STREQUAL "test_capture_arrays")
+    add_dependencies(${name} nlos)  # damaged .npz files go through `nlos convert`
   endif()
   target_compile_definitions(${name} PRIVATE NLOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NLOS_EXE="$<TARGET_FILE:nlos>")
   add_test(NAME ${name} COMMAND ${name})
