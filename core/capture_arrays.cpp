@@ -89,16 +89,13 @@ PointSet read_points(const ArrayArg& a, const ArrayOptions& opt, bool scaled) {
     const std::vector<double> v = a.array.to_double();
     ps.p.resize(v.size() / 3);
     for (std::size_t i = 0; i < ps.p.size(); ++i) {
-        double c[3] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
-        Vec3 q(c[0], c[1], c[2]);
-        if (scaled && (!opt.point_scale.empty() || !opt.point_columns.empty())) {
+        double c[3] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]}, xyz[3] = {c[0], c[1], c[2]};
+        if (scaled) {
             for (int k = 0; k < 3; ++k)
                 c[k] *= opt.point_scale.empty() ? 1.0 : opt.point_scale[opt.point_scale.size() == 1 ? 0 : k];
-            if (opt.point_columns.empty())
-                q = Vec3(c[0], c[1], c[2]);
-            else
-                for (int k = 0; k < 3; ++k) q[opt.point_columns[k]] = c[k];
+            for (int k = 0; k < 3; ++k) xyz[opt.point_columns.empty() ? k : opt.point_columns[k]] = c[k];
         }
+        const Vec3 q(xyz[0], xyz[1], xyz[2]);
         if (!is_finite(q)) throw InputError(a.where, "contains NaN or Inf (point " + std::to_string(i) + ")");
         ps.p[i] = q;
     }
@@ -534,7 +531,21 @@ Capture capture_from_arrays(const CaptureArrays& in, const ArrayOptions& opt, co
         }
     });
 
-    // ---- The capture.
+    // ---- The capture. Points, normals and positions at the float32 precision the tal file stores
+    // them in, so that the capture in memory is the capture its file holds.
+    // (Through a volatile float: GCC 12.2's vectoriser at -O2 folds the pair of conversions of
+    // adjacent x, y into nothing, leaving only z rounded.)
+    auto f32 = [](double x) {
+        volatile float f = static_cast<float>(x);
+        return static_cast<double>(f);
+    };
+    auto as_stored = [&](std::vector<Vec3>& v) {
+        for (Vec3& p : v) p = Vec3(f32(p.x), f32(p.y), f32(p.z));
+    };
+    as_stored(sp);
+    as_stored(sn);
+    as_stored(lp);
+    as_stored(ln);
     c.shape = {nt};
     auto list_grid = [](std::vector<Vec3> p, std::vector<Vec3> n) {
         return WallGrid::list(std::move(p), std::move(n));
@@ -574,6 +585,8 @@ Capture capture_from_arrays(const CaptureArrays& in, const ArrayOptions& opt, co
     }
     if (in.sensor_position) c.sensor_xyz = read_vec3(*in.sensor_position);
     if (in.laser_position) c.laser_xyz = read_vec3(*in.laser_position);
+    c.sensor_xyz = Vec3(f32(c.sensor_xyz.x), f32(c.sensor_xyz.y), f32(c.sensor_xyz.z));
+    c.laser_xyz = Vec3(f32(c.laser_xyz.x), f32(c.laser_xyz.y), f32(c.laser_xyz.z));
     c.delta_t = in.delta_t * static_cast<double>(ds);
     c.t_start = in.t_start - (opt.bin_centred ? in.delta_t / 2 : 0.0);
     c.t_accounts_first_and_last_bounces = in.t_accounts_first_and_last_bounces;

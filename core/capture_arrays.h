@@ -90,7 +90,9 @@ struct ArrayOptions {
 
 // Builds the capture, checks every argument (InputError naming it: shapes, NaN / Inf, empty
 // arrays, points that are not 3-vectors, non-positive delta_t, options out of range), then
-// Capture::validate(where). scene_info gets "from_arrays": the preprocessing applied.
+// Capture::validate(where). scene_info gets "from_arrays": the preprocessing applied. Points,
+// normals and device positions are rounded to float32, as the tal file stores them, so that the
+// capture equals the file it is written to (and a reconstruction of either is the same).
 Capture capture_from_arrays(const CaptureArrays& in, const ArrayOptions& opt, const std::string& where);
 
 // "z,x,y" -> {2, 0, 1}: which coordinate each column of the point arrays holds. InputError naming

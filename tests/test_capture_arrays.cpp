@@ -104,7 +104,7 @@ TEST_CASE("the format follows from the shapes", "[arrays]") {
         CHECK(c.h_format == HFormat::T_Sx_Sy);
         CHECK(c.scan_kind() == ScanKind::SingleLaser);
         REQUIRE(c.laser_grid.size() == 1);
-        CHECK(c.laser_grid.xyz[0].x == 0.2);
+        CHECK(c.laser_grid.xyz[0].x == static_cast<float>(0.2));
     }
     SECTION("laser and sensor lists of one length: paired T_Si (not T_Li_Si)") {
         CaptureArrays in = base(arr("H", {4, 5}, ramp(20)), arr("sensor_points", {5, 3}, line_points(5)));
@@ -123,7 +123,8 @@ TEST_CASE("the format follows from the shapes", "[arrays]") {
         CHECK(c.h_format == HFormat::T_Si);
         CHECK(c.scan_kind() == ScanKind::PairedNonConfocal);
         REQUIRE(c.sensor_grid.size() == 5);
-        for (auto& p : c.sensor_grid.xyz) CHECK(p == Vec3(0.6, 0.5, 0));
+        // the point repeated, at the float32 precision the tal file stores it in
+        for (auto& p : c.sensor_grid.xyz) CHECK(p == Vec3(static_cast<float>(0.6), static_cast<float>(0.5), 0));
     }
     SECTION("H with laser then sensor axes: exhaustive T_Li_Si and T_Lx_Ly_Sx_Sy") {
         CaptureArrays in = base(arr("H", {2, 3, 5}, ramp(30)), arr("sensor_points", {5, 3}, line_points(5)));
@@ -183,6 +184,32 @@ TEST_CASE("the format follows from the shapes", "[arrays]") {
     }
 }
 
+TEST_CASE("the capture in memory is the capture its tal file holds", "[arrays]") {
+    // Points on a tilted plane (so the fitted normals are not +z), none exact in float32.
+    std::vector<double> s, l;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j) {
+            const double x = 0.1 * i + 1.0 / 3, y = 0.1 * j - 1.0 / 7;
+            s.insert(s.end(), {x, y, 0.0});
+            l.insert(l.end(), {x + 0.05, y, 0.2 * x});
+        }
+    CaptureArrays in = base(arr("H", {5, 3, 4}, ramp(60)), arr("sensor_points", {3, 4, 3}, s));
+    in.laser_points = arr("laser_points", {3, 4, 3}, l);
+    in.sensor_position = arr("sensor_position", {3}, {0.1, 0.2, 1.0 / 3});
+    Capture c = capture_from_arrays(in, {}, "t");
+    const std::string path = test::scratch_dir("test_capture_arrays_file") + "/c.h5";
+    write_capture(path, c);
+    Capture r = read_capture(path);
+    CHECK(r.H == c.H);
+    CHECK(r.sensor_grid.xyz == c.sensor_grid.xyz);
+    CHECK(r.laser_grid.xyz == c.laser_grid.xyz);
+    CHECK(r.sensor_grid.normals == c.sensor_grid.normals);
+    CHECK(r.laser_grid.normals == c.laser_grid.normals);
+    CHECK(r.sensor_xyz == c.sensor_xyz);
+    CHECK(std::abs(c.sensor_grid.normals[0].x) > 0.01);  // tilted
+    fs::remove_all(fs::path(path).parent_path());
+}
+
 TEST_CASE("missing normals: the least-squares plane through all points, toward +z", "[arrays]") {
     // Points on the tilted plane z = 0.1 x + 0.2 y + 0.3: the fit is exact to rounding.
     std::vector<double> pts;
@@ -194,10 +221,13 @@ TEST_CASE("missing normals: the least-squares plane through all points, toward +
     CaptureArrays in = base(arr("H", {2, 16}, ramp(32)), arr("sensor_points", {16, 3}, pts));
     Capture c = capture_from_arrays(in, {}, "t");
     const Vec3 want = normalize(Vec3(-0.1, -0.2, 1));
+    // The fit is exact to double rounding; the stored normal is rounded to float32: half an ulp of
+    // a component below 1 is at most 2^-25.
+    const double f32 = std::ldexp(1.0, -25);
     for (const Vec3& n : c.sensor_grid.normals) {
-        CHECK(n.x == Approx(want.x).margin(1e-12));
-        CHECK(n.y == Approx(want.y).margin(1e-12));
-        CHECK(n.z == Approx(want.z).margin(1e-12));
+        CHECK(n.x == Approx(want.x).epsilon(0).margin(f32));
+        CHECK(n.y == Approx(want.y).epsilon(0).margin(f32));
+        CHECK(n.z == Approx(want.z).epsilon(0).margin(f32));
     }
     CHECK(c.laser_grid.normals == c.sensor_grid.normals);
 
@@ -206,7 +236,7 @@ TEST_CASE("missing normals: the least-squares plane through all points, toward +
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) wall.insert(wall.end(), {0.5, 0.1 * i, 0.1 * j});
     Capture w = capture_from_arrays(base(arr("H", {2, 9}, ramp(18)), arr("sensor_points", {9, 3}, wall)), {}, "t");
-    CHECK(w.sensor_grid.normals[0].x == Approx(1).margin(1e-12));
+    CHECK(w.sensor_grid.normals[0].x == Approx(1).epsilon(0).margin(f32));
 
     // All points on a line determine no plane: (0, 0, 1).
     std::vector<double> line = {0, 0, 0, 0.1, 0.1, 0, 0.2, 0.2, 0};
@@ -218,7 +248,7 @@ TEST_CASE("missing normals: the least-squares plane through all points, toward +
     CaptureArrays p = base(arr("H", {2, 3}, ramp(6)), arr("sensor_points", {3, 3}, line));
     p.laser_points = arr("laser_points", {3, 3}, {0.3, 0, 0, 0.4, 0.1, 0, 0.5, 0.2, 0});
     Capture pc = capture_from_arrays(p, {}, "t");
-    CHECK(pc.laser_grid.normals[1].z == Approx(1).margin(1e-12));
+    CHECK(pc.laser_grid.normals[1].z == Approx(1).epsilon(0).margin(f32));
 
     // Given normals are normalised, one normal serves every point, a zero normal is refused.
     CaptureArrays g = base(arr("H", {2, 3}, ramp(6)), arr("sensor_points", {3, 3}, line));

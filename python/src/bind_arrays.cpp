@@ -146,6 +146,12 @@ py::object from_arrays(py::handle H, double delta_t, double t_start, py::handle 
 
 void bind_arrays(py::module_& m) {
     auto cap = py::reinterpret_borrow<py::class_<CaptureObj, std::shared_ptr<CaptureObj>>>(m.attr("Capture"));
+    // Capture() itself makes no capture: say where one comes from.
+    cap.def(py::init([]() -> std::shared_ptr<CaptureObj> {
+        throw py::type_error(
+            "nlos.Capture() makes no capture: use nlos.Capture.from_arrays(H, delta_t=..., sensor_points=...), "
+            "nlos.read_capture(path) or nlos.render(config)");
+    }));
     cap.def_static(
         "from_arrays", &from_arrays, py::arg("H"), py::kw_only(), py::arg("delta_t"), py::arg("t_start") = 0.0,
         py::arg("sensor_points"), py::arg("laser_points") = py::none(), py::arg("sensor_normals") = py::none(),
