@@ -4,7 +4,8 @@
 //
 // Seeds (written here, valid): tal HDF5 captures (time domain confocal and exhaustive, Fourier
 // domain), a Zaragoza HDF5 capture, LCT and f-k MATLAB captures (compressed, and one uncompressed),
-// a reconstructed volume, a glTF scene and a GLB, a render config, a dataset config and a
+// an .npz of named arrays (a paired capture, deflated and stored members, ZIP64 fields), a
+// reconstructed volume, a glTF scene and a GLB, a render config, a dataset config and a
 // ground-truth JSON. Mutations: bit flips, byte spans overwritten, truncation at a random offset,
 // spans deleted or inserted, 32/64-bit "interesting" integers written over headers; for HDF5 files
 // datasets deleted, retyped, given huge / zero / swapped dimensions, never-written storage, NaN/Inf
@@ -47,6 +48,7 @@
 
 #include "analysis/metrics.h"
 #include "cli_run.h"
+#include "core/capture_arrays.h"
 #include "core/capture_io.h"
 #include "core/error.h"
 #include "core/hdf5_file.h"
@@ -54,6 +56,7 @@
 #include "core/volume.h"
 #include "dataset/spec.h"
 #include "mat_capture.h"
+#include "npz_file.h"
 #include "render/config.h"
 #include "render/scene.h"
 #include "test_captures.h"
@@ -73,6 +76,7 @@ enum class Kind {
     LctMat,
     LctMatPlain,
     FkMat,
+    Npz,
     Volume,
     Gltf,
     Glb,
@@ -97,7 +101,7 @@ bool is_json(Kind k) {
 }
 bool is_capture(Kind k) {
     return k == Kind::TalTime || k == Kind::TalExhaustive || k == Kind::TalFourier || k == Kind::Zaragoza ||
-           k == Kind::LctMat || k == Kind::LctMatPlain || k == Kind::FkMat;
+           k == Kind::LctMat || k == Kind::LctMatPlain || k == Kind::FkMat || k == Kind::Npz;
 }
 
 using test::slurp_bytes;
@@ -149,6 +153,43 @@ void write_zaragoza(const std::string& path, std::size_t nt, std::size_t n) {
     float pos[3] = {0, 0, 0.5};
     f.write_float("hiddenVolumePosition", pos, {3});
     f.write_double_scalar("hiddenVolumeSize", 0.5);
+}
+
+// The named-array seed: a paired list capture under nlos.Capture.from_arrays's names (what
+// `nlos convert` reads from an .npz given no flags), H deflated with ZIP64 fields as numpy's savez
+// writes them.
+void write_npz(const std::string& path) {
+    std::vector<double> h(24 * 5), s, l;
+    for (std::size_t i = 0; i < h.size(); ++i) h[i] = static_cast<double>((i * 11) % 9);
+    for (int i = 0; i < 5; ++i) {
+        s.insert(s.end(), {0.1 * i, 0.02 * i * i, 0.0});
+        l.insert(l.end(), {0.1 * i + 0.3, 0.02 * i * i, 0.0});
+    }
+    test::spit_bytes(path, [&] {
+        test::Bytes8 z = test::zip_archive({{"H.npy", test::npy_f8({24, 5}, h), true, true},
+                                            {"sensor_points.npy", test::npy_f8({5, 3}, s)},
+                                            {"laser_points.npy", test::npy_f8({5, 3}, l), true},
+                                            {"delta_t.npy", test::npy_f8({}, {0.0096})}});
+        return Bytes(z.begin(), z.end());
+    }());
+}
+
+// An .npz capture as `nlos convert` builds it from the names nlos.Capture.from_arrays takes.
+Capture read_npz_capture(const std::string& path) {
+    NamedArrays f = read_named_arrays(path);
+    auto get = [&](const char* name) {
+        const NumericArray* a = f.find(name);
+        if (!a) throw InputError(path, std::string("no array ") + name);
+        return ArrayArg{name, *a};
+    };
+    CaptureArrays in;
+    in.H = get("H");
+    in.sensor_points = get("sensor_points");
+    if (f.find("laser_points")) in.laser_points = get("laser_points");
+    const ArrayArg dt = get("delta_t");
+    if (dt.array.size() != 1) throw InputError(path, "delta_t: one number");
+    in.delta_t = dt.array.at(0);
+    return capture_from_arrays(in, {}, path);
 }
 
 std::string base64_decode(const std::string& s) {
@@ -250,6 +291,8 @@ std::vector<Seed> make_seeds(const std::string& dir) {
     add("lct_plain.mat", Kind::LctMatPlain);
     write_mat(dir + "/fk.mat", "meas", 4, 32, true, true);
     add("fk.mat", Kind::FkMat);
+    write_npz(dir + "/arrays.npz");
+    add("arrays.npz", Kind::Npz);
     {
         Volume v;
         v.x = linspace(-0.5, 0.5, 4);
@@ -735,6 +778,14 @@ bool holds_file(const Seed& seed, const std::string& path, const Capture* seed_c
             Mat_Close(m);
             return ok;
         }
+        case Kind::Npz: {
+            // Every member's data carry a CRC-32, so a mutant that loads holds the seed's arrays
+            // (a mutation outside the data: times, versions, attributes, a comment).
+            Capture c = read_npz_capture(path);
+            return seed_capture && c.H == seed_capture->H && c.shape == seed_capture->shape &&
+                   c.sensor_grid.xyz == seed_capture->sensor_grid.xyz &&
+                   c.laser_grid.xyz == seed_capture->laser_grid.xyz && c.delta_t == seed_capture->delta_t;
+        }
         case Kind::Volume: {
             Volume v = read_volume(path);
             auto raw = raw_h5(path, "volume", false);
@@ -856,7 +907,8 @@ TEST_CASE("mutants of every input kind load correctly or are refused as bad inpu
     // only, no TBB in this process before it forks).
     std::vector<Capture> seed_caps(seeds.size());
     for (std::size_t i = 0; i < seeds.size(); ++i)
-        if (is_capture(seeds[i].kind)) seed_caps[i] = read_capture(seeds[i].path);
+        if (is_capture(seeds[i].kind))
+            seed_caps[i] = seeds[i].kind == Kind::Npz ? read_npz_capture(seeds[i].path) : read_capture(seeds[i].path);
     write_mat(dir + "/fk_without_tofgrid.mat", "meas", 4, 32, true, false);
     g_fk_without_tofgrid = read_capture(dir + "/fk_without_tofgrid.mat");
     for (std::size_t i = 0; i < seeds.size(); ++i) {
@@ -1024,7 +1076,8 @@ TEST_CASE("replay one mutant", "[.replay]") {
     for (std::size_t i = 0; i < seeds.size(); ++i) {
         if (seeds[i].name != kind) continue;
         Capture seed_cap;
-        if (is_capture(seeds[i].kind)) seed_cap = read_capture(seeds[i].path);
+        if (is_capture(seeds[i].kind))
+            seed_cap = seeds[i].kind == Kind::Npz ? read_npz_capture(seeds[i].path) : read_capture(seeds[i].path);
         write_mat(dir + "/fk_without_tofgrid.mat", "meas", 4, 32, true, false);
         g_fk_without_tofgrid = read_capture(dir + "/fk_without_tofgrid.mat");
         try {
