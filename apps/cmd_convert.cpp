@@ -157,10 +157,6 @@ nlos::Capture convert_arrays(const ConvertArgs& a, const CLI::App& app) {
     // Which array is which: the flags, else the names nlos.Capture.from_arrays takes.
     ArrayFiles files;
     const std::string& in = a.input;
-    auto spec_or = [&](const std::string& spec, const char* name) -> std::optional<Source> {
-        if (!spec.empty()) return resolve(spec, in);
-        return Source{in, name};
-    };
     struct Arg {
         const char* flag;
         const char* name;  // the default variable
@@ -184,7 +180,7 @@ nlos::Capture convert_arrays(const ConvertArgs& a, const CLI::App& app) {
                 continue;
             }
         }
-        sources[g.flag] = *spec_or(*g.spec, g.name);
+        sources[g.flag] = g.spec->empty() ? Source{in, g.name} : resolve(*g.spec, in);
         files.want(sources[g.flag]);
     }
     std::vector<Source> shift_sources;
@@ -371,6 +367,9 @@ std::function<int()> setup(CLI::App& app) {
         if (is_named_arrays(*a)) {
             c = convert_arrays(*a, app);
         } else {
+            std::error_code ec;
+            if (!std::filesystem::is_regular_file(a->input, ec))
+                throw nlos::InputError(a->input, "file does not exist or cannot be read");
             for (const char* flag : kArrayFlags)
                 if (app.count(flag))
                     throw nlos::InputError(
