@@ -123,7 +123,7 @@ NumericArray NumericArray::from_doubles(std::vector<std::size_t> shape, const st
     a.dtype = DType::Float64;
     a.shape = std::move(shape);
     a.bytes.resize(values.size() * sizeof(double));
-    std::memcpy(a.bytes.data(), values.data(), a.bytes.size());
+    if (!values.empty()) std::memcpy(a.bytes.data(), values.data(), a.bytes.size());
     return a;
 }
 
@@ -132,7 +132,7 @@ NumericArray NumericArray::from_floats(std::vector<std::size_t> shape, const std
     a.dtype = DType::Float32;
     a.shape = std::move(shape);
     a.bytes.resize(values.size() * sizeof(float));
-    std::memcpy(a.bytes.data(), values.data(), a.bytes.size());
+    if (!values.empty()) std::memcpy(a.bytes.data(), values.data(), a.bytes.size());
     return a;
 }
 
