@@ -25,11 +25,81 @@ nlohmann::json Background::info() const {
         if (!tail.is_null()) j["tail_fit"] = tail;
     }
     if (std::isfinite(signal_end)) j["signal_end_path"] = signal_end;
+    if (!gain.empty()) {
+        auto [lo, hi] = std::minmax_element(gain.begin(), gain.end());
+        j["falloff_gain"] = {{"rule", "S / (S + N) per bin: S the variance across scan points beyond the counts' "
+                                      "Poisson variance N, 9-bin averages; multiplies the falloff compensation"},
+                             {"min", *lo},
+                             {"max", *hi}};
+    }
     j["model"] = "constant floor per scan point (ambient + dark), subtracted before reconstruction";
     return j;
 }
 
+namespace {
+
+Background estimate_floor(const Capture& c, const std::string& spec);
+
+// Legs removed from the capture's times (the shortest laser and sensor legs), when included.
+double leg_offset(const Capture& c) {
+    if (!c.t_accounts_first_and_last_bounces) return 0;
+    double dmin = 1e30, lmin = 1e30;
+    for (auto& q : c.sensor_grid.xyz) dmin = std::min(dmin, length(q - c.sensor_xyz));
+    for (auto& q : c.laser_grid.xyz) lmin = std::min(lmin, length(q - c.laser_xyz));
+    return dmin + lmin;
+}
+
+// Background::gain for counts data (every value an integer, some bin holding more than one count).
+void falloff_gain(const Capture& c, Background& b) {
+    const std::size_t T = c.nt(), P = c.spatial_size();
+    if (P < 16 || T < 16) return;
+    const std::size_t n = c.H.size(), step = std::max<std::size_t>(1, n / 1000000);
+    bool counts = true;
+    for (std::size_t i = 0; i < n && counts; i += step) counts = c.H[i] == std::floor(c.H[i]);
+    if (!counts) return;
+    std::vector<double> S(T, 0.0), N(T, 0.0);
+    tbb::parallel_for(std::size_t(0), T, [&](std::size_t t) {
+        const float* row = &c.H[t * P];
+        double m = 0, m2 = 0, raw = 0;
+        for (std::size_t p = 0; p < P; ++p) {
+            const double y = row[p], v = y - b.at(p);
+            m += v, m2 += v * v, raw += y;
+        }
+        m /= P;
+        S[t] = m2 / P - m * m;  // variance across the points
+        N[t] = raw / P;         // Poisson: the variance of a count is its mean
+    });
+    const long w = 4;
+    b.gain.assign(T, 1.0f);
+    bool any = false;
+    for (long t = 0; t < static_cast<long>(T); ++t) {
+        double s = 0, nn = 0;
+        for (long u = std::max(0L, t - w); u <= std::min<long>(T - 1, t + w); ++u) s += S[u], nn += N[u];
+        s -= nn;  // beyond the counting noise
+        if (nn > 0) {
+            b.gain[t] = static_cast<float>(std::max(0.0, s) / (std::max(0.0, s) + nn));
+            any = true;
+        }
+    }
+    if (!any) {
+        b.gain.clear();
+        return;
+    }
+    b.gain_path0 = c.t_start + 0.5 * c.delta_t - leg_offset(c);
+    b.gain_dt = c.delta_t;
+}
+
+}  // namespace
+
 Background estimate_background(const Capture& c, const std::string& spec) {
+    Background b = estimate_floor(c, spec);
+    if (b.mode == "auto") falloff_gain(c, b);
+    return b;
+}
+
+namespace {
+
+Background estimate_floor(const Capture& c, const std::string& spec) {
     Background b;
     if (spec == "none") return b;
     const std::size_t T = c.nt(), P = c.spatial_size();
@@ -228,5 +298,7 @@ Background estimate_background(const Capture& c, const std::string& spec) {
     }
     return b;
 }
+
+}  // namespace
 
 }  // namespace nlos::recon

@@ -56,6 +56,24 @@ struct Background {
     // or a given one).
     // The falloff compensation stops growing there: beyond it the data hold noise only.
     double signal_end = std::numeric_limits<double>::infinity();
+    // The falloff compensation's gain per wall-to-wall path (empty: 1 everywhere), for counts data:
+    // g = S / (S + N) per bin, S the signal's energy per point (the variance across the scan points
+    // beyond the Poisson variance, i.e. what the floor and the counting noise cannot explain), N the
+    // counting noise's (the mean count), both averaged over 9 bins. Where the data hold signal
+    // g is near 1 and the compensation is the plain t^4 kin; where they hold noise and smooth
+    // light only (the far bins, a slow tail, the gaps between objects) it falls toward 0, so the
+    // compensation cannot amplify them past the signal. Noiseless and non-count data keep 1.
+    std::vector<float> gain;
+    double gain_path0 = 0, gain_dt = 0;  // path of gain[0]'s bin centre and the step, metres
+    double gain_at(double path) const {
+        if (gain.empty()) return 1.0;
+        const double u = (path - gain_path0) / gain_dt;
+        if (!(u > 0)) return gain.front();
+        const std::size_t i = static_cast<std::size_t>(u);
+        if (i + 1 >= gain.size()) return gain.back();
+        const double f = u - static_cast<double>(i);
+        return (1 - f) * gain[i] + f * gain[i + 1];
+    }
     bool noisy() const { return mean > 0; }
     // floor[p], or 0 when there is none.
     float at(std::size_t p) const { return floor.empty() ? 0.0f : floor[p]; }

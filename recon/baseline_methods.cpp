@@ -112,6 +112,12 @@ ConfocalCube prepare_cube(const Capture& c, const Params& p, const Grid3& g, Ext
                                  : midpoint_cube(c, "--method " + m, max_path, true, &bg.floor);
     cube.falloff_cap = bg.signal_end;
     if (p.compensate_falloff && std::isfinite(bg.signal_end)) v.info["falloff_cap_path"] = bg.signal_end;
+    if (p.compensate_falloff && !bg.gain.empty()) {
+        cube.gain = bg.gain;
+        cube.gain_path0 = bg.gain_path0;
+        cube.gain_dt = bg.gain_dt;
+        v.info["falloff_gain"] = "S / (S + N) of the data per path (background.falloff_gain)";
+    }
     return cube;
 }
 
@@ -213,8 +219,11 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
                             p.method + " of " + std::to_string(pair_count(c)) + " scan pairs");
         const Background bg = estimate_background(c, p.background);
         v.info["background"] = bg.info();
-        backproject(c, g, p.compensate_falloff, p.quiet, v, v.info, &bg.floor, bg.signal_end);
+        backproject(c, g, p.compensate_falloff, p.quiet, v, v.info, &bg.floor, bg.signal_end,
+                    p.compensate_falloff ? &bg : nullptr);
         if (p.compensate_falloff && std::isfinite(bg.signal_end)) v.info["falloff_cap_path"] = bg.signal_end;
+        if (p.compensate_falloff && !bg.gain.empty())
+            v.info["falloff_gain"] = "S / (S + N) of the data per path (background.falloff_gain)";
     }
     v.info["backprojection"] =
         light_cone ? "light cone (confocal cube, t -> t^2, one 3D convolution)" : "direct ellipsoidal integration";

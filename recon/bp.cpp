@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "recon/background.h"
 #include "recon/fast_math.h"
 #include "recon/scan_pairs.h"
 
@@ -63,7 +64,7 @@ using PairFn = void (*)(const std::uint64_t*, float, float, float, float, float,
 }  // namespace
 
 void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool quiet, Volume& v, nlohmann::json& info,
-                 const std::vector<float>* floor, double falloff_cap) {
+                 const std::vector<float>* floor, double falloff_cap, const Background* gain) {
     const float cap = static_cast<float>(falloff_cap);
     if (is_fourier(c.h_format))
         throw InputError("bp", "needs time-domain data; this capture is Fourier-domain (" +
@@ -77,9 +78,11 @@ void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool
     std::vector<std::uint64_t> data(P * row, 0);
     tbb::parallel_for(std::size_t(0), P, [&](std::size_t p) {
         const float b = floor && !floor->empty() ? (*floor)[p] : 0.0f;
+        const double off = path_offset(c, p) + 0.5 * c.delta_t;
         auto bits = [&](long k) -> std::uint64_t {
             if (k < 0 || k >= static_cast<long>(nt)) return 0;
-            const float h = c.H[static_cast<std::size_t>(k) * P + p] - b;
+            float h = c.H[static_cast<std::size_t>(k) * P + p] - b;
+            if (gain) h *= static_cast<float>(gain->gain_at(off + static_cast<double>(k) * c.delta_t));
             std::uint32_t u;
             std::memcpy(&u, &h, 4);
             return u;

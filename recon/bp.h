@@ -20,8 +20,11 @@ double bp_memory_bytes(const Capture& c, const Grid3& g);
 // Fills v (axes from g). Throws InputError for Fourier-domain data.
 // `floor`: per scan pair, subtracted from every bin first (recon/background.h; nullptr: none).
 // `falloff_cap`: the falloff weight's path stops growing there (Background::signal_end).
+// `gain`: its Background::gain multiplies the data by the falloff compensation's gain at each bin's
+// path (nullptr: none).
+struct Background;
 void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool quiet, Volume& v, nlohmann::json& info,
                  const std::vector<float>* floor = nullptr,
-                 double falloff_cap = std::numeric_limits<double>::infinity());
+                 double falloff_cap = std::numeric_limits<double>::infinity(), const Background* gain = nullptr);
 
 }  // namespace nlos::recon

@@ -22,6 +22,19 @@ struct ConfocalCube {
     // data hold noise only (recon/background.h, Background::signal_end).
     double falloff_cap = std::numeric_limits<double>::infinity();
     double falloff_t(double t) const { return t < falloff_cap ? t : falloff_cap; }
+    // The compensation's gain per wall-to-wall path (recon/background.h, Background::gain; empty:
+    // 1): the methods multiply their falloff weight by falloff_gain(t).
+    std::vector<float> gain;
+    double gain_path0 = 0, gain_dt = 1;
+    double falloff_gain(double t) const {
+        if (gain.empty()) return 1.0;
+        const double u = (t - gain_path0) / gain_dt;
+        if (!(u > 0)) return gain.front();
+        const std::size_t i = static_cast<std::size_t>(u);
+        if (i + 1 >= gain.size()) return gain.back();
+        const double f = u - static_cast<double>(i);
+        return (1 - f) * gain[i] + f * gain[i + 1];
+    }
     std::vector<float> data;  // [ix][iy][k]
     float* column(std::size_t ix, std::size_t iy) { return data.data() + (ix * ny + iy) * nt; }
     const float* column(std::size_t ix, std::size_t iy) const { return data.data() + (ix * ny + iy) * nt; }

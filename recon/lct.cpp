@@ -287,7 +287,7 @@ NativeVolume lct_reconstruct(const ConfocalCube& cube, const LctOptions& o, nloh
     // t = (k + 1/2) dt, the bin centre in metres of path; t^4 undoes the diffuse 1/r^4.
     auto pre = [&](std::size_t k, double dt) {
         const double t = cube.falloff_t((k + 0.5) * dt);
-        return o.compensate_falloff ? (t * t) * (t * t) : 1.0;
+        return o.compensate_falloff ? (t * t) * (t * t) * cube.falloff_gain((k + 0.5) * dt) : 1.0;
     };
     auto post = [](std::size_t, float v) { return std::max(v, 0.0f); };
     const bool auto_snr = std::isnan(o.snr);
@@ -314,7 +314,7 @@ NativeVolume lct_backproject(const ConfocalCube& cube, bool compensate_falloff, 
     // bp, and the falloff weight r^4 = (t / 2)^4 is a function of t alone.
     auto pre = [&](std::size_t k, double dt) {
         const double T = k + 0.5, t = cube.falloff_t(T * dt);
-        return compensate_falloff ? T * (t * t) * (t * t) / 16 : T;
+        return compensate_falloff ? T * (t * t) * (t * t) / 16 * cube.falloff_gain(T * dt) : T;
     };
     auto post = [](std::size_t k, float v) { return static_cast<float>(v / (k + 0.5)); };
     NativeVolume nv = light_cone(cube, pre, false, 0.0, false, post, info);

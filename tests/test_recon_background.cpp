@@ -242,3 +242,48 @@ TEST_CASE("a signal filling the window is not taken for a floor, and info says w
     CHECK(bg.reason.find("no plateau") != std::string::npos);
     CHECK(bg.info()["no_floor_because"].get<std::string>() == bg.reason);
 }
+
+TEST_CASE("the falloff gain follows the data's signal-to-noise ratio", "[background]") {
+    // 40 signal photons a point on a floor of 2 counts a bin: per bin and point the target's return
+    // (a few counts) is near the counting noise (sqrt 2). The gain S / (S + N) must pass the return
+    // and fall in the bins that hold only the floor and a smooth tail.
+    RealLike o;
+    o.photons = 40;
+    o.tail = 0.6;
+    o.zeroed = 60;
+    std::vector<double> truth;
+    Capture c = real_like(o, truth);
+    Background bg = estimate_background(c, "auto");
+    REQUIRE(bg.gain.size() == c.nt());
+    // The return's bins: the round trips from the wall's points to the target (plus the pulse).
+    double near = 1e9, far = 0;
+    for (const Vec3& x : c.sensor_grid.xyz) {
+        near = std::min(near, 2 * length(kTarget - x));
+        far = std::max(far, 2 * length(kTarget - x));
+    }
+    double in_max = 0, out_max = 0, in_mean = 0;
+    std::size_t n_in = 0;
+    for (std::size_t k = o.zeroed + 10; k < c.nt(); ++k) {
+        const double path = bg.gain_path0 + k * bg.gain_dt;
+        if (path > near + 0.03 && path < 0.5 * (near + far)) {
+            in_max = std::max(in_max, double(bg.gain[k]));
+            in_mean += bg.gain[k];
+            ++n_in;
+        } else if (path > far + 0.15) {
+            out_max = std::max(out_max, double(bg.gain[k]));
+        }
+    }
+    in_mean /= n_in;
+    INFO("gain in the return: mean " << in_mean << ", max " << in_max << "; after it: max " << out_max);
+    CHECK(in_max > 0.5);
+    // Past the return S is the floor's and the tail's spatial variance (their 2x spread across the
+    // wall: 0.667^2 / 12 of their square) and the estimate's noise: far below N.
+    CHECK(out_max < 0.1);
+    CHECK(in_mean > 5 * out_max);
+    // Non-count and noiseless data have no gain: the compensation is the plain t^4.
+    RealLike floats = o;
+    floats.counts = false;
+    CHECK(estimate_background(real_like(floats, truth), "auto").gain.empty());
+    CHECK(estimate_background(noiseless(), "auto").gain.empty());
+    CHECK(estimate_background(c, "none").gain.empty());
+}
