@@ -22,9 +22,9 @@ for k, (label, path) in enumerate(items):
     front = v.max(axis=2).T[:, ::-1]  # rows = y, columns = x from the largest
     top = v.max(axis=1).T[:, ::-1]    # rows = z
     axes[0, k].imshow(front / front.max(), origin="lower", cmap="hot", extent=[x[-1], x[0], y[0], y[-1]])
-    axes[0, k].set_title(f"{label}: front (from the wall)")
+    axes[0, k].set_title(f"{label}: front, from the wall", fontsize=8)
     axes[1, k].imshow(top / top.max(), origin="lower", cmap="hot", aspect="auto", extent=[x[-1], x[0], z[0], z[-1]])
-    axes[1, k].set_title(f"{label}: top")
+    axes[1, k].set_title(f"{label}: top", fontsize=8)
     axes[1, k].set_xlabel("x (m)")
 axes[0, 0].set_ylabel("y (m)")
 axes[1, 0].set_ylabel("z (m)")
