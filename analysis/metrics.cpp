@@ -230,6 +230,74 @@ double shape_iou(const std::vector<float>& est, const std::vector<float>& gt, do
     return either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
 }
 
+double ncc(const std::vector<float>& a, const std::vector<float>& b, const std::vector<char>& mask) {
+    if (a.size() != b.size() || (!mask.empty() && mask.size() != a.size()))
+        throw InputError("metrics", "ncc: image sizes differ");
+    double n = 0, sa = 0, sb = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (mask.empty() || mask[i]) {
+            n += 1;
+            sa += a[i];
+            sb += b[i];
+        }
+    if (n < 2) return 0;
+    const double ma = sa / n, mb = sb / n;
+    double sab = 0, saa = 0, sbb = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (mask.empty() || mask[i]) {
+            const double da = a[i] - ma, db = b[i] - mb;
+            sab += da * db;
+            saa += da * da;
+            sbb += db * db;
+        }
+    if (!(saa > 0 && sbb > 0)) return 0;
+    return sab / std::sqrt(saa * sbb);
+}
+
+std::vector<float> albedo_on_grid(const GroundTruthMaps& gt, const std::vector<double>& x, const std::vector<double>& y,
+                                  std::vector<char>& inside) {
+    const std::size_t gx = gt.x.size(), gy = gt.y.size(), nx = x.size(), ny = y.size();
+    if (gt.albedo.size() != gx * gy || gt.depth.size() != gx * gy)
+        throw InputError("metrics", "ground truth maps do not match their axes");
+    std::vector<float> img(gx * gy, 0.0f);
+    for (std::size_t k = 0; k < img.size(); ++k)
+        if (gt.depth[k] >= 0) img[k] = std::max(0.0f, gt.albedo[k]);
+    // The cell of grid point i along an axis: [a_i - h/2, a_i + h/2) (one point: the whole axis).
+    auto cell_of = [](const std::vector<double>& a, double p) -> long {
+        if (a.size() == 1) return 0;
+        const double h = (a.back() - a.front()) / static_cast<double>(a.size() - 1);
+        const double u = std::floor((p - a.front()) / h + 0.5);
+        return u >= 0 && u < static_cast<double>(a.size()) ? static_cast<long>(u) : -1;
+    };
+    std::vector<double> sum(nx * ny, 0.0);
+    std::vector<std::size_t> count(nx * ny, 0);
+    std::vector<long> cx(gx), cy(gy);
+    for (std::size_t i = 0; i < gx; ++i) cx[i] = cell_of(x, gt.x[i]);
+    for (std::size_t j = 0; j < gy; ++j) cy[j] = cell_of(y, gt.y[j]);
+    for (std::size_t i = 0; i < gx; ++i)
+        for (std::size_t j = 0; j < gy; ++j)
+            if (cx[i] >= 0 && cy[j] >= 0) {
+                const std::size_t c = static_cast<std::size_t>(cx[i]) * ny + static_cast<std::size_t>(cy[j]);
+                sum[c] += img[i * gy + j];
+                ++count[c];
+            }
+    auto half = [](const std::vector<double>& a) {
+        return a.size() > 1 ? 0.5 * (a.back() - a.front()) / static_cast<double>(a.size() - 1) : 0.0;
+    };
+    const double hgx = half(gt.x), hgy = half(gt.y);
+    std::vector<float> out(nx * ny, 0.0f);
+    inside.assign(nx * ny, 0);
+    for (std::size_t i = 0; i < nx; ++i)
+        for (std::size_t j = 0; j < ny; ++j) {
+            const std::size_t c = i * ny + j;
+            inside[c] = x[i] >= gt.x.front() - hgx && x[i] <= gt.x.back() + hgx && y[j] >= gt.y.front() - hgy &&
+                        y[j] <= gt.y.back() + hgy;
+            out[c] = count[c] ? static_cast<float>(sum[c] / static_cast<double>(count[c]))
+                              : static_cast<float>(bilinear(img, gt.x, gt.y, x[i], y[j]));
+        }
+    return out;
+}
+
 VolumeScore score_volume(const Volume& v0, const GroundTruthMaps& gt, double depth_threshold,
                          const std::vector<BarGroup>& bars) {
     if (v0.voxels() == 0) throw InputError("volume", "empty volume");
@@ -246,6 +314,11 @@ VolumeScore score_volume(const Volume& v0, const GroundTruthMaps& gt, double dep
     s.scored_ny = v.ny();
     std::vector<float> maxv, depth;
     front_projection(v, maxv, depth);
+    {
+        std::vector<char> inside;
+        const std::vector<float> truth = albedo_on_grid(gt, v.x, v.y, inside);
+        s.ncc = ncc(maxv, truth, inside);
+    }
     float peak = 0;
     for (float m : maxv) peak = std::max(peak, m);
     for (std::size_t i = 0; i < depth.size(); ++i)

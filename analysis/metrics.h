@@ -38,6 +38,11 @@ double ssim(const std::vector<float>& a, const std::vector<float>& b, std::size_
 // two empty shapes score 1.
 constexpr double kShapeIouLevel = 0.5;
 double shape_iou(const std::vector<float>& est, const std::vector<float>& gt, double level = kShapeIouLevel);
+// Zero-mean normalised cross-correlation of two images over the pixels where `mask` is nonzero
+// (every pixel when it is empty): sum (a - mean a)(b - mean b) / sqrt(sum (a - mean a)^2 sum (b -
+// mean b)^2), in [-1, 1]; 0 when either image is constant there. Blind to scale and offset, so a
+// floor left under the shape or a method's overall gain do not change it; noise and blur do.
+double ncc(const std::vector<float>& a, const std::vector<float>& b, const std::vector<char>& mask = {});
 // Divides by the maximum (all-zero stays zero); negative values clamp to 0.
 std::vector<float> normalized(const std::vector<float>& v);
 
@@ -68,6 +73,12 @@ struct GroundTruthMaps {
 // Reads scene_info.ground_truth (or the ground_truth object itself); InputError naming `where`
 // and the field for missing or ragged arrays.
 GroundTruthMaps parse_ground_truth(const nlohmann::json& j, const std::string& where);
+// The ground truth's albedo (0 where nothing is hit) resampled onto the grid x, y (ascending, evenly
+// spaced, as a volume's axes): a point's value is the mean of the ground-truth pixels whose centres
+// lie in its cell (half a spacing to each side), bilinear at the point where the cell holds none.
+// inside[i] is 1 where the point lies within the ground truth's extent (its outer pixels' edges).
+std::vector<float> albedo_on_grid(const GroundTruthMaps& gt, const std::vector<double>& x, const std::vector<double>& y,
+                                  std::vector<char>& inside);
 
 struct VolumeScore {
     DepthError depth;
@@ -77,6 +88,9 @@ struct VolumeScore {
     std::vector<float> est_image, gt_image, est_depth;  // on the ground truth's grid
     bool wall_frame = false;                   // a perspective volume, scored on core/volume.h's wall_frame resampling
     std::size_t scored_nx = 0, scored_ny = 0;  // lateral samples of the volume as scored
+    // ncc of the front view (max over z) on the volume's own x, y (as scored) with the ground
+    // truth's albedo resampled onto them (albedo_on_grid), over the points inside its extent.
+    double ncc = 0;
 };
 // Front projection and depth map of v (depth masked where the maximum is below depth_threshold of
 // the global maximum), resampled (bilinear) onto the ground truth's grid; the ground truth image is

@@ -302,7 +302,11 @@ nlohmann::json run_metrics_report(const MetricsReportOptions& o) {
                              {"psnr_infinite", std::isinf(s.psnr)},
                              {"ssim", s.ssim},
                              {"shape_iou", s.iou},
-                             {"shape_iou_level", kShapeIouLevel}};
+                             {"shape_iou_level", kShapeIouLevel},
+                             {"ncc", s.ncc},
+                             {"ncc_form",
+                              "zero-mean normalised cross-correlation of the front view (max over z) on the volume's "
+                              "x, y with the ground truth's albedo resampled onto them (cell means)"}};
     if (!bars.empty()) {
         j["bars"] = {
             {"widths_m", o.bar_widths},

@@ -2,7 +2,9 @@
 // renderer's ground truth (analysis/metrics.h, as `nlos analyze metrics`): the chart scripts'
 // inner loop without a process start and a volume file per run. Prints one CSV row per method as
 // soon as it finishes (flushed, so a driver can enforce a time budget per method):
-//   label,status,seconds,runs,peak_rss_bytes,depth_rmse_m,depth_mae_m,coverage,psnr_db,ssim,shape_iou,message
+//   label,status,seconds,runs,peak_rss_bytes,depth_rmse_m,depth_mae_m,coverage,psnr_db,ssim,shape_iou,ncc,message
+// (ncc: the front view's zero-mean normalised cross-correlation with the ground truth's albedo on
+// the volume's x, y, analysis/metrics.h VolumeScore::ncc)
 // seconds: median over --repeats runs of the method alone (Params -> Volume), less the time FFTW's
 // planner took in that run (measuring a shape new to the machine is a one-time cost, core/fft.h;
 // from wisdom it is milliseconds); peak_rss_bytes: the
@@ -200,12 +202,12 @@ int main(int argc, char** argv) {
             }
             double peak = peak_ok ? peak_memory_bytes() : std::nan("");
             if (status == "failed") {
-                std::printf("%s,failed,%.6g,%zu,%.0f,,,,,,,%s\n", csv_text(s.label).c_str(), med, times.size(), peak,
+                std::printf("%s,failed,%.6g,%zu,%.0f,,,,,,,,%s\n", csv_text(s.label).c_str(), med, times.size(), peak,
                             csv_text(message).c_str());
             } else {
-                std::printf("%s,%s,%.6g,%zu,%.0f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", csv_text(s.label).c_str(),
+                std::printf("%s,%s,%.6g,%zu,%.0f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", csv_text(s.label).c_str(),
                             status.c_str(), med, times.size(), peak, sc.depth.rmse, sc.depth.mae, sc.depth.coverage,
-                            sc.psnr, sc.ssim, sc.iou, csv_text(message).c_str());
+                            sc.psnr, sc.ssim, sc.iou, sc.ncc, csv_text(message).c_str());
             }
             std::fflush(stdout);
         }

@@ -203,14 +203,15 @@ def sweep(opt, cap, specs, budget=120, repeats=1, repeat_budget=0):
                 rows.append({"method": lab, "status": "failed", "seconds": float("nan"),
                              "error": (err[-1] if err else f"process exit {rc}")[:200]})
                 break
-            f = line.split(",", 11)
+            f = line.split(",", 12)
             row = {"method": lab, "status": f[1], "seconds": num(f[2]), "repeats": int(f[3]),
-                   "peak_mib": (num(f[4]) or float("nan")) / 2**20, "error": f[11]}
+                   "peak_mib": (num(f[4]) or float("nan")) / 2**20, "error": f[12]}
             if f[1] != "failed":
                 rmse, mae = num(f[5]), num(f[6])
                 row.update(depth_rmse_cm=None if rmse is None else 100 * rmse,
                            depth_mae_cm=None if mae is None else 100 * mae,
-                           coverage=num(f[7]), psnr_db=num(f[8]), ssim=num(f[9]), shape_iou=num(f[10]))
+                           coverage=num(f[7]), psnr_db=num(f[8]), ssim=num(f[9]), shape_iou=num(f[10]),
+                           ncc=num(f[11]))
             rows.append(row)
         if done < len(todo) and proc.poll() is None:
             proc.kill()

@@ -296,8 +296,8 @@ def rotation():
                          timeout=BUDGET * len(specs))
         for line in (txt or "").splitlines():
             f = line.split(",")
-            if len(f) >= 12 and f[0] in vols:
-                vols[f[0]].append((psi, f[1], f"{prefix}_{f[0]}.h5", ",".join(f[11:])))
+            if len(f) >= 13 and f[0] in vols:
+                vols[f[0]].append((psi, f[1], f"{prefix}_{f[0]}.h5", ",".join(f[12:])))
         os.remove(cap)
     pred = None
     for lab in ALL:

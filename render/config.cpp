@@ -168,6 +168,58 @@ void parse_sensor(ConfigNode s, RenderConfig& c) {
                          "the Fourier-domain output takes no photon-count or jitter model");
     if ((c.dark_counts_per_bin > 0 || c.ambient_per_bin > 0) && c.photons_per_point <= 0)
         throw InputError(s.where("photons_per_point"), "dark counts and ambient light need a photon budget");
+
+    // A real capture's floor (render/sensor.h) and the bins its preparer zeroed.
+    long long zero = s.get_int("zero_leading_bins", 0);
+    if (zero < 0) throw InputError(s.where("zero_leading_bins"), "must be a non-negative integer");
+    if (zero > (1LL << 24)) throw InputError(s.where("zero_leading_bins"), "is too large (more than 2^24 bins)");
+    c.zero_leading_bins = static_cast<std::size_t>(zero);
+    c.floor_variation = nonneg("floor_variation");
+    if (!(c.floor_variation < 2))
+        throw InputError(s.where("floor_variation"), "must be below 2 (floors 1 -+ v/2 of the mean stay positive)");
+    c.floor_drift = nonneg("floor_drift");
+    if (!(c.floor_drift < 1)) throw InputError(s.where("floor_drift"), "must be below 1 (a relative wander)");
+    if (s.has("slow_tail")) {
+        if (!s.raw("slow_tail").is_object())
+            throw InputError(s.where("slow_tail"), "must be an object {fraction, start_ps, decay_ps}");
+        ConfigNode t = s.child("slow_tail");
+        c.tail_fraction = t.require_number("fraction");
+        c.tail_start_ps = t.require_number("start_ps");
+        c.tail_decay_ps = t.require_number("decay_ps");
+        if (!(c.tail_fraction >= 0)) throw InputError(t.where("fraction"), "must be non-negative");
+        if (!std::isfinite(c.tail_start_ps)) throw InputError(t.where("start_ps"), "must be finite");
+        if (!(c.tail_decay_ps > 0)) throw InputError(t.where("decay_ps"), "must be positive");
+    }
+    long long hot = s.get_int("hot_points", 0);
+    if (hot < 0) throw InputError(s.where("hot_points"), "must be a non-negative integer");
+    if (static_cast<double>(hot) > static_cast<double>(h_columns(c)))
+        throw InputError(s.where("hot_points"), "more hot points (" + std::to_string(hot) + ") than scan points (" +
+                                                    std::to_string(h_columns(c)) + ")");
+    c.hot_points = static_cast<std::size_t>(hot);
+    const struct {
+        const char* key;
+        bool set;
+    } shaped[] = {{"floor_variation", c.floor_variation > 0},
+                  {"floor_drift", c.floor_drift > 0},
+                  {"slow_tail", c.tail_fraction > 0},
+                  {"hot_points", c.hot_points > 0}};
+    for (const auto& k : shaped) {
+        if (!k.set) continue;
+        if (!c.fourier_frequencies.empty())
+            throw InputError(s.where(k.key), "the Fourier-domain output takes no photon-count model");
+        if (!(c.dark_counts_per_bin + c.ambient_per_bin > 0))
+            throw InputError(s.where(k.key), "shapes the floor: needs dark_counts_per_bin or ambient_per_bin");
+    }
+    if (c.zero_leading_bins > 0 && !c.fourier_frequencies.empty())
+        throw InputError(s.where("zero_leading_bins"), "the Fourier-domain output has no time bins to zero");
+}
+
+// The zeroed bins must leave some of the window (checked once the window is known).
+void check_zeroed_bins(const RenderConfig& c) {
+    if (c.zero_leading_bins > 0 && c.zero_leading_bins >= c.bins)
+        throw InputError(c.file + ": sensor.zero_leading_bins",
+                         "zeroes the whole window (" + std::to_string(c.zero_leading_bins) + " of " +
+                             std::to_string(c.bins) + " bins): must be fewer than time.bins");
 }
 
 }  // namespace
@@ -189,8 +241,19 @@ RenderConfig parse_render_config(const nlohmann::json& j, const std::string& fil
     parse_sensor(root.child("sensor"), c);
     c.output = resolve(root.get_string("output", ""), base_dir);
     root.check_unused();
-    if (c.bins > 0) check_h_size(c);
+    if (c.bins > 0) {
+        check_h_size(c);
+        check_zeroed_bins(c);
+    }
     return c;
+}
+
+std::size_t h_columns(const RenderConfig& c) {
+    std::size_t sensors = c.sensor_nx * c.sensor_ny;
+    std::size_t lasers = c.scan_type == ScanType::Confocal     ? 1
+                         : c.scan_type == ScanType::Exhaustive ? c.laser_nx * c.laser_ny
+                                                               : std::max<std::size_t>(1, c.laser_points.size());
+    return sensors * lasers;
 }
 
 void check_h_size(const RenderConfig& c) {
@@ -364,6 +427,7 @@ void resolve_time_window(RenderConfig& c, const Scene& s, const ScanGeometry& sc
         c.bins = static_cast<std::size_t>(n);
     }
     check_h_size(c);
+    check_zeroed_bins(c);
 }
 
 }  // namespace nlos::render

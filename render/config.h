@@ -51,6 +51,12 @@ struct RenderConfig {
     double photons_per_point = 0;
     double dark_counts_per_bin = 0;
     double ambient_per_bin = 0;
+    // A real capture's floor and preparation (render/sensor.h gives the law): each 0 = off.
+    std::size_t zero_leading_bins = 0;
+    double floor_variation = 0;
+    double floor_drift = 0;
+    double tail_fraction = 0, tail_start_ps = 0, tail_decay_ps = 0;  // sensor.slow_tail
+    std::size_t hot_points = 0;
     std::vector<double> fourier_frequencies;  // cycles per metre of path; non-empty -> F_ output
 
     std::size_t gt_resolution = 128;  // ground-truth maps, pixels per side
@@ -89,6 +95,8 @@ void path_length_bounds(const Scene& s, const ScanGeometry& scan, int max_bounce
 // InputError (naming time.bins or sensor.fourier_frequencies) if H would exceed 2^34 entries or
 // the memory available.
 void check_h_size(const RenderConfig& c);
+// Columns of H (confocal: the sensor points; else laser points x sensor points).
+std::size_t h_columns(const RenderConfig& c);
 // Fills bins / t_start where the config left them out; checks the H size fits in memory.
 void resolve_time_window(RenderConfig& c, const Scene& s, const ScanGeometry& scan);
 

@@ -137,7 +137,7 @@ IntegratorResult integrate_range(const Scene& scene, const RenderPlan& plan, std
 static Capture capture_layout(const RenderConfig& cfg, const ScanGeometry& scan, const IntegratorResult& R);
 static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, const ScanGeometry& scan,
                                   const IntegratorResult& R);
-static SensorModel sensor_model(const RenderConfig& cfg);
+static SensorModel sensor_model(const RenderConfig& cfg, const ScanGeometry& scan, std::size_t sensors_per_laser);
 static Capture slot_capture(const Capture& base, const nlohmann::json& info, const RenderPlan& plan,
                             const IntegratorResult& R, SensorModel& sm, int slot_lo, int slot_hi, int order);
 
@@ -149,7 +149,7 @@ RenderOutput finish_render(const Scene& scene, const RenderPlan& plan, const Int
 
     const Capture base = capture_layout(cfg, scan, R);
     const nlohmann::json info = render_info(scene, cfg, scan, R);
-    SensorModel sm = sensor_model(cfg);
+    SensorModel sm = sensor_model(cfg, scan, R.sensors_per_laser);
     // One capture per slot (per bounce order), plus the total.
     RenderOutput out;
     int last = static_cast<int>(R.slots) - 1;
@@ -256,13 +256,40 @@ static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, c
     return info;
 }
 
-static SensorModel sensor_model(const RenderConfig& cfg) {
+static SensorModel sensor_model(const RenderConfig& cfg, const ScanGeometry& scan, std::size_t sensors_per_laser) {
     SensorModel sm;
     sm.jitter_fwhm = ps_to_m(cfg.jitter_fwhm_ps);
     sm.photons_per_point = cfg.photons_per_point;
     sm.dark_counts_per_bin = cfg.dark_counts_per_bin;
     sm.ambient_per_bin = cfg.ambient_per_bin;
     sm.seed = cfg.seed;
+    sm.zero_leading_bins = cfg.zero_leading_bins;
+    sm.floor_variation = cfg.floor_variation;
+    sm.floor_drift = cfg.floor_drift;
+    sm.tail_fraction = cfg.tail_fraction;
+    sm.tail_start = ps_to_m(cfg.tail_start_ps);
+    sm.tail_decay = ps_to_m(cfg.tail_decay_ps);
+    sm.hot_points = cfg.hot_points;
+    sm.t_start = cfg.t_start;
+    if (cfg.floor_variation > 0) {
+        // u_p: the sensor point's position along the wall's x axis (the frame's u), 0 at the
+        // scan's first column and 1 at its last; the column's sensor in a non-confocal scan.
+        const Vec3 ax = cfg.wall.u();
+        const auto& S = scan.sensor_grid.xyz;
+        double lo = 1e300, hi = -1e300;
+        for (const auto& p : S) {
+            lo = std::min(lo, dot(p - cfg.wall.center, ax));
+            hi = std::max(hi, dot(p - cfg.wall.center, ax));
+        }
+        const std::size_t L = scan.laser_grid.size(), P = sensors_per_laser;
+        sm.point_u.assign(L * P, 0.5);
+        for (std::size_t l = 0; l < L; ++l)
+            for (std::size_t k = 0; k < P; ++k) {
+                std::size_t col = scan.type == ScanType::Confocal ? l : l * P + k;
+                const Vec3& p = S[scan.type == ScanType::Confocal ? l : k];
+                sm.point_u[col] = hi > lo ? (dot(p - cfg.wall.center, ax) - lo) / (hi - lo) : 0.5;
+            }
+    }
     return sm;
 }
 
@@ -319,6 +346,26 @@ static Capture slot_capture(const Capture& base, const nlohmann::json& info, con
                                {"ambient_per_bin", cfg.ambient_per_bin},
                                {"counts_per_unit_H", sr.counts_per_unit_H},
                                {"H_holds", cfg.photons_per_point > 0 ? "photon counts" : "expected H"}};
+        // The real-capture additions, recorded only when asked for (captures without them are
+        // unchanged, scene_info included).
+        nlohmann::json& smj = inf["sensor_model"];
+        if (cfg.zero_leading_bins > 0) smj["zero_leading_bins"] = cfg.zero_leading_bins;
+        if (cfg.floor_variation > 0) smj["floor_variation"] = cfg.floor_variation;
+        if (cfg.floor_drift > 0) smj["floor_drift"] = cfg.floor_drift;
+        if (cfg.tail_fraction > 0)
+            smj["slow_tail"] = {
+                {"fraction", cfg.tail_fraction}, {"start_ps", cfg.tail_start_ps}, {"decay_ps", cfg.tail_decay_ps}};
+        if (cfg.hot_points > 0) {
+            smj["hot_points"] = cfg.hot_points;
+            smj["hot_point_columns"] = sr.hot_columns;
+            smj["hot_factor"] = kHotFactor;
+        }
+        if (cfg.floor_variation > 0 || cfg.floor_drift > 0 || cfg.tail_fraction > 0 || cfg.hot_points > 0)
+            smj["floor_law"] =
+                "lambda(p,k) = s H + F_p h_p (1 + drift sin(2 pi (k + 1/2) / bins)) + fraction F_p exp(-(t_k - "
+                "start) / decay) [t_k >= start], F_p = (dark + ambient) (1 + variation (u_p - 1/2)), u_p in [0, 1] "
+                "across the wall's x, h_p = hot_factor at the hot points (columns of H) and 1 elsewhere, t_k the "
+                "bin centre";
     }
     c.scene_info = std::move(inf);
     return c;

@@ -191,6 +191,70 @@ TEST_CASE("score a volume against ground-truth maps", "[metrics]") {
     CHECK_THROWS_AS(parse_ground_truth(nlohmann::json{{"ground_truth", {{"depth", 1}}}}, "test"), InputError);
 }
 
+TEST_CASE("NCC of the front view against the albedo resampled onto the volume's grid", "[metrics]") {
+    // ncc: 1 for the same image up to gain and offset, -1 for its negative, 0 for a constant.
+    std::vector<float> a = {0, 1, 2, 5, 3, 1}, b(a.size()), c(a.size()), k(a.size(), 2.0f);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        b[i] = 3.0f * a[i] + 7.0f;
+        c[i] = -a[i];
+    }
+    CHECK(ncc(a, b) == Approx(1.0));
+    CHECK(ncc(a, c) == Approx(-1.0));
+    CHECK(ncc(a, k) == 0.0);
+    // Against the formula written out, over a mask.
+    std::vector<float> d = {1, 0, 2, 2, 0, 1};
+    std::vector<char> mask = {1, 1, 1, 0, 1, 1};
+    double ma = (0 + 1 + 2 + 3 + 1) / 5.0, md = (1 + 0 + 2 + 0 + 1) / 5.0, sab = 0, saa = 0, sdd = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (mask[i]) {
+            sab += (a[i] - ma) * (d[i] - md);
+            saa += (a[i] - ma) * (a[i] - ma);
+            sdd += (d[i] - md) * (d[i] - md);
+        }
+    CHECK(ncc(a, d, mask) == Approx(sab / std::sqrt(saa * sdd)));
+    CHECK_THROWS_AS(ncc(a, std::vector<float>(3)), InputError);
+
+    // The 20 x 20 ground truth (5 cm pixels) on a 10 x 10 grid of 10 cm cells: each cell holds 2 x 2
+    // pixels, so the square |x|, |y| < 0.25 (albedo 0.7) is 0.7 in the cells inside it, 0.35 on its
+    // edges (half their pixels inside; the square's edge runs through the middle of those cells) and
+    // 0.175 at its corners.
+    GroundTruthMaps maps = square_ground_truth(0.25);
+    std::vector<double> x = linspace(-0.45, 0.45, 10), y = x;
+    std::vector<char> inside;
+    std::vector<float> g = albedo_on_grid(maps, x, y, inside);
+    REQUIRE(g.size() == 100);
+    for (char in : inside) CHECK(in == 1);
+    auto frac = [](double p) { return std::abs(p) < 0.2 ? 1.0 : std::abs(p) < 0.3 ? 0.5 : 0.0; };
+    for (std::size_t i = 0; i < 10; ++i)
+        for (std::size_t j = 0; j < 10; ++j) CHECK(g[i * 10 + j] == Approx(0.7 * frac(x[i]) * frac(y[j])));
+    // Grid points beyond the ground truth's extent are outside.
+    std::vector<double> wide = linspace(-0.7, 0.7, 15);
+    albedo_on_grid(maps, wide, wide, inside);
+    CHECK(inside[0] == 0);
+    CHECK(inside[7 * 15 + 7] == 1);
+
+    // score_volume: a plane shaped as the truth scores 1, a uniform volume 0, a blurred one less.
+    Volume v;
+    v.x = linspace(-0.5, 0.5, 21);
+    v.y = linspace(-0.5, 0.5, 21);
+    v.z = linspace(0.5, 1.0, 26);
+    v.allocate();
+    std::vector<char> in21;
+    const std::vector<float> truth = albedo_on_grid(maps, v.x, v.y, in21);
+    for (std::size_t ix = 0; ix < 21; ++ix)
+        for (std::size_t iy = 0; iy < 21; ++iy) v.at(ix, iy, 15) = 5.0f * truth[ix * 21 + iy] + 1.0f;
+    CHECK(score_volume(v, maps).ncc == Approx(1.0));
+    std::fill(v.data.begin(), v.data.end(), 1.0f);
+    CHECK(score_volume(v, maps).ncc == 0.0);
+    std::fill(v.data.begin(), v.data.end(), 0.0f);
+    for (std::size_t ix = 0; ix < 21; ++ix)
+        for (std::size_t iy = 0; iy < 21; ++iy)
+            v.at(ix, iy, 15) = static_cast<float>(std::exp(-(v.x[ix] * v.x[ix] + v.y[iy] * v.y[iy]) / 0.08));
+    const double blurred = score_volume(v, maps).ncc;
+    CHECK(blurred > 0.3);
+    CHECK(blurred < 0.95);
+}
+
 namespace {
 
 // A perspective volume as rsd-perspective records it (recon/rsd_camera.cpp): plane iz's sample i at
