@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates every chart of benchmarks/README.md (speed against accuracy, renderer convergence,
-# stability sweeps, scaling, parsimony, pf-lct's views against its wavelength) into
+# stability sweeps, scaling, parsimony, real-like captures, pf-lct's views against its wavelength) into
 # benchmarks/results/ and refreshes the README's generated tables. --quick: small sizes, a smoke
 # test of a few minutes; --full: the published charts (results/; quick mode writes
 # results/quick/). Writes charts_timing.md there with each script's wall time.
@@ -25,7 +25,7 @@ TIMING=$RES/charts_timing.md
 } > "$TIMING.tmp"
 total=0
 failed=0
-for s in pareto_chart render_convergence_chart stability_chart scaling_chart parsimony_chart; do
+for s in pareto_chart render_convergence_chart stability_chart scaling_chart parsimony_chart reallike_chart; do
   t0=$(date +%s)
   echo "== $s $MODE"
   status=""

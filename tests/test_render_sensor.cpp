@@ -351,6 +351,26 @@ TEST_CASE("the real-capture sensor keys are parsed and checked", "[render][senso
     CHECK(msg.find("cap.json: sensor.zero_leading_bins") != std::string::npos);
 }
 
+TEST_CASE("the stock real-like config zeroes the bins up to shortly before the letter's return",
+          "[render][sensor][stock]") {
+    RenderConfig c = load_render_config(NLOS_SOURCE_DIR "/scenes/stock/letter4_reallike.json");
+    CHECK(c.sensor_nx == 64);
+    CHECK(c.sensor_ny == 64);
+    CHECK(c.bins == 512);
+    CHECK(c.bin_width == Approx(ps_to_m(16.0)));
+    CHECK(c.photons_per_point == 380);
+    CHECK(c.dark_counts_per_bin + c.ambient_per_bin == Approx(2.0));
+    CHECK(c.floor_variation == 0.667);
+    CHECK(c.floor_drift == 0.025);
+    CHECK(c.tail_fraction == 0.3);
+    CHECK(c.tail_decay_ps / 16.0 == Approx(250));  // decays over 250 bins
+    // The letter's nearest point is 0.8 m from the wall: its first confocal return is at path 1.6 m.
+    const double first_return_bin = 1.6 / c.bin_width;
+    CHECK(c.zero_leading_bins < first_return_bin);
+    CHECK(c.zero_leading_bins > first_return_bin - 50);
+    CHECK(c.tail_start_ps == Approx(16.0 * c.zero_leading_bins));  // the tail starts at the first live bin
+}
+
 TEST_CASE("a rendered capture's floor follows the wall's x, its tail the time axis, its hot points scene_info",
           "[render][sensor][floor]") {
     std::vector<Triangle> tris = {
