@@ -228,11 +228,11 @@ Report add_metrics(CLI::App& app) {
     m->add_option("--out", o->out, "Output prefix")->capture_default_str();
     return {m, [o] {
                 nlohmann::json j = run_metrics_report(*o);
-                std::printf("depth RMSE %s m, MAE %s m, PSNR %s dB, SSIM %.4f, shape IoU %.4f\n",
-                            j["depth"]["rmse_m"].dump().c_str(), j["depth"]["mae_m"].dump().c_str(),
-                            j["front_projection"]["psnr_db"].dump().c_str(),
-                            j["front_projection"]["ssim"].get<double>(),
-                            j["front_projection"]["shape_iou"].get<double>());
+                std::printf(
+                    "depth RMSE %s m, MAE %s m, PSNR %s dB, SSIM %.4f, shape IoU %.4f, NCC %.4f\n",
+                    j["depth"]["rmse_m"].dump().c_str(), j["depth"]["mae_m"].dump().c_str(),
+                    j["front_projection"]["psnr_db"].dump().c_str(), j["front_projection"]["ssim"].get<double>(),
+                    j["front_projection"]["shape_iou"].get<double>(), j["front_projection"]["ncc"].get<double>());
                 return j;
             }};
 }
