@@ -103,10 +103,10 @@ void add_baseline_options(CLI::App& app, ReconArgs& a, const nlos::recon::Params
         "[default: " +
             num(d.snr) + "]");
     app.add_option("--filter", p.filter,
-                   "fbp filter: auto (laplacian, or log on data with a background floor) | laplacian | log "
+                   "fbp filter: auto (laplacian, or log on data with a floor whose signal is below 2x its counting noise) | laplacian | log "
                    "[default: " +
                        d.filter + "]");
-    app.add_option("--log-sigma", p.log_sigma, "fbp LoG sigma, m [default: auto, 1 voxel]");
+    app.add_option("--log-sigma", p.log_sigma, "fbp LoG sigma, m [default: auto, half a voxel]");
     app.add_flag("--midpoint", p.midpoint, "Non-confocal data: midpoint approximation to confocal (LCT, f-k, bp, fbp)");
     app.add_flag("--direct", p.direct,
                  "bp, fbp: direct ellipsoidal integration also for confocal data on a planar grid (default: through "

@@ -14,6 +14,8 @@ namespace nlos::recon {
 nlohmann::json Background::info() const {
     nlohmann::json j = {{"mode", mode}, {"mean_counts_per_bin", mean}};
     if (!floor.empty()) {
+        j["subtracted_from_bin"] = floor_from;
+        if (signal_to_noise > 0) j["signal_to_noise"] = signal_to_noise;
         auto [lo, hi] = std::minmax_element(floor.begin(), floor.end());
         j["min_counts_per_bin"] = *lo;
         j["max_counts_per_bin"] = *hi;
@@ -30,7 +32,8 @@ nlohmann::json Background::info() const {
         j["falloff_gain"] = {{"rule", "S / (S + N) per bin: S the variance across scan points beyond the counts' "
                                       "Poisson variance N, 9-bin averages; multiplies the falloff compensation"},
                              {"min", *lo},
-                             {"max", *hi}};
+                             {"max", *hi},
+                             {"peak_over_live_bins", gain_peak}};
     }
     j["model"] = "constant floor per scan point (ambient + dark), subtracted before reconstruction";
     return j;
@@ -62,7 +65,7 @@ void falloff_gain(const Capture& c, Background& b) {
         const float* row = &c.H[t * P];
         double m = 0, m2 = 0, raw = 0;
         for (std::size_t p = 0; p < P; ++p) {
-            const double y = row[p], v = y - b.at(p);
+            const double y = row[p], v = t >= b.floor_from ? y - b.at(p) : y;
             m += v, m2 += v * v, raw += y;
         }
         m /= P;
@@ -85,6 +88,8 @@ void falloff_gain(const Capture& c, Background& b) {
         b.gain.clear();
         return;
     }
+    b.gain_peak = 0;
+    for (std::size_t t = b.floor_from; t < T; ++t) b.gain_peak = std::max(b.gain_peak, double(b.gain[t]));
     b.gain_path0 = c.t_start + 0.5 * c.delta_t - leg_offset(c);
     b.gain_dt = c.delta_t;
 }
@@ -113,6 +118,10 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
         b.mode = "value";
         b.mean = v;
         if (v > 0) b.floor.assign(P, static_cast<float>(v));
+        // Leading bins zero at every point (the window before light, bins zeroed) keep their zeros.
+        while (b.floor_from < T && std::all_of(&c.H[b.floor_from * P], &c.H[b.floor_from * P] + P,
+                                               [](float h) { return h == 0.0f; }))
+            ++b.floor_from;
         return b;
     }
     b.mode = "auto";
@@ -127,6 +136,7 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
     });
     std::size_t t0 = 0;
     while (t0 < T && !live[t0]) ++t0;
+    b.floor_from = t0;
     for (std::size_t t = t0, run = 0; t < T; ++t) {
         run = live[t] ? 0 : run + 1;
         if (run >= 8) {
@@ -286,6 +296,9 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
         b.reason = "the estimated floor is zero";
         return b;
     }
+    double signal = 0;
+    for (std::size_t k = 0; k < K; ++k) signal += (mean[k] - b.mean) * static_cast<double>(seg);
+    b.signal_to_noise = std::max(0.0, signal) / std::sqrt(b.mean * static_cast<double>(K * seg));
     if (last < K) {
         double legs = 0;
         if (c.t_accounts_first_and_last_bounces) {

@@ -49,6 +49,13 @@ struct Background {
     std::string reason;          // auto without a floor: why
     nlohmann::json tail;         // auto, tail fit: floor, amplitude, ratio per segment, rms
     std::vector<float> floor;    // per spatial index of H (empty: nothing to subtract)
+    // The first live bin: the leading bins that are zero at every scan point (the window before
+    // light, or bins a preparer or --skip-bins zeroed) hold no floor, and subtracting it there
+    // would put a step into every histogram. The methods subtract the floor from bin floor_from on.
+    std::size_t floor_from = 0;
+    // With a floor: the signal's counts a point over the window (beyond the floor) against the
+    // floor's counting noise over it, sqrt(floor x bins): 0 when unknown.
+    double signal_to_noise = 0;
     double mean = 0;             // mean floor, counts per bin
     std::size_t quiet_bins = 0;  // bins per scan point the estimate averaged (auto)
     // Wall-to-wall path (metres) where the last time segment holding signal ends (its mean above
@@ -65,6 +72,7 @@ struct Background {
     // compensation cannot amplify them past the signal. Noiseless and non-count data keep 1.
     std::vector<float> gain;
     double gain_path0 = 0, gain_dt = 0;  // path of gain[0]'s bin centre and the step, metres
+    double gain_peak = 1;                // the largest gain over the live bins (1: no gain)
     double gain_at(double path) const {
         if (gain.empty()) return 1.0;
         const double u = (path - gain_path0) / gain_dt;

@@ -108,8 +108,8 @@ ConfocalCube prepare_cube(const Capture& c, const Params& p, const Grid3& g, Ext
     v.info["max_path"] = max_path;
     const Background bg = estimate_background(c, p.background);
     v.info["background"] = bg.info();
-    ConfocalCube cube = confocal ? confocal_cube(c, "--method " + m, max_path, &bg.floor)
-                                 : midpoint_cube(c, "--method " + m, max_path, true, &bg.floor);
+    ConfocalCube cube = confocal ? confocal_cube(c, "--method " + m, max_path, &bg.floor, bg.floor_from)
+                                 : midpoint_cube(c, "--method " + m, max_path, true, &bg.floor, bg.floor_from);
     cube.falloff_cap = bg.signal_end;
     if (p.compensate_falloff && std::isfinite(bg.signal_end)) v.info["falloff_cap_path"] = bg.signal_end;
     if (p.compensate_falloff && !bg.gain.empty()) {
@@ -220,7 +220,7 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
         const Background bg = estimate_background(c, p.background);
         v.info["background"] = bg.info();
         backproject(c, g, p.compensate_falloff, p.quiet, v, v.info, &bg.floor, bg.signal_end,
-                    p.compensate_falloff ? &bg : nullptr);
+                    p.compensate_falloff ? &bg : nullptr, bg.floor_from);
         if (p.compensate_falloff && std::isfinite(bg.signal_end)) v.info["falloff_cap_path"] = bg.signal_end;
         if (p.compensate_falloff && !bg.gain.empty())
             v.info["falloff_gain"] = "S / (S + N) of the data per path (background.falloff_gain)";
@@ -228,14 +228,26 @@ Volume run_bp_common(const Capture& c, const Params& p, bool filtered) {
     v.info["backprojection"] =
         light_cone ? "light cone (confocal cube, t -> t^2, one 3D convolution)" : "direct ellipsoidal integration";
     if (filtered) {
-        double sigma = std::isnan(p.log_sigma) ? (g.x.size() > 1 ? g.x[1] - g.x[0] : g.z[1] - g.z[0]) : p.log_sigma;
+        const double voxel = g.x.size() > 1 ? g.x[1] - g.x[0] : g.z[1] - g.z[0];
+        double sigma = std::isnan(p.log_sigma) ? kLogSigmaVoxels * voxel : p.log_sigma;
         std::string filter = p.filter;
         if (filter == "auto") {
-            const bool noisy =
-                v.info.contains("background") && v.info["background"].value("mean_counts_per_bin", 0.0) > 0;
+            // The LoG where counting noise rivals the signal: a floor was found and the signal's counts
+            // stand less than kLogBelowSnr times above its noise over the window; else the Laplacian
+            // (on the real-like letter the LoG loses 0.1-0.2 of the Laplacian's shape IoU from 60 signal
+            // photons a point up, and wins by up to 0.5 at 20: README, "Noise").
+            const nlohmann::json bg = v.info.value("background", nlohmann::json::object());
+            const bool floor = bg.value("mean_counts_per_bin", 0.0) > 0;
+            const double snr = bg.value("signal_to_noise", 0.0);
+            const bool noisy = floor && snr < kLogBelowSnr;
             filter = noisy ? "log" : "laplacian";
-            v.info["filter_auto"] =
-                noisy ? "log: the background model found a floor (counting noise)" : "laplacian: no background floor";
+            char why[160];
+            if (!floor)
+                std::snprintf(why, sizeof why, "laplacian: no background floor");
+            else
+                std::snprintf(why, sizeof why, "%s: a floor, and the signal's counts %.3g times its noise (%s %g)",
+                              noisy ? "log" : "laplacian", snr, noisy ? "below" : "at least", kLogBelowSnr);
+            v.info["filter_auto"] = why;
         }
         fbp_filter(v, filter, sigma, v.info);
     }
@@ -253,7 +265,7 @@ std::vector<MethodInfo> baseline_methods() {
          [](const Capture& c, const Params& p) { return run_bp_common(c, p, false); }},
         {"fbp",
          "filtered backprojection: bp then a 3D Laplacian (--filter laplacian) or LoG (--filter log); "
-         "auto: LoG on data with a background floor",
+         "auto: LoG where the counting noise rivals the signal",
          [](const Capture& c, const Params& p) { return run_bp_common(c, p, true); }},
         {"lct", "light-cone transform with Wiener filter (O'Toole et al. 2018), confocal or --midpoint", run_lct},
         {"fk", "f-k migration with Stolt interpolation (Lindell et al. 2019), confocal or --midpoint", run_fk},

@@ -64,7 +64,8 @@ using PairFn = void (*)(const std::uint64_t*, float, float, float, float, float,
 }  // namespace
 
 void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool quiet, Volume& v, nlohmann::json& info,
-                 const std::vector<float>* floor, double falloff_cap, const Background* gain) {
+                 const std::vector<float>* floor, double falloff_cap, const Background* gain,
+                 std::size_t floor_from) {
     const float cap = static_cast<float>(falloff_cap);
     if (is_fourier(c.h_format))
         throw InputError("bp", "needs time-domain data; this capture is Fourier-domain (" +
@@ -81,7 +82,7 @@ void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool
         const double off = path_offset(c, p) + 0.5 * c.delta_t;
         auto bits = [&](long k) -> std::uint64_t {
             if (k < 0 || k >= static_cast<long>(nt)) return 0;
-            float h = c.H[static_cast<std::size_t>(k) * P + p] - b;
+            float h = c.H[static_cast<std::size_t>(k) * P + p] - (static_cast<std::size_t>(k) >= floor_from ? b : 0.0f);
             if (gain) h *= static_cast<float>(gain->gain_at(off + static_cast<double>(k) * c.delta_t));
             std::uint32_t u;
             std::memcpy(&u, &h, 4);

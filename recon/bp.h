@@ -25,6 +25,7 @@ double bp_memory_bytes(const Capture& c, const Grid3& g);
 struct Background;
 void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool quiet, Volume& v, nlohmann::json& info,
                  const std::vector<float>* floor = nullptr,
-                 double falloff_cap = std::numeric_limits<double>::infinity(), const Background* gain = nullptr);
+                 double falloff_cap = std::numeric_limits<double>::infinity(), const Background* gain = nullptr,
+                 std::size_t floor_from = 0);
 
 }  // namespace nlos::recon

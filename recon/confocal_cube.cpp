@@ -78,7 +78,7 @@ double confocal_cube_bytes(const Capture& c, double max_path) {
 }
 
 ConfocalCube confocal_cube(const Capture& c, const std::string& method, double max_path,
-                           const std::vector<float>* floor) {
+                           const std::vector<float>* floor, std::size_t floor_from) {
     require_confocal(c, method);
     RegularAxes a = regular_axes(c, method);
     ConfocalCube q;
@@ -102,17 +102,18 @@ ConfocalCube confocal_cube(const Capture& c, const std::string& method, double m
             double s = path_offset(c, p) / c.delta_t;
             double sf = std::floor(s), frac = s - sf;
             const double b = floor && !floor->empty() ? (*floor)[p] : 0.0;
+            const long from = static_cast<long>(floor_from);
             long shift = static_cast<long>(sf);
             for (std::size_t k = 0; k < q.nt; ++k) {
                 // source coordinate of the output bin start: k - s = (k - shift - 1) + (1 - frac)
                 long j = static_cast<long>(k) - shift;  // source bin aligned with output bin when frac == 0
                 double v = 0;
                 if (frac < 1e-9) {
-                    if (j >= 0 && j < static_cast<long>(nt_in)) v = c.H[j * S + p] - b;
+                    if (j >= 0 && j < static_cast<long>(nt_in)) v = c.H[j * S + p] - (j >= from ? b : 0.0);
                 } else {
                     // output [k, k+1) covers source [j - frac, j + 1 - frac): part of bin j-1 and bin j
-                    if (j - 1 >= 0 && j - 1 < static_cast<long>(nt_in)) v += frac * (c.H[(j - 1) * S + p] - b);
-                    if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - frac) * (c.H[j * S + p] - b);
+                    if (j - 1 >= 0 && j - 1 < static_cast<long>(nt_in)) v += frac * (c.H[(j - 1) * S + p] - (j - 1 >= from ? b : 0.0));
+                    if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - frac) * (c.H[j * S + p] - (j >= from ? b : 0.0));
                 }
                 out[k] = static_cast<float>(v);
             }

@@ -46,8 +46,9 @@ struct ConfocalCube {
 // dropped. Throws InputError naming `method` for other scan types or irregular grids.
 // `floor`: per spatial index of H, subtracted from every bin first (the background model,
 // recon/background.h; nullptr: none).
+// `floor_from`: the first bin of H it is subtracted from (Background::floor_from).
 ConfocalCube confocal_cube(const Capture& c, const std::string& method, double max_path = 0,
-                           const std::vector<float>* floor = nullptr);
+                           const std::vector<float>* floor = nullptr, std::size_t floor_from = 0);
 
 // Bytes confocal_cube would hold (for memory checks before the work).
 double confocal_cube_bytes(const Capture& c, double max_path);

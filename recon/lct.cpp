@@ -223,9 +223,9 @@ void lct_filter_real(const PaddedShape& s, FftBuffer& buf, bool wiener, double a
                                {"alpha_ceiling", 1.0 / kLctMinSnr},
                                {"alpha", used},
                                {"rule",
-                                "Morozov's discrepancy alpha held within [1 / 0.8, 1 / 0.1]: residual energy = "
-                                "the noise's, noise power per frequency from the 5 % of frequencies the light "
-                                "cone passes least; snr at most 0.8 (the model's own error), at least 0.1"},
+                                "Morozov's discrepancy alpha held within [1 / 3, 1]: residual energy = the "
+                                "noise's, noise power per frequency from the 5 % of frequencies the light cone "
+                                "passes least; snr at most 3 (the model's own error), at least 1"},
                                {"noise_fraction_of_data_energy", w.noise_fraction},
                                {"psf_cut_relative", w.p2_cut},
                                {"clipped", w.clipped}};

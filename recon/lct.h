@@ -68,17 +68,18 @@ struct WienerChoice {
 };
 WienerChoice choose_wiener_alpha(const PaddedShape& s, const FftBuffer& data, const FftBuffer& psf);
 
-// The highest snr the automatic rule gives: the light-cone model's own error (discretisation,
-// cosine terms, occlusion, non-Lambertian reflectance) is not in the data's noise estimate, so the
-// Wiener term never falls below 1 / 0.8, the default of tal's LCT and of the authors' code for its
-// public captures.
-inline constexpr double kLctMaxSnr = 0.8;
-// The lowest: beyond a Wiener term of 1 / 0.1 the filter passes little but the lowest frequencies (a
-// blob). The discrepancy principle reaches it when its noise estimate nears the data's energy: on
-// a real-like letter (leading bins zeroed, floors 0.5-5 counts a bin varying 2x across the wall,
-// a slow tail; 20-2000 signal photons a point) it asked for 24 to 1e6 at 20-200 photons, where
-// snr 0.1 scores at least 0.89 of the best fixed snr's shape IoU (README, "Noise").
-inline constexpr double kLctMinSnr = 0.1;
+// The range the automatic rule keeps snr in. Highest, 3: the light-cone model's own error
+// (discretisation, cosine terms, occlusion, non-Lambertian reflectance) is not in the data's noise
+// estimate, so on noiseless data the discrepancy principle would ask for no regularisation; at
+// snr 3 the noiseless stock letter, NLOS and three patches score 0.90 / 0.58 / 0.64 shape IoU
+// against 0.86 / 0.56 / 0.63 at 0.8, tal's default and the authors' for their public captures
+// (NCC likewise; S U's view is the same). Lowest, 1: where the noise estimate nears the data's
+// energy the principle asks for 7 to 550 on the real-like letter (leading bins zeroed, floors of
+// 0.5-5 counts a bin varying 2x across the wall, a slow tail; 20-200 signal photons a point),
+// which blurs the letter away, while with the falloff gain (recon/background.h) every fixed snr
+// from 0.3 to 3 does better there, 3 best (README, "Noise").
+inline constexpr double kLctMaxSnr = 3.0;
+inline constexpr double kLctMinSnr = 1.0;
 
 struct LctOptions {
     bool compensate_falloff = true;

@@ -54,10 +54,11 @@ struct Params {
     // LCT Wiener filter: signal-to-noise ratio (regulariser 1/snr, as in the LCT code); NaN: auto,
     // from the data's noise (recon/lct.h choose_wiener_alpha).
     double snr = std::numeric_limits<double>::quiet_NaN();
-    // fbp: laplacian | log | auto (the Laplacian on noiseless data, the Laplacian of Gaussian when
-    // the background model finds a floor: a bare second difference only amplifies counting noise)
+    // fbp: laplacian | log | auto (the Laplacian, or the Laplacian of Gaussian when the background
+    // model finds a floor whose signal stands less than 2x above its counting noise: a bare second
+    // difference then only amplifies the noise)
     std::string filter = "auto";
-    double log_sigma = kAuto;        // fbp LoG sigma (metres; auto: 1 voxel)
+    double log_sigma = kAuto;        // fbp LoG sigma (metres; auto: half a lateral voxel)
     bool midpoint = false;           // non-confocal data -> midpoint confocal approximation
     // bp / fbp: direct ellipsoidal integration even for confocal data on a regular planar grid; rsd:
     // the phasor-field backprojection (recon/phasor_bp.h) even on a lattice. Off such a grid both are

@@ -56,7 +56,7 @@ double midpoint_cube_bytes(const Capture& c, double max_path) {
 }
 
 ConfocalCube midpoint_cube(const Capture& c, const std::string& method, double max_path, bool moveout,
-                           const std::vector<float>* floor) {
+                           const std::vector<float>* floor, std::size_t floor_from) {
     require_non_confocal(c, method);
     ConfocalCube q = midpoint_grid(c);
     if (q.nx < 2 || q.ny < 2) throw InputError(method, "the laser-sensor midpoints span fewer than 2 x 2 grid points");
@@ -102,6 +102,7 @@ ConfocalCube midpoint_cube(const Capture& c, const std::string& method, double m
         for (std::size_t p = 0; p < P; ++p) {
             const Splat& s = sp[p];
             const double b = floor && !floor->empty() ? (*floor)[p] : 0.0;
+            const long from = static_cast<long>(floor_from);
             double sf = std::floor(s.shift), frac = s.shift - sf;
             long shift = static_cast<long>(sf);
             for (std::size_t k = k0; k < k1; ++k) {
@@ -112,14 +113,14 @@ ConfocalCube midpoint_cube(const Capture& c, const std::string& method, double m
                     double tc = (k + 0.5) * c.delta_t, t = std::sqrt(tc * tc + s.d2);
                     double u = t / c.delta_t - s.shift - 0.5, fl = std::floor(u), f = u - fl;
                     long j = static_cast<long>(fl);
-                    if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - f) * (c.H[j * S + p] - b);
-                    if (j + 1 >= 0 && j + 1 < static_cast<long>(nt_in)) v += f * (c.H[(j + 1) * S + p] - b);
+                    if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - f) * (c.H[j * S + p] - (j >= from ? b : 0.0));
+                    if (j + 1 >= 0 && j + 1 < static_cast<long>(nt_in)) v += f * (c.H[(j + 1) * S + p] - (j + 1 >= from ? b : 0.0));
                     v *= tc / t;
                 } else {
                     long j = static_cast<long>(k) - shift;
-                    if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - frac) * (c.H[j * S + p] - b);
+                    if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - frac) * (c.H[j * S + p] - (j >= from ? b : 0.0));
                     if (frac > 1e-9 && j - 1 >= 0 && j - 1 < static_cast<long>(nt_in))
-                        v += frac * (c.H[(j - 1) * S + p] - b);
+                        v += frac * (c.H[(j - 1) * S + p] - (j - 1 >= from ? b : 0.0));
                 }
                 if (v == 0) continue;
                 for (int e = 0; e < 4; ++e) q.data[s.node[e] * q.nt + k] += static_cast<float>(s.w[e] * v);

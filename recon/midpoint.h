@@ -19,7 +19,7 @@ namespace nlos::recon {
 // Bins past `max_path` (wall-to-wall path, 0: none) are dropped.
 // `floor`: per spatial index of H, subtracted from every bin first (recon/background.h).
 ConfocalCube midpoint_cube(const Capture& c, const std::string& method, double max_path = 0, bool moveout = true,
-                           const std::vector<float>* floor = nullptr);
+                           const std::vector<float>* floor = nullptr, std::size_t floor_from = 0);
 
 // Grid size midpoint_cube would use.
 void midpoint_dims(const Capture& c, std::size_t& nx, std::size_t& ny);

@@ -23,14 +23,15 @@ double PhasorPulse::half_band(double threshold) const {
     return std::sqrt(-2.0 * std::log(t)) / sigma;
 }
 
-PhasorPulse make_pulse(const Capture& c, const Params& p) {
+PhasorPulse make_pulse(const Capture& c, const Params& p, double gain_peak) {
     double h = wall_spacing(c);
     PhasorPulse pulse;
     if (!(p.cycles > 0) || !std::isfinite(p.cycles)) throw InputError("--cycles", "must be a positive number");
     if (!(p.spectrum_threshold > 0 && p.spectrum_threshold < 1))
         throw InputError("--spectrum-threshold", "must lie in (0, 1)");
     if (std::isnan(p.wavelength)) {
-        pulse.wavelength = 4.0 * h;
+        pulse.noise_factor = 1.0 + 0.5 * std::clamp((0.2 - gain_peak) / 0.1, 0.0, 1.0);
+        pulse.wavelength = 4.0 * h * pulse.noise_factor;
         // The bin width must also resolve the pulse (Sec. 2.2): keep the band's upper edge
         // Omega_c + sqrt(-2 ln thr) / sigma below 95% of the Nyquist frequency pi / dt.
         if (!is_fourier(c.h_format) && c.delta_t > 0) {
@@ -177,7 +178,7 @@ static void trim_band(SpectralBand& b, std::size_t f_begin, std::size_t f_end) {
 
 Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPulse& pulse, double threshold,
                            const TimeWindow& window, std::size_t f_begin, std::size_t f_end,
-                           const std::vector<float>* floor) {
+                           const std::vector<float>* floor, std::size_t floor_from) {
     const bool subtract = floor && !floor->empty();
     Wavefronts w;
     const std::size_t S = c.spatial_size();
@@ -261,8 +262,8 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
                 const std::size_t k1 = std::min(nk, k0 + T), i1 = std::min(nb, i0 + T);
                 for (std::size_t k = k0; k < k1; ++k) {
                     const float* row = &c.H[(r.k0 + k) * S + offset + s0];
-                    const float* b = subtract ? floor->data() + offset + s0 : nullptr;
-                    for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = subtract ? row[i] - b[i] : row[i];
+                    const float* b = subtract && r.k0 + k >= floor_from ? floor->data() + offset + s0 : nullptr;
+                    for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = b ? row[i] - b[i] : row[i];
                 }
             }
         // Bins nk..N-1 of every row stay zero (the padding), as made.

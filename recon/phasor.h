@@ -26,6 +26,7 @@ struct PhasorPulse {
     double sigma = 0;                   // metres of path
     bool limited_by_bin_width = false;  // auto wavelength raised above 4x spacing by the bin width
     bool undersampled = false;          // below twice the wall spacing (only with allow_aliasing)
+    double noise_factor = 1;            // auto wavelength lengthened for noise (make_pulse's gain_peak)
 
     double omega_c() const;
     // |P_F(Omega)| / |P_F(Omega_c)|
@@ -38,7 +39,13 @@ struct PhasorPulse {
 // cannot carry the pulse's band below its Nyquist frequency; an explicit value below
 // 2x the spacing, or cycles <= 0, is an InputError (the thesis, Sec. 2.2: the smallest usable
 // wavelength is twice the largest neighbour distance).
-PhasorPulse make_pulse(const Capture& c, const Params& p);
+// `gain_peak`: the capture's Background::gain_peak (1: clean data or unknown). Where even the
+// strongest bin's signal energy is small against the counting noise (a peak gain below 0.2), the
+// automatic wavelength grows linearly to 6x the wall spacing at a peak gain of 0.1 and below: a
+// longer pulse averages more of the noise. Measured on the real-like letter: at 20 signal photons a
+// point on 5 counts a bin (peak gain 0.11) rsd's shape IoU is 0.48 at 4x and 0.78 at 6x; on 2 and
+// 0.5 counts (0.19, 0.41) and from 60 photons up, 4x is best (README, "Noise").
+PhasorPulse make_pulse(const Capture& c, const Params& p, double gain_peak = 1);
 
 // The selected frequencies. For time-domain data they are the FFT bins m0 .. m0 + n - 1 of an
 // n_fft-point transform (uniform, step d_omega); for Fourier-domain captures, the rows `rows`
@@ -83,7 +90,7 @@ struct Wavefronts {
 Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPulse& pulse, double threshold,
                            const TimeWindow& window = {}, std::size_t f_begin = 0,
                            std::size_t f_end = std::numeric_limits<std::size_t>::max(),
-                           const std::vector<float>* floor = nullptr);
+                           const std::vector<float>* floor = nullptr, std::size_t floor_from = 0);
 
 // The band make_wavefronts would keep (ascending; for plans and memory estimates before heavy work),
 // and its size.

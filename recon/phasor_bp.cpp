@@ -96,7 +96,7 @@ struct Series {
 Series filtered_series(const Capture& c, std::size_t laser, const PhasorPulse& pulse, const Params& p,
                        const Background& bg, double tau_lo, double tau_hi) {
     Wavefronts w = make_wavefronts(c, laser, pulse, p.spectrum_threshold, {}, 0, std::numeric_limits<std::size_t>::max(),
-                                   &bg.floor);
+                                   &bg.floor, bg.floor_from);
     const SpectralBand& b = w.band;
     if (!b.uniform && b.size() > 1)
         throw InputError("scene_info.fourier.frequencies",
@@ -178,7 +178,8 @@ Series filtered_series(const Capture& c, std::size_t laser, const PhasorPulse& p
 }  // namespace
 
 Volume phasor_backproject(const Capture& c, const Params& p, const std::string& reason) {
-    const PhasorPulse pulse = make_pulse(c, p);
+    const Background bg = estimate_background(c, p.background);
+    const PhasorPulse pulse = make_pulse(c, p, bg.gain_peak);
     VolumeSpec spec = p.volume;
     const double h = wall_spacing(c);
     const bool auto_dz = std::isnan(spec.voxel_z) && spec.nz == 0;
@@ -214,8 +215,6 @@ Volume phasor_backproject(const Capture& c, const Params& p, const std::string& 
     const double wavefront_bytes = 8.0 * count_band(c, pulse, p.spectrum_threshold) * (c.is_exhaustive() ? S : c.spatial_size());
     check_method_memory(series_bytes + wavefront_bytes + 12.0 * nx * ny * nz, p,
                         p.method + " (phasor-field backprojection) of " + std::to_string(pair_count(c)) + " scan pairs");
-    const Background bg = estimate_background(c, p.background);
-
     Volume v = make_volume(g, p);
     v.allocate();
     std::vector<float> acc_re(v.data.size(), 0.0f), acc_im(v.data.size(), 0.0f);
@@ -285,6 +284,10 @@ Volume phasor_backproject(const Capture& c, const Params& p, const std::string& 
     v.info["wavelength"] = pulse.wavelength;
     v.info["wavelength_auto"] = std::isnan(p.wavelength);
     v.info["wavelength_undersampled"] = pulse.undersampled;
+    if (pulse.noise_factor != 1)
+        v.info["wavelength_noise_factor"] = {{"factor", pulse.noise_factor},
+                                             {"gain_peak", bg.gain_peak},
+                                             {"rule", "x (1 + 0.5 clamp((0.2 - gain_peak) / 0.1, 0, 1))"}};
     if (pulse.limited_by_bin_width) v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
     v.info["wall_spacing"] = h;
     v.info["cycles"] = pulse.cycles;

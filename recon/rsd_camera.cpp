@@ -247,7 +247,8 @@ Setup make_setup(const Capture& c, const Params& p, const RsdOptions& o) {
     s.confocal = c.is_confocal();
     s.summed = o.camera == RsdCamera::Gated && s.confocal;
     s.kfactor = s.confocal ? 2.0 : 1.0;
-    s.pulse = make_pulse(c, p);
+    s.background = estimate_background(c, p.background);
+    s.pulse = make_pulse(c, p, s.background.gain_peak);
     resolve_grid(c, p, o, s);
     if (p.sections < 1 || static_cast<std::size_t>(p.sections) > s.nz)
         throw InputError("--sections", "must lie in [1, number of depth planes = " + std::to_string(s.nz) + "]");
@@ -261,7 +262,6 @@ Setup make_setup(const Capture& c, const Params& p, const RsdOptions& o) {
         s.n_tr = next_fast_size(c.nt() + static_cast<std::size_t>(std::ceil(6.0 * s.pulse.sigma / c.delta_t)));
     }
     resolve_windows(c, o, s);
-    s.background = estimate_background(c, p.background);
     return s;
 }
 
@@ -423,7 +423,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
             const std::size_t nf_all = bands[sec * nsrc + l].size();
             for (std::size_t fb0 = 0; fb0 < std::max<std::size_t>(nf_all, 1); fb0 += mp.fblock) {
                 Wavefronts W = make_wavefronts(c, l, s.pulse, p.spectrum_threshold, win, fb0, fb0 + mp.fblock,
-                                               &s.background.floor);
+                                               &s.background.floor, s.background.floor_from);
                 flip_wavefronts(W, s.L);
                 if (l == 0 && fb0 == 0)
                     sec_info.push_back({{"z", {s.grid.z[za], s.grid.z[zb - 1]}},
@@ -509,6 +509,10 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     v.info["wavelength"] = s.pulse.wavelength;
     v.info["wavelength_auto"] = std::isnan(p.wavelength);
     v.info["wavelength_undersampled"] = s.pulse.undersampled;
+    if (s.pulse.noise_factor != 1)
+        v.info["wavelength_noise_factor"] = {{"factor", s.pulse.noise_factor},
+                                             {"gain_peak", s.background.gain_peak},
+                                             {"rule", "x (1 + 0.5 clamp((0.2 - gain_peak) / 0.1, 0, 1))"}};
     if (s.pulse.limited_by_bin_width)
         v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
     v.info["cycles"] = s.pulse.cycles;
