@@ -22,8 +22,10 @@ Mesh make_patch(const PatchParams& p, const std::string& kind = "patch");
 SceneModel patch_scene(const PatchParams& p);
 
 // A line of stroke-font characters as thin two-sided plates, one node per character
-// ("glyph_<i>_<c>"). The text reads left to right along local +x; with rotation 0 that is world
-// +x, i.e. upright and unmirrored in the front views (x right, y up). `height` is the cap height
+// ("glyph_<i>_<c>"). The text faces the wall and reads right from it: left to right along local
+// -x (with rotation 0, world -x, which is left to right for a viewer at the wall looking along +z),
+// so it is upright and unmirrored in the front views, drawn as seen from the wall (core/image.h).
+// `height` is the cap height
 // including the stroke, `spacing` the gap between character boxes.
 struct TextParams {
     std::string text = "4";
