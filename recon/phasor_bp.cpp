@@ -109,7 +109,7 @@ Series filtered_series(const Capture& c, std::size_t laser, const PhasorPulse& p
     // Samples: dtau <= the highest frequency's period / 32; period of the band's series 2 pi / dOmega.
     const double want = 2 * kPi / omax / kSamplesPerCycle;
     const double period = dom > 0 ? 2 * kPi / dom : std::numeric_limits<double>::infinity();
-    tau_hi = std::min(tau_hi, tau_lo + period);
+    if (!is_fourier(c.h_format)) tau_hi = std::min(tau_hi, tau_lo + period);
     std::size_t M = 1;
     if (dom > 0) {
         while (period / M > want || M < s.nf) M *= 2;
@@ -127,7 +127,11 @@ Series filtered_series(const Capture& c, std::size_t laser, const PhasorPulse& p
                         3 * pulse.sigma;
     }
     s.J = static_cast<std::size_t>(std::ceil(span / s.dtau)) + 1;
-    if (dom > 0) s.J = std::min(s.J, M);
+    // A time-domain capture's window fits in the transform's period. A Fourier-domain capture's
+    // frequencies leave its sum over the band periodic in tau with period 2 pi / dOmega (times the
+    // carrier e^{i om0 tau}, evaluated exactly at each sample): the series covers every path of the
+    // volume, longer than a period if need be, as the lattice engine's direct evaluation does.
+    if (dom > 0 && !is_fourier(c.h_format)) s.J = std::min(s.J, M);
     const std::size_t row = 2 * (s.J + 1);
     s.data.assign(s.npoints * row, 0.0f);
     // b_f = a_f e^{i f dOmega tau0}; P(tau0 + j dtau) = e^{i om0 (tau0 + j dtau)} IDFT_M(b)[j].
@@ -155,7 +159,7 @@ Series filtered_series(const Capture& c, std::size_t laser, const PhasorPulse& p
                 float* dst = &s.data[q * row];
                 const std::complex<double> start = std::polar(1.0, om0 * s.tau0[q]);
                 for (std::size_t j = 0; j < s.J; ++j) {
-                    const cfloat v = buf[(q - q0) * M + j] * static_cast<cfloat>(start * step[j]);
+                    const cfloat v = buf[(q - q0) * M + j % M] * static_cast<cfloat>(start * step[j]);
                     dst[2 * j] = v.real();
                     dst[2 * j + 1] = v.imag();
                 }

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <complex>
 #include <cstring>
 #include <random>
 
@@ -127,6 +128,47 @@ TEST_CASE("rsd --direct on a lattice equals the spectral engine", "[irregular][r
         CHECK(b.info["engine"].get<std::string>().find("backprojection") != std::string::npos);
         check_within_voxel(b, Vec3(0.05, -0.08, 0.6), scan);
     }
+}
+
+TEST_CASE("rsd --direct on a Fourier-domain capture equals the spectral engine", "[irregular][rsd]") {
+    // An F_ capture: the transform of a confocal point capture at uniformly spaced frequencies,
+    // spaced so that its period in path (1 m) is shorter than every wall-to-voxel path (1.2-1.6 m):
+    // the direct sum must evaluate the band at every path, as the spectral engine does.
+    const SynthOptions o = test::synth_options(200, 0.0096, 0.01);
+    const Capture t = synth_confocal({{Vec3(0.05, -0.08, 0.6), 1.0}}, 32, 32, 0.64, o);
+    Capture c = t;
+    c.h_format = HFormat::F_Sx_Sy;
+    c.H.clear();
+    const std::size_t P = t.spatial_size();
+    for (double f = 4.0; f <= 30.0 + 1e-9; f += 1.0) c.frequencies.push_back(f);
+    c.shape[0] = c.frequencies.size();
+    c.Hf.assign(c.frequencies.size() * P, std::complex<float>(0, 0));
+    for (std::size_t k = 0; k < c.frequencies.size(); ++k)
+        for (std::size_t b = 0; b < t.nt(); ++b) {
+            const double tb = t.t_start + (b + 0.5) * t.delta_t;
+            const std::complex<double> e = std::polar(1.0, -2 * 3.14159265358979323846 * c.frequencies[k] * tb);
+            for (std::size_t p = 0; p < P; ++p)
+                c.Hf[k * P + p] += static_cast<std::complex<float>>(double(t.H[b * P + p]) * e);
+        }
+    Params p = params("rsd");
+    p.volume.z_min = 0.4, p.volume.z_max = 0.8;
+    const Volume a = find_method("rsd").run(c, p);
+    p.direct = true;
+    const Volume b = find_method("rsd").run(c, p);
+    REQUIRE(a.data.size() == b.data.size());
+    double ab = 0, bb = 0, aa = 0;
+    for (std::size_t i = 0; i < a.data.size(); ++i) {
+        ab += double(a.data[i]) * b.data[i];
+        bb += double(b.data[i]) * b.data[i];
+        aa += double(a.data[i]) * a.data[i];
+    }
+    const double scale = ab / bb;
+    double d2 = 0;
+    for (std::size_t i = 0; i < a.data.size(); ++i) d2 += std::pow(a.data[i] - scale * b.data[i], 2);
+    INFO("scale " << scale << ", difference " << std::sqrt(d2 / aa));
+    CHECK(std::abs(scale - 1) < 0.02);
+    CHECK(std::sqrt(d2 / aa) < 0.076);
+    check_within_voxel(b, Vec3(0.05, -0.08, 0.6), "F_ direct");
 }
 
 TEST_CASE("rsd and fbp find a target through random paired spots", "[irregular][rsd]") {
