@@ -103,7 +103,8 @@ void add_baseline_options(CLI::App& app, ReconArgs& a, const nlos::recon::Params
         "[default: " +
             num(d.snr) + "]");
     app.add_option("--filter", p.filter,
-                   "fbp filter: auto (laplacian, or log on data with a floor whose signal is below 2x its counting noise) | laplacian | log "
+                   "fbp filter: auto (laplacian, or log on data with a floor whose signal is below 2x its counting "
+                   "noise) | laplacian | log "
                    "[default: " +
                        d.filter + "]");
     app.add_option("--log-sigma", p.log_sigma, "fbp LoG sigma, m [default: auto, half a voxel]");

@@ -87,12 +87,12 @@ void check_filters(hid_t plist, const std::string& where) {
         unsigned flags = 0, config = 0;
         std::size_t nvals = 0;
         char name[256] = {0};
-        const H5Z_filter_t id = H5Pget_filter2(plist, static_cast<unsigned>(k), &flags, &nvals, nullptr,
-                                               sizeof name, name, &config);
+        const H5Z_filter_t id =
+            H5Pget_filter2(plist, static_cast<unsigned>(k), &flags, &nvals, nullptr, sizeof name, name, &config);
         if (id < 0) throw InputError(where, "has a damaged filter pipeline");
         unsigned info = 0;
-        const bool avail = H5Zfilter_avail(id) > 0 && H5Zget_filter_info(id, &info) >= 0 &&
-                           (info & H5Z_FILTER_CONFIG_DECODE_ENABLED);
+        const bool avail =
+            H5Zfilter_avail(id) > 0 && H5Zget_filter_info(id, &info) >= 0 && (info & H5Z_FILTER_CONFIG_DECODE_ENABLED);
         if (avail) continue;
         std::string label = name[0] ? std::string("'") + name + "'" : std::string("an unnamed filter");
         if (!name[0] && id == 32000) label = "'lzf'";

@@ -120,9 +120,9 @@ std::vector<std::string> write_volume_views(const std::string& prefix, const Vol
             if (exr)  // metres, NaN where masked (as Volume.views() in Python)
                 dimg[row * nx + col] = on ? depth[ix * ny + iy] : std::numeric_limits<float>::quiet_NaN();
             else  // near = bright, masked = black
-                dimg[row * nx + col] = on && zmax > zmin
-                                          ? static_cast<float>(0.1 + 0.9 * (zmax - depth[ix * ny + iy]) / (zmax - zmin))
-                                          : 0.0f;
+                dimg[row * nx + col] =
+                    on && zmax > zmin ? static_cast<float>(0.1 + 0.9 * (zmax - depth[ix * ny + iy]) / (zmax - zmin))
+                                      : 0.0f;
         }
     write_image(prefix + "_front" + ext, img, nx, ny);
     paths.push_back(prefix + "_front" + ext);
@@ -142,9 +142,8 @@ std::vector<std::string> write_volume_views(const std::string& prefix, const Vol
     };
     // top: seen from above, the wall along the bottom edge: width = x as in the front view (right to
     // left), height = z (bottom row = nearest the wall)
-    max_view("_top" + ext, nx, nz, ny, [&](std::size_t col, std::size_t row, std::size_t iy) {
-        return mag(nx - 1 - col, iy, nz - 1 - row);
-    });
+    max_view("_top" + ext, nx, nz, ny,
+             [&](std::size_t col, std::size_t row, std::size_t iy) { return mag(nx - 1 - col, iy, nz - 1 - row); });
     // side: seen from the viewer's right (from -x, facing +x), the wall along the left edge: width = z
     // (left column = nearest the wall), height = y (top row = largest y)
     max_view("_side" + ext, nz, ny, nx,

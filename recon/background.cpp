@@ -29,8 +29,9 @@ nlohmann::json Background::info() const {
     if (std::isfinite(signal_end)) j["signal_end_path"] = signal_end;
     if (!gain.empty()) {
         auto [lo, hi] = std::minmax_element(gain.begin(), gain.end());
-        j["falloff_gain"] = {{"rule", "S / (S + N) per bin: S the variance across scan points beyond the counts' "
-                                      "Poisson variance N, 9-bin averages; multiplies the falloff compensation"},
+        j["falloff_gain"] = {{"rule",
+                              "S / (S + N) per bin: S the variance across scan points beyond the counts' "
+                              "Poisson variance N, 9-bin averages; multiplies the falloff compensation"},
                              {"min", *lo},
                              {"max", *hi},
                              {"peak_over_live_bins", gain_peak}};
@@ -119,8 +120,8 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
         b.mean = v;
         if (v > 0) b.floor.assign(P, static_cast<float>(v));
         // Leading bins zero at every point (the window before light, bins zeroed) keep their zeros.
-        while (b.floor_from < T && std::all_of(&c.H[b.floor_from * P], &c.H[b.floor_from * P] + P,
-                                               [](float h) { return h == 0.0f; }))
+        while (b.floor_from < T &&
+               std::all_of(&c.H[b.floor_from * P], &c.H[b.floor_from * P] + P, [](float h) { return h == 0.0f; }))
             ++b.floor_from;
         return b;
     }
@@ -198,8 +199,8 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
                 std::vector<double> sorted = v;
                 std::nth_element(sorted.begin(), sorted.begin() + ns / 2, sorted.end());
                 const double med = sorted[ns / 2];
-                const double cut = med + std::max(counts ? 4 * std::sqrt(std::max(med, 0.0) / seg) : 0.0,
-                                                  kFloorDrift * med);
+                const double cut =
+                    med + std::max(counts ? 4 * std::sqrt(std::max(med, 0.0) / seg) : 0.0, kFloorDrift * med);
                 double sum = 0;
                 std::size_t used = 0;
                 for (double x : v)

@@ -44,11 +44,11 @@ namespace nlos::recon {
 constexpr double kFloorDrift = 0.05;
 
 struct Background {
-    std::string mode = "none";   // "auto", "none" or "value"
-    std::string estimate;        // auto: "plateau" or "tail fit" (empty: no floor found)
-    std::string reason;          // auto without a floor: why
-    nlohmann::json tail;         // auto, tail fit: floor, amplitude, ratio per segment, rms
-    std::vector<float> floor;    // per spatial index of H (empty: nothing to subtract)
+    std::string mode = "none";  // "auto", "none" or "value"
+    std::string estimate;       // auto: "plateau" or "tail fit" (empty: no floor found)
+    std::string reason;         // auto without a floor: why
+    nlohmann::json tail;        // auto, tail fit: floor, amplitude, ratio per segment, rms
+    std::vector<float> floor;   // per spatial index of H (empty: nothing to subtract)
     // The first live bin: the leading bins that are zero at every scan point (the window before
     // light, or bins a preparer or --skip-bins zeroed) hold no floor, and subtracting it there
     // would put a step into every histogram. The methods subtract the floor from bin floor_from on.

@@ -78,8 +78,10 @@ ConfocalCube prepare_cube(const Capture& c, const Params& p, const Grid3& g, Ext
     if (confocal) {
         const std::string off = off_lattice_reason(c);
         if (!off.empty())
-            throw InputError("--method " + m, m + " needs confocal data on a regular planar X_Y_3 grid; this capture "
-                                                  "is confocal, but " + off +
+            throw InputError("--method " + m, m +
+                                                  " needs confocal data on a regular planar X_Y_3 grid; this capture "
+                                                  "is confocal, but " +
+                                                  off +
                                                   ". fbp (direct integration) and rsd (phasor-field backprojection) "
                                                   "reconstruct any geometry");
     }

@@ -64,8 +64,7 @@ using PairFn = void (*)(const std::uint64_t*, float, float, float, float, float,
 }  // namespace
 
 void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool quiet, Volume& v, nlohmann::json& info,
-                 const std::vector<float>* floor, double falloff_cap, const Background* gain,
-                 std::size_t floor_from) {
+                 const std::vector<float>* floor, double falloff_cap, const Background* gain, std::size_t floor_from) {
     const float cap = static_cast<float>(falloff_cap);
     if (is_fourier(c.h_format))
         throw InputError("bp", "needs time-domain data; this capture is Fourier-domain (" +

@@ -112,8 +112,10 @@ ConfocalCube confocal_cube(const Capture& c, const std::string& method, double m
                     if (j >= 0 && j < static_cast<long>(nt_in)) v = c.H[j * S + p] - (j >= from ? b : 0.0);
                 } else {
                     // output [k, k+1) covers source [j - frac, j + 1 - frac): part of bin j-1 and bin j
-                    if (j - 1 >= 0 && j - 1 < static_cast<long>(nt_in)) v += frac * (c.H[(j - 1) * S + p] - (j - 1 >= from ? b : 0.0));
-                    if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - frac) * (c.H[j * S + p] - (j >= from ? b : 0.0));
+                    if (j - 1 >= 0 && j - 1 < static_cast<long>(nt_in))
+                        v += frac * (c.H[(j - 1) * S + p] - (j - 1 >= from ? b : 0.0));
+                    if (j >= 0 && j < static_cast<long>(nt_in))
+                        v += (1 - frac) * (c.H[j * S + p] - (j >= from ? b : 0.0));
                 }
                 out[k] = static_cast<float>(v);
             }

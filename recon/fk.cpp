@@ -89,9 +89,8 @@ NativeVolume fk_reconstruct(const ConfocalCube& cube, bool compensate_falloff, n
                 // sample at t_k = k dt: the mean of the bins centred at (k -/+ 1/2) dt
                 double v = 0.5 * (col[k] + (k > 0 ? col[k - 1] : 0.0f));
                 double a = std::sqrt(std::max(v, 0.0));
-                dst[k] = static_cast<float>(compensate_falloff ? a * cube.falloff_t(k * s.dt) *
-                                                                     cube.falloff_gain(k * s.dt)
-                                                               : a);
+                dst[k] = static_cast<float>(
+                    compensate_falloff ? a * cube.falloff_t(k * s.dt) * cube.falloff_gain(k * s.dt) : a);
             }
         }
     });

@@ -58,8 +58,8 @@ struct Params {
     // model finds a floor whose signal stands less than 2x above its counting noise: a bare second
     // difference then only amplifies the noise)
     std::string filter = "auto";
-    double log_sigma = kAuto;        // fbp LoG sigma (metres; auto: half a lateral voxel)
-    bool midpoint = false;           // non-confocal data -> midpoint confocal approximation
+    double log_sigma = kAuto;  // fbp LoG sigma (metres; auto: half a lateral voxel)
+    bool midpoint = false;     // non-confocal data -> midpoint confocal approximation
     // bp / fbp: direct ellipsoidal integration even for confocal data on a regular planar grid; rsd:
     // the phasor-field backprojection (recon/phasor_bp.h) even on a lattice. Off such a grid both are
     // chosen by themselves.

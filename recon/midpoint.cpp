@@ -114,11 +114,13 @@ ConfocalCube midpoint_cube(const Capture& c, const std::string& method, double m
                     double u = t / c.delta_t - s.shift - 0.5, fl = std::floor(u), f = u - fl;
                     long j = static_cast<long>(fl);
                     if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - f) * (c.H[j * S + p] - (j >= from ? b : 0.0));
-                    if (j + 1 >= 0 && j + 1 < static_cast<long>(nt_in)) v += f * (c.H[(j + 1) * S + p] - (j + 1 >= from ? b : 0.0));
+                    if (j + 1 >= 0 && j + 1 < static_cast<long>(nt_in))
+                        v += f * (c.H[(j + 1) * S + p] - (j + 1 >= from ? b : 0.0));
                     v *= tc / t;
                 } else {
                     long j = static_cast<long>(k) - shift;
-                    if (j >= 0 && j < static_cast<long>(nt_in)) v += (1 - frac) * (c.H[j * S + p] - (j >= from ? b : 0.0));
+                    if (j >= 0 && j < static_cast<long>(nt_in))
+                        v += (1 - frac) * (c.H[j * S + p] - (j >= from ? b : 0.0));
                     if (frac > 1e-9 && j - 1 >= 0 && j - 1 < static_cast<long>(nt_in))
                         v += frac * (c.H[(j - 1) * S + p] - (j - 1 >= from ? b : 0.0));
                 }

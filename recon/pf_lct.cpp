@@ -49,9 +49,9 @@ NativeVolume pf_lct_reconstruct(const ConfocalCube& cube, const PfLctOptions& o,
             const float* col = cube.column(ix, iy);
             for (std::size_t k = 0; k < s.n; ++k) {
                 double t = cube.falloff_t((k + 0.5) * s.dt);
-                scaled[k] = o.compensate_falloff ? static_cast<float>(col[k] * (t * t) * (t * t) *
-                                                                      cube.falloff_gain((k + 0.5) * s.dt))
-                                                 : col[k];
+                scaled[k] = o.compensate_falloff
+                                ? static_cast<float>(col[k] * (t * t) * (t * t) * cube.falloff_gain((k + 0.5) * s.dt))
+                                : col[k];
             }
             // filt[k] = sum_j scaled[k - j] K(j dt)
             for (long k = 0; k < static_cast<long>(s.n); ++k) {

@@ -39,8 +39,8 @@ std::string off_lattice_reason(const Capture& c) {
             const Vec3 l = f.to_local(g.xyz[ix * ny + iy]);
             char b[160];
             if (std::abs(l.z) > tol) {
-                std::snprintf(b, sizeof b, "the wall is not planar: point (%zu, %zu) lies %.3g m off its plane", ix,
-                              iy, l.z);
+                std::snprintf(b, sizeof b, "the wall is not planar: point (%zu, %zu) lies %.3g m off its plane", ix, iy,
+                              l.z);
                 return b;
             }
             if (std::abs(l.x - (p00.x + ix * dx)) > tol || std::abs(l.y - (p00.y + iy * dy)) > tol) {
@@ -53,16 +53,16 @@ std::string off_lattice_reason(const Capture& c) {
 
 namespace {
 
-constexpr std::size_t kBlock = 64;    // depths per block (accumulators in L1)
-constexpr std::size_t kTile = 8;      // neighbouring voxel columns sharing each pair's samples
+constexpr std::size_t kBlock = 64;       // depths per block (accumulators in L1)
+constexpr std::size_t kTile = 8;         // neighbouring voxel columns sharing each pair's samples
 constexpr double kSamplesPerCycle = 32;  // of the band's highest frequency
 
 // One scan pair over a block of depths: distances sqrt(a + 2 z c + z^2) to the laser (al, cl) and
 // sensor (as, cs) points, the filtered series s (complex, interleaved) read at the path by linear
 // interpolation, weighted dA / r_s, added to (re, im).
 NLOS_CLONES void pbp_pair(const float* __restrict s, float last, float inv_dtau, float tau0, float area, float al,
-                          float cl, float as, float cs, const float* __restrict z, std::size_t n,
-                          float* __restrict re, float* __restrict im) {
+                          float cl, float as, float cs, const float* __restrict z, std::size_t n, float* __restrict re,
+                          float* __restrict im) {
     for (std::size_t b = 0; b < n; ++b) {
         const float zb = z[b], z2 = zb * zb;
         const float rl = std::sqrt(al + 2.0f * zb * cl + z2);
@@ -95,8 +95,8 @@ struct Series {
 
 Series filtered_series(const Capture& c, std::size_t laser, const PhasorPulse& pulse, const Params& p,
                        const Background& bg, double tau_lo, double tau_hi) {
-    Wavefronts w = make_wavefronts(c, laser, pulse, p.spectrum_threshold, {}, 0, std::numeric_limits<std::size_t>::max(),
-                                   &bg.floor, bg.floor_from);
+    Wavefronts w = make_wavefronts(c, laser, pulse, p.spectrum_threshold, {}, 0,
+                                   std::numeric_limits<std::size_t>::max(), &bg.floor, bg.floor_from);
     const SpectralBand& b = w.band;
     if (!b.uniform && b.size() > 1)
         throw InputError("scene_info.fourier.frequencies",
@@ -123,8 +123,8 @@ Series filtered_series(const Capture& c, std::size_t laser, const PhasorPulse& p
     if (!is_fourier(c.h_format)) {
         span = c.delta_t * static_cast<double>(c.nt()) + 6 * pulse.sigma;
         for (std::size_t q = 0; q < s.npoints; ++q)
-            s.tau0[q] = path_offset(c, c.is_exhaustive() ? laser * s.npoints + q : q) + 0.5 * c.delta_t -
-                        3 * pulse.sigma;
+            s.tau0[q] =
+                path_offset(c, c.is_exhaustive() ? laser * s.npoints + q : q) + 0.5 * c.delta_t - 3 * pulse.sigma;
     }
     s.J = static_cast<std::size_t>(std::ceil(span / s.dtau)) + 1;
     // A time-domain capture's window fits in the transform's period. A Fourier-domain capture's
@@ -152,8 +152,9 @@ Series filtered_series(const Capture& c, std::size_t laser, const PhasorPulse& p
             buf.zero();
             for (std::size_t q = q0; q < q1; ++q)
                 for (std::size_t f = 0; f < s.nf; ++f)
-                    buf[(q - q0) * M + f] = static_cast<cfloat>(std::complex<double>(w.data[f * s.npoints + q]) *
-                                                                std::polar(1.0, static_cast<double>(f) * dom * s.tau0[q]));
+                    buf[(q - q0) * M + f] =
+                        static_cast<cfloat>(std::complex<double>(w.data[f * s.npoints + q]) *
+                                            std::polar(1.0, static_cast<double>(f) * dom * s.tau0[q]));
             plan.execute(buf.data(), buf.data());
             for (std::size_t q = q0; q < q1; ++q) {
                 float* dst = &s.data[q * row];
@@ -193,8 +194,9 @@ Volume phasor_backproject(const Capture& c, const Params& p, const std::string& 
     const std::size_t nsrc = source_count(c);
     const std::size_t L = c.laser_grid.size(), S = c.sensor_grid.size();
 
-    // The paths the volume can produce, for the series' extent (plus the pulse's +-3 sigma).
-    double tau_lo = 1e300, tau_hi = 0;
+    // The paths the volume can produce, for the series' extent (plus the pulse's +-3 sigma): from 0
+    // to the longest laser leg plus the longest sensor leg to the volume's corners.
+    double tau_lo = 0, tau_hi = 0;
     {
         const Vec3 corners[8] = {g.frame.to_world({g.x.front(), g.y.front(), g.z.front()}),
                                  g.frame.to_world({g.x.back(), g.y.front(), g.z.front()}),
@@ -209,16 +211,18 @@ Volume phasor_backproject(const Capture& c, const Params& p, const std::string& 
             for (const Vec3& x : c.laser_grid.xyz) lmax = std::max(lmax, length(q - x));
             for (const Vec3& x : c.sensor_grid.xyz) smax = std::max(smax, length(q - x));
         }
-        tau_lo = 0;
-        tau_hi = lmax + smax;
-        tau_lo -= 3 * pulse.sigma;
-        tau_hi += 3 * pulse.sigma;
+        tau_lo = -3 * pulse.sigma;
+        tau_hi = lmax + smax + 3 * pulse.sigma;
     }
-    const double series_bytes = 8.0 * (tau_hi - tau_lo) / (2 * kPi / (pulse.omega_c() + pulse.half_band(p.spectrum_threshold)) / kSamplesPerCycle) *
-                                static_cast<double>(c.is_exhaustive() ? S : c.spatial_size());
-    const double wavefront_bytes = 8.0 * count_band(c, pulse, p.spectrum_threshold) * (c.is_exhaustive() ? S : c.spatial_size());
-    check_method_memory(series_bytes + wavefront_bytes + 12.0 * nx * ny * nz, p,
-                        p.method + " (phasor-field backprojection) of " + std::to_string(pair_count(c)) + " scan pairs");
+    // Memory: one source's series (8 bytes a sample) and wavefronts at once, and the volume with its
+    // two accumulators.
+    const double points = static_cast<double>(c.is_exhaustive() ? S : c.spatial_size());
+    const double sample = 2 * kPi / (pulse.omega_c() + pulse.half_band(p.spectrum_threshold)) / kSamplesPerCycle;
+    const double series_bytes = 8.0 * (tau_hi - tau_lo) / sample * points;
+    const double wavefront_bytes = 8.0 * count_band(c, pulse, p.spectrum_threshold) * points;
+    check_method_memory(
+        series_bytes + wavefront_bytes + 12.0 * nx * ny * nz, p,
+        p.method + " (phasor-field backprojection) of " + std::to_string(pair_count(c)) + " scan pairs");
     Volume v = make_volume(g, p);
     v.allocate();
     std::vector<float> acc_re(v.data.size(), 0.0f), acc_im(v.data.size(), 0.0f);
@@ -260,8 +264,9 @@ Volume phasor_backproject(const Capture& c, const Params& p, const std::string& 
                 for (std::size_t q = 0; q < np; ++q) {
                     const float* sq = &s.data[q * row];
                     for (std::size_t t = 0; t < nc; ++t)
-                        pbp_pair(sq, lastf, inv_dtau, static_cast<float>(s.tau0[q]), area, la[q * kTile + t], lc[q * kTile + t], sa[q * kTile + t],
-                                 sc[q * kTile + t], &zf[z0], nb, &re[t * kBlock], &im[t * kBlock]);
+                        pbp_pair(sq, lastf, inv_dtau, static_cast<float>(s.tau0[q]), area, la[q * kTile + t],
+                                 lc[q * kTile + t], sa[q * kTile + t], sc[q * kTile + t], &zf[z0], nb, &re[t * kBlock],
+                                 &im[t * kBlock]);
                 }
                 for (std::size_t t = 0; t < nc; ++t)
                     for (std::size_t b = 0; b < nb; ++b) {
@@ -292,7 +297,8 @@ Volume phasor_backproject(const Capture& c, const Params& p, const std::string& 
         v.info["wavelength_noise_factor"] = {{"factor", pulse.noise_factor},
                                              {"gain_peak", bg.gain_peak},
                                              {"rule", "x (1 + 0.5 clamp((0.2 - gain_peak) / 0.1, 0, 1))"}};
-    if (pulse.limited_by_bin_width) v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
+    if (pulse.limited_by_bin_width)
+        v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
     v.info["wall_spacing"] = h;
     v.info["cycles"] = pulse.cycles;
     v.info["sigma"] = pulse.sigma;

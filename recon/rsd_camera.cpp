@@ -559,13 +559,15 @@ Volume run_rsd(const Capture& c, const Params& p, const RsdOptions& o) {
     if (!off.empty() || p.direct) {
         const bool gated_rsd = o.camera == RsdCamera::Gated && o.kernel == KernelKind::Rsd && !o.perspective;
         if (!gated_rsd)
-            throw InputError("--method", "method '" + p.method + "' needs a capture on a regular planar sensor lattice" +
-                                             (off.empty() ? std::string(" (it has no --direct form)")
-                                                          : "; this capture is not: " + off) +
-                                             ". --method rsd reconstructs any geometry (phasor-field "
-                                             "backprojection), as does fbp");
+            throw InputError(
+                "--method",
+                "method '" + p.method + "' needs a capture on a regular planar sensor lattice" +
+                    (off.empty() ? std::string(" (it has no --direct form)") : "; this capture is not: " + off) +
+                    ". --method rsd reconstructs any geometry (phasor-field "
+                    "backprojection), as does fbp");
         if (is_fourier(c.h_format) && c.is_exhaustive())
-            throw InputError("--method", "method '" + p.method + "' off the lattice needs a time-domain or "
+            throw InputError("--method", "method '" + p.method +
+                                             "' off the lattice needs a time-domain or "
                                              "confocal / single-laser / paired Fourier-domain capture");
         return limit.run([&] { return phasor_backproject(c, p, off); });
     }

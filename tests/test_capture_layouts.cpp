@@ -127,9 +127,7 @@ void rewrite(const std::string& src, const std::string& dst, const Layout& L) {
 // extensible array; several -> v2 B-tree. The earliest format always uses a v1 B-tree.
 std::vector<Layout> layouts() {
     std::vector<Layout> v;
-    auto plain = [](std::function<void(hid_t)> f) {
-        return [f](hid_t p, std::vector<hsize_t>&) { f(p); };
-    };
+    auto plain = [](std::function<void(hid_t)> f) { return [f](hid_t p, std::vector<hsize_t>&) { f(p); }; };
     v.push_back({"contiguous", false, plain([](hid_t) {})});
     v.push_back({"compact", false, plain([](hid_t p) { H5Pset_layout(p, H5D_COMPACT); })});
     v.push_back({"chunked (v1 B-tree)", false, plain([](hid_t p) { chunk(p, 8, 4, 4); })});
@@ -138,8 +136,7 @@ std::vector<Layout> layouts() {
                      chunk(p, 8, 4, 4);
                      H5Pset_deflate(p, 1);
                  })});
-    v.push_back({"gzip 9, every array (tal's compressed writer)", false,
-                 plain([](hid_t p) {
+    v.push_back({"gzip 9, every array (tal's compressed writer)", false, plain([](hid_t p) {
                      chunk(p, 16, 11, 9);
                      H5Pset_deflate(p, 9);
                  }),
@@ -185,9 +182,7 @@ const H5Z_class2_t kFakeLzf = {H5Z_CLASS_T_VERS, 32000, 1, 1, "lzf", nullptr, nu
 std::string input_error(const std::string& path) {
     try {
         read_capture(path);
-    } catch (const InputError& e) {
-        return e.what();
-    }
+    } catch (const InputError& e) { return e.what(); }
     return "";
 }
 

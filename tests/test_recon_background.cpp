@@ -129,7 +129,7 @@ namespace {
 // target, still arriving at the end of the window), bins before `zeroed` set to 0 as a preparer does.
 struct RealLike {
     double photons = 300, floor = 2.0, tail = 0.0, tau_bins = 150, drift = 0.0;
-    double floor_spread = 0.0;  // floors from floor * (1 - spread/2) to floor * (1 + spread/2) across x
+    double floor_spread = 0.0;        // floors from floor * (1 - spread/2) to floor * (1 + spread/2) across x
     std::size_t zeroed = 0, hot = 0;  // hot: points with 20x the floor
     bool counts = true;
 };
@@ -190,10 +190,10 @@ TEST_CASE("the floor survives what real captures hold", "[background]") {
     // Tolerances: the plateau's mean is exact to its Poisson error (below 0.5 % here) plus the drift
     // it averages (the quiet segments sample the wander unevenly: at most its 2.5 %); the tail fit
     // to the fit's own tolerance (5 % of the floor).
-    for (const Case& k : {Case{"drifting floor, leading bins zeroed", drift, 0.03},
-                          Case{"floors 2x apart", spread, 0.01}, Case{"hot points", hot, 0.01},
-                          Case{"decaying tail at the window's end", tail, 0.06}, Case{"non-counts", floats, 0.01},
-                          Case{"0.5 counts, 20 photons", low, 0.02}}) {
+    for (const Case& k :
+         {Case{"drifting floor, leading bins zeroed", drift, 0.03}, Case{"floors 2x apart", spread, 0.01},
+          Case{"hot points", hot, 0.01}, Case{"decaying tail at the window's end", tail, 0.06},
+          Case{"non-counts", floats, 0.01}, Case{"0.5 counts, 20 photons", low, 0.02}}) {
         std::vector<double> truth;
         Capture c = real_like(k.o, truth);
         Background bg = estimate_background(c, "auto");

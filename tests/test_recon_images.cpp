@@ -66,7 +66,8 @@ TEST_CASE("EXR views and frames hold the volume's projections as floats", "[reco
                 std::size_t bz = 0;
                 for (std::size_t iz = 0; iz < nz; ++iz)
                     if (mag(ix, iy, iz) > m) m = mag(ix, iy, iz), bz = iz;
-                const std::size_t px = (ny - 1 - iy) * nx + (nx - 1 - ix);  // seen from the wall: row 0 = largest y, column 0 = largest x
+                const std::size_t px =
+                    (ny - 1 - iy) * nx + (nx - 1 - ix);  // seen from the wall: row 0 = largest y, column 0 = largest x
                 CHECK(front[px] == m);
                 if (m >= 0.2 * gmax) {
                     CHECK(depth[px] == static_cast<float>(v.z[bz]));  // metres
@@ -79,7 +80,8 @@ TEST_CASE("EXR views and frames hold the volume's projections as floats", "[reco
         std::vector<float> top = read(prefix + "_top.exr", nx, nz), side = read(prefix + "_side.exr", nz, ny);
         for (std::size_t ix = 0; ix < nx; ++ix)
             for (std::size_t iz = 0; iz < nz; ++iz)
-                CHECK(top[(nz - 1 - iz) * nx + (nx - 1 - ix)] == std::max(mag(ix, 0, iz), mag(ix, 1, iz)));  // wall at the bottom
+                CHECK(top[(nz - 1 - iz) * nx + (nx - 1 - ix)] ==
+                      std::max(mag(ix, 0, iz), mag(ix, 1, iz)));  // wall at the bottom
         for (std::size_t iy = 0; iy < ny; ++iy)
             for (std::size_t iz = 0; iz < nz; ++iz)
                 CHECK(side[(ny - 1 - iy) * nz + iz] == std::max({mag(0, iy, iz), mag(1, iy, iz), mag(2, iy, iz)}));

@@ -57,9 +57,7 @@ Params params(const char* method) {
 std::string input_error(const Capture& c, const Params& p) {
     try {
         find_method(p.method).run(c, p);
-    } catch (const InputError& e) {
-        return e.what();
-    }
+    } catch (const InputError& e) { return e.what(); }
     return "";
 }
 
