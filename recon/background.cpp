@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "core/error.h"
+#include "recon/scan_pairs.h"
 
 namespace nlos::recon {
 
@@ -28,7 +29,7 @@ nlohmann::json Background::info() const {
     }
     if (std::isfinite(signal_end)) j["signal_end_path"] = signal_end;
     if (!gain.empty()) {
-        auto [lo, hi] = std::minmax_element(gain.begin(), gain.end());
+        auto [lo, hi] = std::minmax_element(gain.v.begin(), gain.v.end());
         j["falloff_gain"] = {{"rule",
                               "S / (S + N) per bin: S the variance across scan points beyond the counts' "
                               "Poisson variance N, 9-bin averages; multiplies the falloff compensation"},
@@ -43,15 +44,6 @@ nlohmann::json Background::info() const {
 namespace {
 
 Background estimate_floor(const Capture& c, const std::string& spec);
-
-// Legs removed from the capture's times (the shortest laser and sensor legs), when included.
-double leg_offset(const Capture& c) {
-    if (!c.t_accounts_first_and_last_bounces) return 0;
-    double dmin = 1e30, lmin = 1e30;
-    for (auto& q : c.sensor_grid.xyz) dmin = std::min(dmin, length(q - c.sensor_xyz));
-    for (auto& q : c.laser_grid.xyz) lmin = std::min(lmin, length(q - c.laser_xyz));
-    return dmin + lmin;
-}
 
 // Background::gain for counts data (every value an integer, some bin holding more than one count).
 void falloff_gain(const Capture& c, Background& b) {
@@ -74,25 +66,26 @@ void falloff_gain(const Capture& c, Background& b) {
         N[t] = raw / P;         // Poisson: the variance of a count is its mean
     });
     const long w = 4;
-    b.gain.assign(T, 1.0f);
+    std::vector<float>& g = b.gain.v;
+    g.assign(T, 1.0f);
     bool any = false;
     for (long t = 0; t < static_cast<long>(T); ++t) {
         double s = 0, nn = 0;
         for (long u = std::max(0L, t - w); u <= std::min<long>(T - 1, t + w); ++u) s += S[u], nn += N[u];
         s -= nn;  // beyond the counting noise
         if (nn > 0) {
-            b.gain[t] = static_cast<float>(std::max(0.0, s) / (std::max(0.0, s) + nn));
+            g[t] = static_cast<float>(std::max(0.0, s) / (std::max(0.0, s) + nn));
             any = true;
         }
     }
     if (!any) {
-        b.gain.clear();
+        g.clear();
         return;
     }
     b.gain_peak = 0;
-    for (std::size_t t = b.floor_from; t < T; ++t) b.gain_peak = std::max(b.gain_peak, double(b.gain[t]));
-    b.gain_path0 = c.t_start + 0.5 * c.delta_t - leg_offset(c);
-    b.gain_dt = c.delta_t;
+    for (std::size_t t = b.floor_from; t < T; ++t) b.gain_peak = std::max(b.gain_peak, double(g[t]));
+    b.gain.path0 = c.t_start + 0.5 * c.delta_t - shortest_device_legs(c);
+    b.gain.dt = c.delta_t;
 }
 
 }  // namespace
@@ -300,16 +293,8 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
     double signal = 0;
     for (std::size_t k = 0; k < K; ++k) signal += (mean[k] - b.mean) * static_cast<double>(seg);
     b.signal_to_noise = std::max(0.0, signal) / std::sqrt(b.mean * static_cast<double>(K * seg));
-    if (last < K) {
-        double legs = 0;
-        if (c.t_accounts_first_and_last_bounces) {
-            double dmin = 1e30, lmin = 1e30;
-            for (auto& q : c.sensor_grid.xyz) dmin = std::min(dmin, length(q - c.sensor_xyz));
-            for (auto& q : c.laser_grid.xyz) lmin = std::min(lmin, length(q - c.laser_xyz));
-            legs = dmin + lmin;
-        }
-        b.signal_end = c.t_start + static_cast<double>(t0 + (last + 1) * seg) * c.delta_t - legs;
-    }
+    if (last < K)
+        b.signal_end = c.t_start + static_cast<double>(t0 + (last + 1) * seg) * c.delta_t - shortest_device_legs(c);
     return b;
 }
 

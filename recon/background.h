@@ -43,6 +43,23 @@ namespace nlos::recon {
 // detector drift): segments within this of the lowest hold no signal.
 constexpr double kFloorDrift = 0.05;
 
+// Values tabulated per bin of wall-to-wall path (v[i] at path0 + i dt), read by linear
+// interpolation and held at the ends; empty: 1 everywhere.
+struct PathTable {
+    std::vector<float> v;
+    double path0 = 0, dt = 1;
+    bool empty() const { return v.empty(); }
+    double at(double path) const {
+        if (v.empty()) return 1.0;
+        const double u = (path - path0) / dt;
+        if (!(u > 0)) return v.front();
+        const std::size_t i = static_cast<std::size_t>(u);
+        if (i + 1 >= v.size()) return v.back();
+        const double f = u - static_cast<double>(i);
+        return (1 - f) * v[i] + f * v[i + 1];
+    }
+};
+
 struct Background {
     std::string mode = "none";  // "auto", "none" or "value"
     std::string estimate;       // auto: "plateau" or "tail fit" (empty: no floor found)
@@ -70,18 +87,8 @@ struct Background {
     // g is near 1 and the compensation is the plain t^4 kin; where they hold noise and smooth
     // light only (the far bins, a slow tail, the gaps between objects) it falls toward 0, so the
     // compensation cannot amplify them past the signal. Noiseless and non-count data keep 1.
-    std::vector<float> gain;
-    double gain_path0 = 0, gain_dt = 0;  // path of gain[0]'s bin centre and the step, metres
-    double gain_peak = 1;                // the largest gain over the live bins (1: no gain)
-    double gain_at(double path) const {
-        if (gain.empty()) return 1.0;
-        const double u = (path - gain_path0) / gain_dt;
-        if (!(u > 0)) return gain.front();
-        const std::size_t i = static_cast<std::size_t>(u);
-        if (i + 1 >= gain.size()) return gain.back();
-        const double f = u - static_cast<double>(i);
-        return (1 - f) * gain[i] + f * gain[i + 1];
-    }
+    PathTable gain;
+    double gain_peak = 1;  // the largest gain over the live bins (1: no gain)
     bool noisy() const { return mean > 0; }
     // floor[p], or 0 when there is none.
     float at(std::size_t p) const { return floor.empty() ? 0.0f : floor[p]; }

@@ -116,8 +116,6 @@ ConfocalCube prepare_cube(const Capture& c, const Params& p, const Grid3& g, Ext
     if (p.compensate_falloff && std::isfinite(bg.signal_end)) v.info["falloff_cap_path"] = bg.signal_end;
     if (p.compensate_falloff && !bg.gain.empty()) {
         cube.gain = bg.gain;
-        cube.gain_path0 = bg.gain_path0;
-        cube.gain_dt = bg.gain_dt;
         v.info["falloff_gain"] = "S / (S + N) of the data per path (background.falloff_gain)";
     }
     return cube;

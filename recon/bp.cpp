@@ -82,7 +82,7 @@ void backproject(const Capture& c, const Grid3& g, bool compensate_falloff, bool
         auto bits = [&](long k) -> std::uint64_t {
             if (k < 0 || k >= static_cast<long>(nt)) return 0;
             float h = c.H[static_cast<std::size_t>(k) * P + p] - (static_cast<std::size_t>(k) >= floor_from ? b : 0.0f);
-            if (gain) h *= static_cast<float>(gain->gain_at(off + static_cast<double>(k) * c.delta_t));
+            if (gain) h *= static_cast<float>(gain->gain.at(off + static_cast<double>(k) * c.delta_t));
             std::uint32_t u;
             std::memcpy(&u, &h, 4);
             return u;

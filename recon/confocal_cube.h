@@ -8,6 +8,7 @@
 
 #include "core/capture.h"
 #include "core/wall_frame.h"
+#include "recon/background.h"
 #include "recon/method.h"
 
 namespace nlos::recon {
@@ -24,17 +25,8 @@ struct ConfocalCube {
     double falloff_t(double t) const { return t < falloff_cap ? t : falloff_cap; }
     // The compensation's gain per wall-to-wall path (recon/background.h, Background::gain; empty:
     // 1): the methods multiply their falloff weight by falloff_gain(t).
-    std::vector<float> gain;
-    double gain_path0 = 0, gain_dt = 1;
-    double falloff_gain(double t) const {
-        if (gain.empty()) return 1.0;
-        const double u = (t - gain_path0) / gain_dt;
-        if (!(u > 0)) return gain.front();
-        const std::size_t i = static_cast<std::size_t>(u);
-        if (i + 1 >= gain.size()) return gain.back();
-        const double f = u - static_cast<double>(i);
-        return (1 - f) * gain[i] + f * gain[i + 1];
-    }
+    PathTable gain;
+    double falloff_gain(double t) const { return gain.at(t); }
     std::vector<float> data;  // [ix][iy][k]
     float* column(std::size_t ix, std::size_t iy) { return data.data() + (ix * ny + iy) * nt; }
     const float* column(std::size_t ix, std::size_t iy) const { return data.data() + (ix * ny + iy) * nt; }

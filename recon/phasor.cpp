@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/units.h"
+#include "recon/scan_pairs.h"
 
 namespace nlos::recon {
 
@@ -91,21 +92,12 @@ Vec3 source_position(const Capture& c, std::size_t laser) {
 
 namespace {
 
-// Shortest device legs (laser -> wall + wall -> sensor) when t includes them, else 0.
-double device_leg_offset(const Capture& c) {
-    if (!c.t_accounts_first_and_last_bounces) return 0;
-    double dmin = 1e30, lmin = 1e30;
-    for (auto& p : c.sensor_grid.xyz) dmin = std::min(dmin, length(p - c.sensor_xyz));
-    for (auto& p : c.laser_grid.xyz) lmin = std::min(lmin, length(p - c.laser_xyz));
-    return dmin + lmin;
-}
-
 struct BinRange {
     std::size_t k0 = 0, k1 = 0, n_fft = 0;
 };
 
 BinRange bins_in_window(const Capture& c, const PhasorPulse& pulse, const TimeWindow& w) {
-    double off = device_leg_offset(c);
+    double off = shortest_device_legs(c);
     BinRange r;
     r.k0 = 0;
     r.k1 = c.nt();

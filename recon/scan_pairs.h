@@ -16,5 +16,8 @@ PairIndex pair_of(const Capture& c, std::size_t p);
 // Path length outside the wall-to-wall legs for pair p: t_start, minus the device legs when the
 // capture's times include them. Wall-to-wall path of bin k's start = k * delta_t + path_offset.
 double path_offset(const Capture& c, std::size_t p);
+// The shortest laser leg plus the shortest sensor leg (device to wall) when the capture's times
+// include them, else 0: what turns its window into wall-to-wall path, to the earliest pair.
+double shortest_device_legs(const Capture& c);
 
 }  // namespace nlos::recon

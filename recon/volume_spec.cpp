@@ -3,6 +3,7 @@
 
 #include "core/error.h"
 #include "recon/method.h"
+#include "recon/scan_pairs.h"
 
 namespace nlos::recon {
 
@@ -103,15 +104,9 @@ Grid3 resolve_volume(const Capture& c, const VolumeSpec& s, std::size_t max_voxe
     // t/2 for non-confocal data with the wall legs removed (the hidden point is at most t/2 away
     // from the nearer wall point).
     double t0 = c.t_start, t1 = c.t_start + c.delta_t * c.nt();
-    if (c.t_accounts_first_and_last_bounces) {
-        // Remove the shortest device legs so the window is in wall-to-wall path length.
-        double dmin = 1e30;
-        for (auto& p : c.sensor_grid.xyz) dmin = std::min(dmin, length(p - c.sensor_xyz));
-        double lmin = 1e30;
-        for (auto& p : c.laser_grid.xyz) lmin = std::min(lmin, length(p - c.laser_xyz));
-        t0 -= dmin + lmin;
-        t1 -= dmin + lmin;
-    }
+    // The shortest device legs removed, so the window is in wall-to-wall path length.
+    t0 -= shortest_device_legs(c);
+    t1 -= shortest_device_legs(c);
     double vz = std::isnan(s.voxel_z) ? 0.5 * c.delta_t : s.voxel_z;
     if (!(vz > 0)) throw InputError("--voxel-z", "depth voxel size must be positive");
     double z0 = std::isnan(s.z_min) ? std::max(0.5 * t0, vz) : s.z_min;

@@ -254,7 +254,7 @@ TEST_CASE("the falloff gain follows the data's signal-to-noise ratio", "[backgro
     std::vector<double> truth;
     Capture c = real_like(o, truth);
     Background bg = estimate_background(c, "auto");
-    REQUIRE(bg.gain.size() == c.nt());
+    REQUIRE(bg.gain.v.size() == c.nt());
     // The return's bins: the round trips from the wall's points to the target (plus the pulse).
     double near = 1e9, far = 0;
     for (const Vec3& x : c.sensor_grid.xyz) {
@@ -264,13 +264,13 @@ TEST_CASE("the falloff gain follows the data's signal-to-noise ratio", "[backgro
     double in_max = 0, out_max = 0, in_mean = 0;
     std::size_t n_in = 0;
     for (std::size_t k = o.zeroed + 10; k < c.nt(); ++k) {
-        const double path = bg.gain_path0 + k * bg.gain_dt;
+        const double path = bg.gain.path0 + k * bg.gain.dt;
         if (path > near + 0.03 && path < 0.5 * (near + far)) {
-            in_max = std::max(in_max, double(bg.gain[k]));
-            in_mean += bg.gain[k];
+            in_max = std::max(in_max, double(bg.gain.v[k]));
+            in_mean += bg.gain.v[k];
             ++n_in;
         } else if (path > far + 0.15) {
-            out_max = std::max(out_max, double(bg.gain[k]));
+            out_max = std::max(out_max, double(bg.gain.v[k]));
         }
     }
     in_mean /= n_in;

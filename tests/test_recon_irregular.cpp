@@ -61,6 +61,25 @@ std::string input_error(const Capture& c, const Params& p) {
     return "";
 }
 
+// The spectral engine's volume `a` and the direct sum's `b` of the same capture: the two are
+// discretisations of one integral (README states they differ by up to 7.6 %, normalised l2, over a
+// 48-sample wall), in the same units (their least-squares scale within 2 % of 1).
+void check_same_volume(const Volume& a, const Volume& b) {
+    REQUIRE(a.data.size() == b.data.size());
+    double ab = 0, bb = 0, aa = 0;
+    for (std::size_t i = 0; i < a.data.size(); ++i) {
+        ab += double(a.data[i]) * b.data[i];
+        bb += double(b.data[i]) * b.data[i];
+        aa += double(a.data[i]) * a.data[i];
+    }
+    const double scale = ab / bb;
+    double d2 = 0;
+    for (std::size_t i = 0; i < a.data.size(); ++i) d2 += std::pow(a.data[i] - scale * b.data[i], 2);
+    INFO("scale " << scale << ", difference " << std::sqrt(d2 / aa));
+    CHECK(std::abs(scale - 1) < 0.02);
+    CHECK(std::sqrt(d2 / aa) < 0.076);
+}
+
 const Vec3 kTarget(0.06, -0.04, 0.5);
 
 // `n` random paired spots on the plane z = 0 within 1 m x 1 m: laser i and sensor i 0.25 m apart.
@@ -110,19 +129,7 @@ TEST_CASE("rsd --direct on a lattice equals the spectral engine", "[irregular][r
         p.direct = true;
         const Volume b = find_method("rsd").run(c, p);
         INFO(scan);
-        REQUIRE(a.data.size() == b.data.size());
-        double ab = 0, bb = 0, aa = 0;
-        for (std::size_t i = 0; i < a.data.size(); ++i) {
-            ab += double(a.data[i]) * b.data[i];
-            bb += double(b.data[i]) * b.data[i];
-            aa += double(a.data[i]) * a.data[i];
-        }
-        const double scale = ab / bb;  // least-squares factor: the two carry the same units
-        double d2 = 0;
-        for (std::size_t i = 0; i < a.data.size(); ++i) d2 += std::pow(a.data[i] - scale * b.data[i], 2);
-        INFO("scale " << scale << ", difference " << std::sqrt(d2 / aa));
-        CHECK(std::abs(scale - 1) < 0.02);
-        CHECK(std::sqrt(d2 / aa) < 0.076);
+        check_same_volume(a, b);
         CHECK(b.info["engine"].get<std::string>().find("backprojection") != std::string::npos);
         check_within_voxel(b, Vec3(0.05, -0.08, 0.6), scan);
     }
@@ -153,19 +160,7 @@ TEST_CASE("rsd --direct on a Fourier-domain capture equals the spectral engine",
     const Volume a = find_method("rsd").run(c, p);
     p.direct = true;
     const Volume b = find_method("rsd").run(c, p);
-    REQUIRE(a.data.size() == b.data.size());
-    double ab = 0, bb = 0, aa = 0;
-    for (std::size_t i = 0; i < a.data.size(); ++i) {
-        ab += double(a.data[i]) * b.data[i];
-        bb += double(b.data[i]) * b.data[i];
-        aa += double(a.data[i]) * a.data[i];
-    }
-    const double scale = ab / bb;
-    double d2 = 0;
-    for (std::size_t i = 0; i < a.data.size(); ++i) d2 += std::pow(a.data[i] - scale * b.data[i], 2);
-    INFO("scale " << scale << ", difference " << std::sqrt(d2 / aa));
-    CHECK(std::abs(scale - 1) < 0.02);
-    CHECK(std::sqrt(d2 / aa) < 0.076);
+    check_same_volume(a, b);
     check_within_voxel(b, Vec3(0.05, -0.08, 0.6), "F_ direct");
 }
 
