@@ -1,5 +1,6 @@
 #include "core/threads.h"
 
+#include "core/error.h"
 #include "core/fft.h"
 
 namespace nlos {
@@ -12,6 +13,10 @@ ThreadLimit::ThreadLimit(int threads) : threads_(threads > 0 ? threads : 0) {
 }
 
 ThreadLimit::~ThreadLimit() { fft_init_threads(previous_fft_threads_); }
+
+void check_thread_count(int threads) {
+    if (threads < 0) throw InputError("--threads", "must be >= 0");
+}
 
 std::size_t thread_slots() { return static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()); }
 

@@ -19,7 +19,7 @@ namespace nlos {
 
 class ThreadLimit {
 public:
-    // threads < 0 counts as 0 (callers reject negative counts with their own message first).
+    // threads < 0 counts as 0 (callers reject negative counts first: check_thread_count).
     explicit ThreadLimit(int threads);
     ~ThreadLimit();
     ThreadLimit(const ThreadLimit&) = delete;
@@ -40,6 +40,10 @@ private:
     int previous_fft_threads_ = 0;
     std::unique_ptr<tbb::global_control> tbb_;
 };
+
+// The one check of a thread count given by a user (--threads, threads=): InputError("--threads",
+// "must be >= 0") for a negative count.
+void check_thread_count(int threads);
 
 // Slots for per-thread state of code running here: the current arena's concurrency, the bound of
 // tbb::this_task_arena::current_thread_index().

@@ -551,8 +551,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
 }  // namespace
 
 Volume run_rsd(const Capture& c, const Params& p, const RsdOptions& o) {
-    if (p.threads < 0) throw InputError("--threads", "must be >= 0");
-    const ThreadLimit limit(p.threads);
+    const ThreadLimit limit(p.threads);  // p.threads checked by the method table (registry.cpp)
     // Off the lattice (lists, irregular or non-planar walls, paired spots), or with --direct: the
     // same camera summed directly over the measured points (recon/phasor_bp.h).
     const std::string off = off_lattice_reason(c);

@@ -1,179 +1,162 @@
 // nlos._recon: `nlos recon` (apps/cmd_recon.cpp) as a function from a capture to a volume. Every
 // option of `nlos recon --help` is a keyword of the same name (dashes as underscores; -o is
-// `output`), the capture and --method are the positional arguments.
+// `output`), the capture and --method are the positional arguments. Both the keywords and the run
+// come from the library (recon/recon_job.h: recon_options() and ReconJob); this file converts.
 #include <algorithm>
 #include <cmath>
 
-#include "core/atomic_file.h"
 #include "core/fft.h"
-#include "core/image.h"
 #include "core/threads.h"
 #include "python/src/bindings.h"
 #include "python/src/call.h"
 #include "recon/method.h"
-#include "recon/rsd_movie.h"
+#include "recon/recon_job.h"
 
 namespace nlos::pyglue {
 
 namespace {
 
+using recon::OptionPlace;
+using recon::OptionType;
+using recon::ReconJob;
+using recon::ReconOption;
+
 // The keywords, in `nlos recon --help` order.
-const std::vector<std::string>& parameter_names() {
-    static const std::vector<std::string> n = {"output",
-                                               "png",
-                                               "exr",
-                                               "threads",
-                                               "quiet",
-                                               "x_min",
-                                               "x_max",
-                                               "y_min",
-                                               "y_max",
-                                               "z_min",
-                                               "z_max",
-                                               "voxel",
-                                               "voxel_z",
-                                               "nx",
-                                               "ny",
-                                               "nz",
-                                               "wavelength",
-                                               "allow_aliasing",
-                                               "cycles",
-                                               "spectrum_threshold",
-                                               "perspective_alpha",
-                                               "sections",
-                                               "frames",
-                                               "frequency_block",
-                                               "snr",
-                                               "filter",
-                                               "log_sigma",
-                                               "midpoint",
-                                               "direct",
-                                               "background",
-                                               "compensate_falloff",
-                                               "max_memory",
-                                               "bin_width_ps",
-                                               "half_width",
-                                               "downsample_t",
-                                               "max_bins",
-                                               "skip_bins"};
+std::vector<std::string> parameter_names() {
+    std::vector<std::string> n;
+    for (const ReconOption& o : recon::recon_options())
+        if (o.place != OptionPlace::Positional) n.push_back(o.keyword());
     return n;
 }
 
-py::object recon(py::object capture, const std::string& method, py::dict kwargs, py::object progress) {
+// The job recon() starts from: the library's defaults, quiet (a Python call prints no progress
+// unless asked).
+ReconJob python_defaults() {
+    ReconJob job;
+    job.p.quiet = true;
+    return job;
+}
+
+// One declaration read as a keyword into its field of `job` (the field's value is the default).
+void read_keyword(Kwargs& k, py::dict& kwargs, const ReconOption& o, ReconJob& job) {
+    const std::string kw = o.keyword();
+    std::visit(
+        [&](auto get) {
+            auto& f = get(job);
+            using V = std::decay_t<decltype(f)>;
+            if constexpr (std::is_same_v<V, std::string>) {
+                if (o.type == OptionType::Path) {
+                    if (k.has(kw)) f = fspath(kwargs[py::str(kw)], "recon(): " + kw);
+                    return;
+                }
+                // A number is taken too, spelled as the CLI would get it.
+                if (o.type == OptionType::TextOrNumber && k.has(kw) && !py::isinstance<py::str>(kwargs[py::str(kw)]))
+                    kwargs[py::str(kw)] = py::str(py::repr(kwargs[py::str(kw)]));
+                f = k.string(kw, f);
+            } else if constexpr (std::is_same_v<V, bool>) {
+                f = k.boolean(kw, f);
+            } else if constexpr (std::is_same_v<V, int>) {
+                f = static_cast<int>(k.integer(kw, f));
+            } else if constexpr (std::is_same_v<V, std::size_t>) {
+                f = static_cast<std::size_t>(k.integer(kw, static_cast<long long>(f), o.min));
+            } else {
+                const bool may_be_auto = o.type == OptionType::NumberOrAuto || o.type == OptionType::PositiveOrAuto;
+                f = k.number(kw, f, may_be_auto);
+            }
+        },
+        o.field);
+}
+
+// The keywords as a job (TypeError for an unknown keyword); `mat_given`: a .mat option was passed.
+ReconJob parse_keywords(const std::string& method, py::dict kwargs, bool& mat_given) {
     Kwargs k(kwargs, "recon()");
-    recon::Params p;
-    p.method = method;
-    const recon::Params d;
-    // Accept --background as a number too (counts per bin), spelled as the CLI would get it.
-    if (kwargs.contains("background") && !py::isinstance<py::str>(kwargs["background"]) &&
-        !kwargs["background"].is_none())
-        kwargs["background"] = py::str(py::repr(kwargs["background"]));
-    p.threads = static_cast<int>(k.integer("threads", 0));
-    p.quiet = k.boolean("quiet", true);
-    auto& v = p.volume;
-    v.x_min = k.number("x_min", v.x_min, true);
-    v.x_max = k.number("x_max", v.x_max, true);
-    v.y_min = k.number("y_min", v.y_min, true);
-    v.y_max = k.number("y_max", v.y_max, true);
-    v.z_min = k.number("z_min", v.z_min, true);
-    v.z_max = k.number("z_max", v.z_max, true);
-    v.voxel = k.number("voxel", v.voxel, true);
-    v.voxel_z = k.number("voxel_z", v.voxel_z, true);
-    v.nx = static_cast<std::size_t>(k.integer("nx", 0, 0));
-    v.ny = static_cast<std::size_t>(k.integer("ny", 0, 0));
-    v.nz = static_cast<std::size_t>(k.integer("nz", 0, 0));
-    p.wavelength = k.number("wavelength", d.wavelength, true);
-    p.allow_aliasing = k.boolean("allow_aliasing", d.allow_aliasing);
-    p.cycles = k.number("cycles", d.cycles);
-    p.spectrum_threshold = k.number("spectrum_threshold", d.spectrum_threshold);
-    p.perspective_alpha = k.number("perspective_alpha", d.perspective_alpha);
-    p.sections = static_cast<int>(k.integer("sections", d.sections));
-    p.frames = static_cast<int>(k.integer("frames", d.frames));
-    p.frequency_block = static_cast<int>(k.integer("frequency_block", d.frequency_block));
-    p.snr = k.number("snr", d.snr, true);
-    p.filter = k.string("filter", d.filter);
-    p.log_sigma = k.number("log_sigma", d.log_sigma, true);
-    p.midpoint = k.boolean("midpoint", d.midpoint);
-    p.direct = k.boolean("direct", d.direct);
-    p.background = k.string("background", d.background);
-    p.compensate_falloff = k.boolean("compensate_falloff", d.compensate_falloff);
-    const double max_memory_gib = k.number("max_memory", 0);
-    MatReadOptions mat;
-    const bool mat_given = k.has("bin_width_ps") || k.has("half_width") || k.has("downsample_t") || k.has("max_bins");
-    mat.bin_width_ps = k.number("bin_width_ps", mat.bin_width_ps);
-    mat.half_width = k.number("half_width", mat.half_width);
-    mat.downsample_t = static_cast<std::size_t>(k.integer("downsample_t", 1, 1));
-    mat.max_bins = static_cast<std::size_t>(k.integer("max_bins", 0, 0));
-    const std::size_t skip_bins = static_cast<std::size_t>(k.integer("skip_bins", 0, 0));
-    const std::string output = k.has("output") ? fspath(kwargs["output"], "recon(): output") : "";
-    const std::string png = k.has("png") ? fspath(kwargs["png"], "recon(): png") : "";
-    const std::string exr = k.has("exr") ? fspath(kwargs["exr"], "recon(): exr") : "";
+    ReconJob job = python_defaults();
+    job.p.method = method;
+    mat_given = false;
+    for (const ReconOption& o : recon::recon_options()) {
+        if (o.place == OptionPlace::Positional) continue;
+        read_keyword(k, kwargs, o, job);
+        if (o.mat && k.has(o.keyword())) mat_given = true;
+    }
     k.finish();
+    return job;
+}
+
+py::object recon(py::object capture, const std::string& method, py::dict kwargs, py::object progress,
+                 std::vector<std::string>& paths) {
+    bool mat_given = false;
+    ReconJob job = parse_keywords(method, kwargs, mat_given);
+    for (const std::string& f : job.output_files()) paths.push_back(f);
 
     // The capture: a path is read as the CLI reads it (with the .mat options); a Capture is used in
     // place, and copied only when skip_bins must zero bins of it.
     py::object cap_obj;
     if (py::isinstance<CaptureObj>(capture)) {
-        if (mat_given)
-            throw InputError("--bin-width-ps",
-                             "the .mat options (bin_width_ps, half_width, downsample_t, max_bins) apply when recon "
-                             "reads a file: pass a path, or give them to read_capture()");
+        if (mat_given) recon::throw_mat_options_need_a_file(true, "pass a path, or give them to read_capture()");
         cap_obj = capture;
     } else {
-        cap_obj = read_capture_impl(fspath(capture, "recon: capture"), mat);
+        cap_obj = read_capture_impl(fspath(capture, "recon: capture"), job.mat);
     }
     CaptureObj& co = cap_obj.cast<CaptureObj&>();
-    const std::string input = co.path;
-    mat = co.mat;
-
-    // apps/cmd_recon.cpp's checks and steps, in its order.
-    const recon::MethodInfo& m = recon::find_method(p.method);
-    if (p.threads < 0) throw InputError("--threads", "must be >= 0");
-    if (max_memory_gib < 0) throw InputError("--max-memory", "must be >= 0");
-    p.max_memory_bytes = max_memory_gib * 1024.0 * 1024.0 * 1024.0;
-    if (!output.empty()) check_output_path(output);
-    if (!png.empty()) check_output_path(png + "_front.png");
-    if (!exr.empty()) check_output_path(exr + "_front.exr");
+    job.input = co.path;
+    job.mat = co.mat;
+    const recon::MethodInfo& m = job.check();
     const Capture* c = co.c.get();
-    Capture skipped;
-    if (skip_bins > 0) {
-        if (is_fourier(c->h_format)) throw InputError("--skip-bins", "a Fourier-domain capture has no time bins");
-        if (skip_bins >= c->nt())
-            throw InputError("--skip-bins", "would zero all " + std::to_string(c->nt()) + " bins");
-    }
-    p.input_path = input;
+    job.check_capture(*c);
     auto vo = std::make_shared<VolumeObj>();
     *vo->v = run_call(
         [&] {
-            const ThreadLimit limit(p.threads);
+            const ThreadLimit limit(job.p.threads);
             const FftPolicy& fft = fft_policy();
-            if (skip_bins > 0) {
+            Capture skipped;
+            if (job.skip_bins > 0) {
                 skipped = *c;
-                std::fill(skipped.H.begin(), skipped.H.begin() + skip_bins * skipped.spatial_size(), 0.0f);
+                job.skip(skipped);
                 c = &skipped;
             }
-            const double planning0 = fft_planning_seconds();
-            Volume vol = m.run(*c, p);
-            vol.info["input"] = input;
-            vol.info["fft_planner"] = fft.planner;
-            vol.info["fft_wisdom_file"] = fft.wisdom_file;
-            // This call's planning time (the CLI's process makes one call, so its figure is the same).
-            vol.info["fft_planning_seconds"] = fft_planning_seconds() - planning0;
-            vol.info["input_preparation"] = {{"skip_bins", skip_bins},
-                                             {"mat_bin_width_ps", mat.bin_width_ps},
-                                             {"mat_downsample_t", mat.downsample_t},
-                                             {"mat_max_bins", mat.max_bins},
-                                             {"mat_half_width", mat.half_width}};
+            Volume vol = job.run(m, *c, fft);
             throw_if_cancelled();
-            if (!output.empty()) {
+            {
                 std::lock_guard<std::mutex> io(hdf5_mutex());
-                write_volume(output, vol);
+                job.write_volume_file(vol);
             }
-            recon::write_recon_images(vol, png, exr);
+            job.write_views(vol);
             return vol;
         },
         progress);
     return py::cast(vo);
+}
+
+// The declarations as Python sees them (for the tests and the docs): keyword, flag, type, unit,
+// the CLI's and recon()'s defaults (as the help quotes them), help.
+py::list option_table() {
+    static const char* const types[] = {"path",    "text",   "text_or_number", "flag",           "boolean",
+                                        "integer", "count",  "number",         "number_or_auto", "positive_or_auto"};
+    const ReconJob cli, py_job = python_defaults();
+    py::list out;
+    for (const ReconOption& o : recon::recon_options()) {
+        py::dict d;
+        d["keyword"] = o.place == OptionPlace::Positional ? py::object(py::none()) : py::object(py::str(o.keyword()));
+        d["flag"] = o.flags;
+        d["type"] = types[static_cast<int>(o.type)];
+        d["unit"] = o.unit;
+        d["default"] = recon::option_value_text(o, cli);
+        d["python_default"] = recon::option_value_text(o, py_job);
+        d["help"] = o.help;
+        d["mat"] = o.mat;
+        out.append(d);
+    }
+    return out;
+}
+
+// What recon() would run with for these keywords: keyword -> the value as the help quotes it.
+py::dict parsed_keywords(const std::string& method, py::dict kwargs) {
+    bool mat_given = false;
+    const ReconJob job = parse_keywords(method, kwargs, mat_given);
+    py::dict d;
+    for (const ReconOption& o : recon::recon_options())
+        if (o.place != OptionPlace::Positional) d[py::str(o.keyword())] = recon::option_value_text(o, job);
+    return d;
 }
 
 }  // namespace
@@ -184,13 +167,7 @@ void bind_recon(py::module_& m) {
         [](py::object capture, const std::string& method, py::dict kwargs, py::object progress) {
             std::vector<std::string> paths;
             if (!py::isinstance<CaptureObj>(capture)) paths.push_back(fspath(capture, "recon: capture"));
-            if (kwargs.contains("output") && !kwargs["output"].is_none())
-                paths.push_back(fspath(kwargs["output"], "recon(): output"));
-            if (kwargs.contains("png") && !kwargs["png"].is_none())
-                paths.push_back(fspath(kwargs["png"], "recon(): png") + "_front.png");
-            if (kwargs.contains("exr") && !kwargs["exr"].is_none())
-                paths.push_back(fspath(kwargs["exr"], "recon(): exr") + "_front.exr");
-            return guarded(paths, [&] { return recon(capture, method, kwargs, progress); });
+            return guarded(paths, [&] { return recon(capture, method, kwargs, progress, paths); });
         },
         py::arg("capture"), py::arg("method"), py::arg("kwargs"), py::arg("progress"),
         "Internal: nlos.recon() (see there).");
@@ -205,6 +182,10 @@ void bind_recon(py::module_& m) {
     m.def(
         "recon_parameters", [] { return parameter_names(); },
         "The keywords nlos.recon() takes: every option of `nlos recon --help`, dashes as underscores.");
+    m.def("_recon_options", option_table,
+          "Internal: the declaration of every parameter of nlos.recon() / `nlos recon` (recon/recon_job.h).");
+    m.def("_recon_parse", parsed_keywords, py::arg("method"), py::arg("kwargs"),
+          "Internal: the parameters recon() would run with for these keywords (values as the help quotes them).");
 }
 
 }  // namespace nlos::pyglue

@@ -3,6 +3,7 @@
 
 #include "core/atomic_file.h"
 #include "core/config.h"
+#include "core/threads.h"
 #include "python/src/bindings.h"
 #include "python/src/call.h"
 #include "render/config.h"
@@ -19,7 +20,7 @@ py::object render(py::object config_json, py::object config_path, const std::str
     std::string out = output.is_none() ? "" : output.cast<std::string>();
     if (!path.empty()) paths.push_back(path);
     if (!out.empty()) paths.push_back(out);
-    if (threads < 0) throw InputError("--threads", "must be >= 0");
+    check_thread_count(threads);
     if (seed < -1) throw InputError("--seed", "must be >= 0");
     return guarded(paths, [&]() -> py::object {
         // apps/cmd_render.cpp's steps: the config (load_render_config, or a dict parsed the same way),
