@@ -26,6 +26,8 @@ struct VolumeSpec {
     std::size_t nx = 0, ny = 0, nz = 0;  // override counts (0: from extent / voxel)
 };
 
+// Every field a user sets is declared once in recon_options() (recon/recon_job.cpp): its flag,
+// help and default there generate `nlos recon`'s option and nlos.recon()'s keyword.
 struct Params {
     std::string method;
     VolumeSpec volume;

@@ -8,21 +8,14 @@
 #include "core/progress.h"
 #include "core/units.h"
 #include "recon/square_resampler.h"
+#include "recon/wavelength.h"
 
 namespace nlos::recon {
 
 double pf_wavelength(double requested, double spacing, double dt, bool allow_aliasing) {
-    if (std::isnan(requested)) return std::max(4.0 * spacing, 4.0 * dt);
-    if (!(requested > 0) || !std::isfinite(requested))
-        throw InputError("--wavelength", "must be a positive number of metres");
-    if (!allow_aliasing && !(requested >= 2.0 * spacing))
-        throw InputError("--wavelength", "phasor-field wavelength " + std::to_string(requested) +
-                                             " m is below twice the wall spacing (" + std::to_string(2 * spacing) +
-                                             " m): it would alias (--allow-aliasing to reconstruct anyway)");
-    if (!(requested >= 2.0 * dt))
-        throw InputError("--wavelength", "phasor-field wavelength " + std::to_string(requested) +
-                                             " m is below two time bins (" + std::to_string(2 * dt) + " m)");
-    return requested;
+    const WavelengthRule rule{"phasor-field wavelength", "it would alias", 0, 2.0 * dt};
+    return resolve_wavelength(requested, spacing, allow_aliasing, rule,
+                              [&] { return std::max(4.0 * spacing, 4.0 * dt); });
 }
 
 NativeVolume pf_lct_reconstruct(const ConfocalCube& cube, const PfLctOptions& o, nlohmann::json& info) {

@@ -16,8 +16,9 @@
 
 namespace nlos::recon {
 
-// Resolves the wavelength: auto (NaN) = 4 x the wall spacing; InputError when an explicit value
-// is below twice the spacing or below two bins (aliased).
+// Resolves the wavelength (recon/wavelength.h): auto (NaN) = 4 x the wall spacing or 4 bins,
+// whichever is longer; InputError when an explicit value is below twice the spacing or below two
+// bins (aliased).
 double pf_wavelength(double requested, double spacing, double dt, bool allow_aliasing = false);
 
 struct PfLctOptions {

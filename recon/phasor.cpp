@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "recon/scan_pairs.h"
+#include "recon/wavelength.h"
 
 namespace nlos::recon {
 
@@ -24,36 +25,35 @@ double PhasorPulse::half_band(double threshold) const {
     return std::sqrt(-2.0 * std::log(t)) / sigma;
 }
 
+namespace {
+// The RSD cameras' wavelength: within a rounding of twice the spacing, no limit from the bins.
+const WavelengthRule kRsdWavelength{"central wavelength", "the wall cannot sample it", 1e-9, 0};
+}  // namespace
+
 PhasorPulse make_pulse(const Capture& c, const Params& p, double gain_peak) {
     double h = wall_spacing(c);
     PhasorPulse pulse;
     if (!(p.cycles > 0) || !std::isfinite(p.cycles)) throw InputError("--cycles", "must be a positive number");
     if (!(p.spectrum_threshold > 0 && p.spectrum_threshold < 1))
         throw InputError("--spectrum-threshold", "must lie in (0, 1)");
-    if (std::isnan(p.wavelength)) {
+    // The automatic wavelength: 4x the spacing (longer on noisy data), raised when the bin width
+    // must also resolve the pulse (Sec. 2.2): the band's upper edge Omega_c + sqrt(-2 ln thr) / sigma
+    // is kept below 95% of the Nyquist frequency pi / dt.
+    auto automatic = [&] {
         pulse.noise_factor = 1.0 + 0.5 * std::clamp((0.2 - gain_peak) / 0.1, 0.0, 1.0);
-        pulse.wavelength = 4.0 * h * pulse.noise_factor;
-        // The bin width must also resolve the pulse (Sec. 2.2): keep the band's upper edge
-        // Omega_c + sqrt(-2 ln thr) / sigma below 95% of the Nyquist frequency pi / dt.
+        double lambda = 4.0 * h * pulse.noise_factor;
         if (!is_fourier(c.h_format) && c.delta_t > 0) {
             double lam_t =
                 c.delta_t * (2.0 + 6.0 * std::sqrt(-2.0 * std::log(p.spectrum_threshold)) / (kPi * p.cycles)) / 0.95;
-            if (lam_t > pulse.wavelength) {
-                pulse.wavelength = lam_t;
+            if (lam_t > lambda) {
+                lambda = lam_t;
                 pulse.limited_by_bin_width = true;
             }
         }
-    } else {
-        if (!(p.wavelength > 0) || !std::isfinite(p.wavelength))
-            throw InputError("--wavelength", "must be a positive number of metres");
-        if (!p.allow_aliasing && !(p.wavelength >= 2.0 * h * (1 - 1e-9)))
-            throw InputError("--wavelength", "central wavelength " + std::to_string(p.wavelength) +
-                                                 " m is below twice the wall spacing (" + std::to_string(2 * h) +
-                                                 " m): the wall cannot sample it (--allow-aliasing to "
-                                                 "reconstruct anyway)");
-        pulse.wavelength = p.wavelength;
-        pulse.undersampled = !(p.wavelength >= 2.0 * h * (1 - 1e-9));
-    }
+        return lambda;
+    };
+    pulse.wavelength = resolve_wavelength(p.wavelength, h, p.allow_aliasing, kRsdWavelength, automatic);
+    pulse.undersampled = !std::isnan(p.wavelength) && below_sampling_limit(p.wavelength, h, kRsdWavelength);
     pulse.cycles = p.cycles;
     pulse.sigma = p.cycles * pulse.wavelength / 6.0;
     return pulse;
