@@ -84,8 +84,8 @@ std::string ReconJob::summary(const Volume& v, double seconds) const {
                                         : "?";
     std::ostringstream s;
     s << "recon: " << p.method << ", " << v.nx() << " x " << v.ny() << " x " << v.nz() << " voxels" << frames << ", "
-      << format_seconds(seconds) << " (method " << method_time << "), peak memory "
-      << format_bytes(peak_memory_bytes()) << " -> " << output << "\n";
+      << format_seconds(seconds) << " (method " << method_time << "), peak memory " << format_bytes(peak_memory_bytes())
+      << " -> " << output << "\n";
     return s.str();
 }
 
@@ -123,7 +123,9 @@ ReconOption opt(std::string flags, std::string unit, OptionType type, JobFieldRe
     return o;
 }
 
+// clang-format off
 #define NLOS_FIELD(expr) (+[](ReconJob& j) -> auto& { return j.expr; })
+// clang-format on
 
 // The run's files and the options every method reads.
 void add_run_options(std::vector<ReconOption>& t) {
@@ -147,10 +149,12 @@ void add_volume_options(std::vector<ReconOption>& t) {
     using T = OptionType;
     t.push_back(opt("--x-min", "m", T::NumberOrAuto, NLOS_FIELD(p.volume.x_min),
                     "Volume x range start, m [default: auto, the wall's extent]"));
-    t.push_back(opt("--x-max", "m", T::NumberOrAuto, NLOS_FIELD(p.volume.x_max), "Volume x range end, m [default: auto]"));
-    t.push_back(opt("--y-min", "m", T::NumberOrAuto, NLOS_FIELD(p.volume.y_min),
-                    "Volume y range start, m [default: auto]"));
-    t.push_back(opt("--y-max", "m", T::NumberOrAuto, NLOS_FIELD(p.volume.y_max), "Volume y range end, m [default: auto]"));
+    t.push_back(
+        opt("--x-max", "m", T::NumberOrAuto, NLOS_FIELD(p.volume.x_max), "Volume x range end, m [default: auto]"));
+    t.push_back(
+        opt("--y-min", "m", T::NumberOrAuto, NLOS_FIELD(p.volume.y_min), "Volume y range start, m [default: auto]"));
+    t.push_back(
+        opt("--y-max", "m", T::NumberOrAuto, NLOS_FIELD(p.volume.y_max), "Volume y range end, m [default: auto]"));
     t.push_back(opt("--z-min", "m", T::NumberOrAuto, NLOS_FIELD(p.volume.z_min),
                     "Volume depth start, m [default: auto, from the time window]"));
     t.push_back(opt("--z-max", "m", T::NumberOrAuto, NLOS_FIELD(p.volume.z_max),
@@ -264,9 +268,12 @@ std::string option_value_text(const ReconOption& o, const ReconJob& job) {
         [&](auto get) -> std::string {
             const auto& v = get(j);
             using V = std::decay_t<decltype(v)>;
-            if constexpr (std::is_same_v<V, std::string>) return v;
-            else if constexpr (std::is_same_v<V, bool>) return v ? "true" : "false";
-            else return help_number(static_cast<double>(v));
+            if constexpr (std::is_same_v<V, std::string>)
+                return v;
+            else if constexpr (std::is_same_v<V, bool>)
+                return v ? "true" : "false";
+            else
+                return help_number(static_cast<double>(v));
         },
         o.field);
 }

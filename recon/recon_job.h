@@ -19,12 +19,12 @@
 namespace nlos::recon {
 
 struct ReconJob {
-    std::string input;                    // the capture file ("" when the caller holds the capture)
-    std::string output, png, exr;         // the volume file and the view prefixes ("": none)
-    Params p;                             // the method's parameters (Params::method included)
-    MatReadOptions mat;                   // how a .mat capture is read (recorded for any capture)
-    std::size_t skip_bins = 0;            // the first bins zeroed before any method sees them
-    double max_memory_gib = 0;            // --max-memory as given (GiB; 0: the available memory)
+    std::string input;             // the capture file ("" when the caller holds the capture)
+    std::string output, png, exr;  // the volume file and the view prefixes ("": none)
+    Params p;                      // the method's parameters (Params::method included)
+    MatReadOptions mat;            // how a .mat capture is read (recorded for any capture)
+    std::size_t skip_bins = 0;     // the first bins zeroed before any method sees them
+    double max_memory_gib = 0;     // --max-memory as given (GiB; 0: the available memory)
 
     // The checks that need no capture, in this order: the method's name, --threads, --max-memory
     // (converted to p.max_memory_bytes), then the output paths. Sets p.input_path to `input`.
@@ -70,8 +70,8 @@ enum class OptionType {
 // Where the option's value lives in a ReconJob (one accessor of the field's type).
 template <class T>
 using JobField = T& (*)(ReconJob&);
-using JobFieldRef = std::variant<JobField<std::string>, JobField<bool>, JobField<int>, JobField<std::size_t>,
-                                 JobField<double>>;
+using JobFieldRef =
+    std::variant<JobField<std::string>, JobField<bool>, JobField<int>, JobField<std::size_t>, JobField<double>>;
 
 enum class OptionPlace {
     Positional,  // CLI: a positional argument; Python: a positional argument of recon()
@@ -86,7 +86,7 @@ struct ReconOption {
     JobFieldRef field;
     std::string help;  // the help text of `nlos recon --help`, defaults included
     OptionPlace place = OptionPlace::Optional;
-    bool mat = false;  // a .mat reading option (applies when the capture is read from a file)
+    bool mat = false;   // a .mat reading option (applies when the capture is read from a file)
     long long min = 0;  // Count: the least value accepted
 
     std::string name() const;     // the long flag without dashes: "output", "x-min"

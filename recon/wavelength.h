@@ -12,10 +12,10 @@
 namespace nlos::recon {
 
 struct WavelengthRule {
-    const char* what;        // how the refusal names it: "central wavelength", "phasor-field wavelength"
-    const char* aliasing;    // what an aliased one would do: "the wall cannot sample it", "it would alias"
-    double tolerance = 0;    // relative slack on twice the spacing
-    double min_path = 0;     // metres; a given wavelength below it is refused ("below two time bins")
+    const char* what;      // how the refusal names it: "central wavelength", "phasor-field wavelength"
+    const char* aliasing;  // what an aliased one would do: "the wall cannot sample it", "it would alias"
+    double tolerance = 0;  // relative slack on twice the spacing
+    double min_path = 0;   // metres; a given wavelength below it is refused ("below two time bins")
 };
 
 // `requested` NaN: auto_default() (the method's automatic wavelength); otherwise `requested`,

@@ -25,14 +25,11 @@ void RenderJob::load(const std::string& path, const std::optional<std::string>& 
     cfg = parse_render_config(j, path, std::filesystem::path(path).parent_path().string());
 }
 
-void RenderJob::parse(const std::string& json_text, const std::string& name,
-                      const std::optional<std::string>& scene) {
+void RenderJob::parse(const std::string& json_text, const std::string& name, const std::optional<std::string>& scene) {
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(json_text);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw InputError(name, std::string("not JSON: ") + e.what());
-    }
+    } catch (const nlohmann::json::parse_error& e) { throw InputError(name, std::string("not JSON: ") + e.what()); }
     if (scene) {
         if (!j.is_object()) throw InputError(name, "config must be a JSON object");
         j["scene"] = *scene;

@@ -14,8 +14,8 @@ namespace nlos::render {
 
 struct RenderJob {
     RenderConfig cfg;
-    std::string output;   // the capture file ("": none; the CLI takes the config's "output")
-    long long seed = -1;  // -1: the config's render.seed
+    std::string output;       // the capture file ("": none; the CLI takes the config's "output")
+    long long seed = -1;      // -1: the config's render.seed
     RenderRun run{0, false};  // threads (0: all cores), quiet (progress shown unless set)
 
     // --threads and --seed (InputError naming the flag for a negative count).

@@ -130,8 +130,8 @@ py::object recon(py::object capture, const std::string& method, py::dict kwargs,
 // The declarations as Python sees them (for the tests and the docs): keyword, flag, type, unit,
 // the CLI's and recon()'s defaults (as the help quotes them), help.
 py::list option_table() {
-    static const char* const types[] = {"path",    "text",   "text_or_number", "flag",           "boolean",
-                                        "integer", "count",  "number",         "number_or_auto", "positive_or_auto"};
+    static const char* const types[] = {"path",    "text",  "text_or_number", "flag",           "boolean",
+                                        "integer", "count", "number",         "number_or_auto", "positive_or_auto"};
     const ReconJob cli, py_job = python_defaults();
     py::list out;
     for (const ReconOption& o : recon::recon_options()) {
