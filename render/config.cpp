@@ -147,6 +147,22 @@ void parse_render(ConfigNode r, RenderConfig& c) {
     c.area_fraction = r.get_number("area_fraction", 0.5);
     if (!(c.area_fraction > 0 && c.area_fraction < 1)) throw InputError(r.where("area_fraction"), "must be in (0, 1)");
     c.device_falloff = r.get_bool("device_falloff", false);
+    std::string est = r.get_string("estimator", "auto");
+    if (est == "auto")
+        c.estimator = Estimator::Auto;
+    else if (est == "monte-carlo")
+        c.estimator = Estimator::MonteCarlo;
+    else if (est == "deterministic")
+        c.estimator = Estimator::Deterministic;
+    else
+        throw InputError(r.where("estimator"), "must be auto, monte-carlo or deterministic, got \"" + est + "\"");
+    if (c.estimator == Estimator::Deterministic && c.max_bounces > 3)
+        throw InputError(r.where("estimator"),
+                         "\"deterministic\" integrates the third bounce only: max_bounces must be 3 (\"auto\" adds "
+                         "Monte Carlo for the orders above)");
+    c.tolerance = r.get_number("tolerance", 1e-3);
+    if (!(c.tolerance >= 1e-6 && c.tolerance <= 0.5))
+        throw InputError(r.where("tolerance"), "must be in [1e-6, 0.5] (a relative error)");
     c.gt_resolution = positive_count(r, "ground_truth_resolution", 128, 4096);
 }
 
@@ -223,6 +239,10 @@ void check_zeroed_bins(const RenderConfig& c) {
 }
 
 }  // namespace
+
+const char* estimator_name(Estimator e) {
+    return e == Estimator::Auto ? "auto" : e == Estimator::MonteCarlo ? "monte-carlo" : "deterministic";
+}
 
 RenderConfig parse_render_config(const nlohmann::json& j, const std::string& file, const std::string& base_dir) {
     RenderConfig c;

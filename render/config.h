@@ -16,6 +16,11 @@ namespace nlos::render {
 enum class ScanType { Confocal, Single, Exhaustive };
 // How the first hidden vertex is sampled: both techniques combined (balance heuristic), or one.
 enum class FirstVertex { Mis, Area, Direction };
+// How H is estimated (render.estimator): the deterministic third bounce (render/third_bounce.h)
+// plus Monte Carlo for orders 4 and up (Auto), Monte Carlo for every order, or the deterministic
+// third bounce alone.
+enum class Estimator { Auto, MonteCarlo, Deterministic };
+const char* estimator_name(Estimator e);
 
 struct RenderConfig {
     std::string file;        // the config file (for messages); "" when built in code
@@ -46,6 +51,8 @@ struct RenderConfig {
     FirstVertex first_vertex = FirstVertex::Mis;
     double area_fraction = 0.5;   // share of first vertices sampled by area under MIS
     bool device_falloff = false;  // multiply by the laser and sensor legs' cos/d^2
+    Estimator estimator = Estimator::Auto;
+    double tolerance = 1e-3;  // relative error the deterministic third bounce aims at
 
     double jitter_fwhm_ps = 0;
     double photons_per_point = 0;

@@ -13,6 +13,7 @@
 #include "core/units.h"
 #include "render/bsdf.h"
 #include "render/sampling.h"
+#include "render/third_bounce.h"
 
 namespace nlos::render {
 
@@ -33,6 +34,7 @@ struct Setup {
     std::vector<double> omega;                    // 2 pi f
     std::uint64_t n_area;                         // samples per point given to area sampling
     double c_area;                                // n_area / N
+    bool skip_third;                              // the third bounce is integrated deterministically
 };
 
 struct Counters {
@@ -201,7 +203,7 @@ void trace_path(const Setup& S, std::size_t l, std::uint64_t i, double rot[4], s
     const int max_k = opt.max_bounces - 2;  // vertices y_1..y_K: the connection from y_k is order k + 2
     for (int k = 1; k <= max_k; ++k) {
         std::size_t slot = opt.per_bounce ? static_cast<std::size_t>(k - 1) : 0;
-        connect_sensors(S, l, y, s, wi, beta, path, slot, acc, facc, cnt);
+        if (k > 1 || !S.skip_third) connect_sensors(S, l, y, s, wi, beta, path, slot, acc, facc, cnt);
         if (k == max_k) break;
         // Continue by sampling the BSDF.
         double u0 = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
@@ -230,7 +232,8 @@ IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const I
     Timer timer;
     if (opt.samples_per_point == 0) throw InputError("render.samples_per_point", "must be positive");
     if (opt.max_bounces < 3) throw InputError("render.max_bounces", "must be at least 3");
-    Setup S{scene, scan, opt, 0, 0, 0, 0, false, scene.wall().albedo, {}, {}, {}, 0, 0};
+    Setup S{scene, scan, opt, 0, 0, 0, 0, false, scene.wall().albedo, {}, {}, {}, 0, 0, false};
+    S.skip_third = opt.estimator != Estimator::MonteCarlo;
     S.fourier = !opt.frequencies.empty();
     S.slots = opt.per_bounce ? static_cast<std::size_t>(opt.max_bounces - 2) : 1;
     S.bins = S.fourier ? 0 : opt.bins;
@@ -267,6 +270,20 @@ IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const I
         res.F.assign(res.lasers * per_point, {0.0, 0.0});
     else
         res.H.assign(res.lasers * per_point, 0.0);
+
+    if (opt.estimator != Estimator::MonteCarlo) {
+        ThirdBounceStats tb = integrate_third_bounce(scene, scan, opt, opt.tolerance, res);
+        res.deterministic = true;
+        res.pieces = tb.pieces;
+        res.deterministic_rays = tb.rays;
+        res.deterministic_seconds = tb.seconds;
+        res.rays = tb.rays;
+        // The paths are needed only for orders 4 and up.
+        if (opt.estimator == Estimator::Deterministic || opt.max_bounces == 3) {
+            res.seconds = timer.seconds();
+            return res;
+        }
+    }
 
     // Samples per block: fixed by the scan alone (never by the thread count). Paths that serve many
     // sensors get smaller blocks so that a single laser point still spreads over many tasks.
@@ -325,7 +342,7 @@ IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const I
     }
     progress.finish();
     res.paths = static_cast<std::uint64_t>(res.lasers) * N;
-    res.rays = rays.load();
+    res.rays += rays.load();
     res.seconds = timer.seconds();
     return res;
 }

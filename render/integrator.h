@@ -38,6 +38,11 @@ struct IntegratorOptions {
     bool include_wall_legs = false;   // add |laser - x_p| and |x_c - sensor| to t
     bool device_falloff = false;      // multiply by cos/d^2 of both device legs
     Vec3 laser_position, sensor_position;
+    // Auto: the third bounce by render/third_bounce.h, orders 4 and up by the paths below (which
+    // then skip their third-bounce connections); MonteCarlo: every order by paths; Deterministic:
+    // the third bounce alone (max_bounces 3).
+    Estimator estimator = Estimator::MonteCarlo;
+    double tolerance = 1e-3;  // the deterministic part's relative error
     bool quiet = true;
     std::size_t block_size = 256;  // samples per block (fixed: part of the output's definition;
                                    // scans with more than 16 sensors per laser use fewer)
@@ -54,8 +59,12 @@ struct IntegratorResult {
     // counted from laser_begin.
     std::vector<double> H;
     std::vector<std::complex<double>> F;
-    std::uint64_t paths = 0, rays = 0;
+    std::uint64_t paths = 0, rays = 0;  // rays: both estimators'
     double seconds = 0;
+    // The deterministic third bounce's share (zero when it did not run).
+    bool deterministic = false;
+    std::uint64_t pieces = 0, deterministic_rays = 0;
+    double deterministic_seconds = 0;
     double at(std::size_t slot, std::size_t l, std::size_t s, std::size_t b) const { return H[index(slot, l, s, b)]; }
     std::size_t index(std::size_t slot, std::size_t l, std::size_t s, std::size_t b) const {
         return ((l * slots + slot) * sensors_per_laser + s) * bins + b;

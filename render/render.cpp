@@ -101,6 +101,8 @@ RenderPlan plan_render(const Scene& scene, RenderConfig cfg, const RenderRun& ru
     opt.max_bounces = cfg.max_bounces;
     opt.exact_bounces = cfg.exact_bounces;
     opt.first_vertex = cfg.first_vertex;
+    opt.estimator = cfg.estimator;
+    opt.tolerance = cfg.tolerance;
     opt.area_fraction = cfg.area_fraction;
     opt.bins = cfg.bins;
     opt.t_start = cfg.t_start;
@@ -248,7 +250,22 @@ static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, c
                       {"bins", cfg.bins},
                       {"paths", R.paths},
                       {"rays", R.rays},
-                      {"seconds", R.seconds}};
+                      {"seconds", R.seconds},
+                      {"estimator", estimator_name(cfg.estimator)},
+                      {"tolerance", cfg.tolerance}};
+    // Which estimator holds which bounce orders, and what each cost.
+    nlohmann::json est = nlohmann::json::object();
+    if (R.deterministic)
+        est["deterministic"] = {{"bounce_orders", {3, 3}},
+                                {"pieces", R.pieces},
+                                {"rays", R.deterministic_rays},
+                                {"seconds", R.deterministic_seconds},
+                                {"relative_tolerance", cfg.tolerance}};
+    if (R.paths > 0 || cfg.estimator == Estimator::MonteCarlo)
+        est["monte_carlo"] = {{"bounce_orders", {cfg.estimator == Estimator::MonteCarlo ? 3 : 4, cfg.max_bounces}},
+                              {"paths", R.paths},
+                              {"rays", R.rays - R.deterministic_rays}};
+    info["render"]["estimators"] = est;
     if (!cfg.fourier_frequencies.empty())
         info["fourier"] = {{"convention", "F(f) = sum over bins of H(t) exp(-i 2 pi f t), t absolute path length (m)"},
                            {"frequencies_per_m", cfg.fourier_frequencies}};

@@ -115,8 +115,11 @@ std::vector<double> quadrature(const Patch& p, const Vec3& xl, const Vec3& xs, d
     return h;
 }
 
+// The Monte Carlo estimator for every order: these tests are about its sampling (the
+// deterministic third bounce is tested in tests/test_render_third_bounce.cpp).
 RenderConfig base_config(const std::string& scene) {
     RenderConfig c;
+    c.estimator = Estimator::MonteCarlo;
     c.scene_path = scene;
     c.json = nlohmann::json::object();
     c.gt_resolution = 8;

@@ -24,6 +24,7 @@ std::vector<double> order_totals(int exact_bounces, std::uint64_t seed) {
     cfg.samples_per_point = 1024;
     cfg.max_bounces = 5;
     cfg.exact_bounces = exact_bounces;
+    cfg.estimator = Estimator::MonteCarlo;  // roulette acts on the paths of every order
     cfg.per_bounce = true;
     cfg.seed = seed;
     RenderRun run;

@@ -215,6 +215,7 @@ Verdict compare(const Stats& bins, const Stats& totals, const std::vector<std::v
 RenderConfig scan_config(const std::string& scene, ScanType type, std::size_t nx, std::size_t ny, double su,
                          double sv) {
     RenderConfig c;
+    c.estimator = Estimator::MonteCarlo;  // these cases test the paths (the deterministic third bounce: below)
     c.scene_path = scene;
     c.json = nlohmann::json::object();
     c.gt_resolution = 8;

@@ -1,0 +1,418 @@
+#include "render/third_bounce.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "core/progress.h"
+#include "core/units.h"
+#include "render/bsdf.h"
+
+namespace nlos::render {
+
+namespace {
+
+constexpr double kSpawn = 1e-5;         // as the Monte Carlo estimator's shadow rays (integrator.cpp)
+constexpr double kShadowShrink = 1e-4;  // idem
+constexpr int kMaxCoarseDepth = 18;     // 4-way splits of a triangle (pieces 2^-18 of its size)
+constexpr int kMaxFineDepth = 16;       // further path-length-only splits of a piece
+constexpr double kMaxAngle = 0.1;       // a piece's diameter over its distance to the nearer spot
+
+// An evaluated point: position, path length, the integrand without visibility (g0) and with it (g),
+// and its distance to the nearer spot.
+struct Pt {
+    Vec3 y;
+    double t = 0, g0 = 0, g = 0, r = 0;
+};
+
+// What every pair shares.
+struct Common {
+    Common(const Scene& s, const IntegratorOptions& o) : scene(s), opt(o) {}
+    const Scene& scene;
+    const IntegratorOptions& opt;
+    double tol = 1e-3;
+    double rho2 = 0;  // (rho_w / pi)^2
+    bool fourier = false;
+    std::size_t bins = 0;
+    double t0 = 0, dt = 1, t_end = 0;
+    std::vector<double> omega;
+    double omega_max = 0;
+    double h_vis = 0;   // diameter to which pieces of mixed visibility are split
+    double tol_t = 0;   // allowed departure of a piece's path length from linear (metres)
+    double max_span = 0;  // Fourier: largest path-length span of a sub-piece (metres)
+};
+
+// One (laser point, sensor point) pair and the triangle being integrated.
+struct Pair {
+    Pair(const Common& c, const Vec3& p, const Vec3& pn, const Vec3& s, const Vec3& sn)
+        : C(c), xp(p), np(pn), xc(s), nc(sn) {}
+    const Common& C;
+    Vec3 xp, np, xc, nc;
+    double leg = 0, fall = 1;
+    bool same = false;  // confocal: the two spots coincide, one ray serves both legs
+    const Material* mat = nullptr;
+    Vec3 ns;                   // the triangle's normal on the spots' side
+    double floor_density = 0;  // the pair's mean integrand per unit area (error floor)
+    double* h = nullptr;       // this pair's bins (time domain)
+    std::complex<double>* f = nullptr;  // or its frequencies
+    std::uint64_t pieces = 0, rays = 0;
+
+    double path(const Vec3& y) const { return length(xp - y) + length(xc - y) + leg; }
+
+    Pt eval(const Vec3& y) {
+        Pt p;
+        p.y = y;
+        Vec3 dp = xp - y, dc = xc - y;
+        double rp = length(dp), rc = length(dc);
+        p.t = rp + rc + leg;
+        p.r = std::min(rp, rc);
+        if (!(rp > 0 && rc > 0)) return p;
+        Vec3 wi = dp / rp, wo = dc / rc;
+        double cp = -dot(np, wi), cc = -dot(nc, wo), cyp = dot(ns, wi), cyc = dot(ns, wo);
+        if (cp <= 0 || cc <= 0 || cyp <= 0 || cyc <= 0) return p;
+        double fr = bsdf_eval(*mat, ns, wi, wo);
+        double g0 = C.rho2 * cp * cyp / (rp * rp) * fr * cyc * cc / (rc * rc) * fall;
+        if (!(g0 > 0)) return p;
+        p.g0 = g0;
+        ++rays;
+        bool blocked = C.scene.occluded(xp + np * kSpawn, -wi, 0.0, rp * (1 - kShadowShrink));
+        if (!blocked && !same) {
+            ++rays;
+            blocked = C.scene.occluded(y + ns * kSpawn, wo, 0.0, rc * (1 - kShadowShrink));
+        }
+        p.g = blocked ? 0.0 : g0;
+        return p;
+    }
+};
+
+// The integrand over an accepted piece: the quadratic in barycentric coordinates (la, lb, lc)
+// through the values at the vertices A, B, C and the edge midpoints AB, BC, CA (a linear field
+// has the midpoint values the means of their ends).
+struct Field {
+    Vec3 A, B, Cv;
+    double area = 0;
+    double ga, gb, gc, gab, gbc, gca;
+    double at(double lb, double lc) const {
+        double la = 1 - lb - lc;
+        return ga * la * (2 * la - 1) + gb * lb * (2 * lb - 1) + gc * lc * (2 * lc - 1) + 4 * gab * la * lb +
+               4 * gbc * lb * lc + 4 * gca * lc * la;
+    }
+    Vec3 world(double lb, double lc) const { return A + (B - A) * lb + (Cv - A) * lc; }
+};
+
+// A point of a sub-piece: barycentric (lb, lc) in its Field and the path length there.
+struct Bp {
+    double lb, lc, t;
+};
+
+inline double area2(const Bp& a, const Bp& b, const Bp& c) {  // twice the signed area in (lb, lc)
+    return (b.lb - a.lb) * (c.lc - a.lc) - (c.lb - a.lb) * (b.lc - a.lc);
+}
+
+// The mean of exp(-i w t) over a triangle on which t is linear with vertex values t0..t2.
+std::complex<double> mean_phase(double w, double ta, double tb, double tc) {
+    double v[3] = {ta, tb, tc};
+    std::sort(v, v + 3);
+    double m = (v[0] + v[1] + v[2]) / 3;
+    double d0 = w * (v[0] - m), d1 = w * (v[1] - m), d2 = w * (v[2] - m);
+    std::complex<double> em(std::cos(w * m), -std::sin(w * m));
+    if (w * (v[2] - v[0]) < 0.02) {
+        // Moments of a linear function over a triangle: E[x^2] = sum d^2 / 12, E[x^3] = d0 d1 d2 / 10
+        // (x = -i (w t - w m)); the next term is below 1e-8.
+        std::complex<double> x2 = -(d0 * d0 + d1 * d1 + d2 * d2) / 12.0;
+        std::complex<double> x3 = std::complex<double>(0, d0 * d1 * d2 / 10.0);  // (-i)^3 = i
+        return em * (1.0 + x2 / 2.0 + x3 / 6.0);
+    }
+    // 2 x the second divided difference of exp(-i w t), from first differences that are stable:
+    // D(a, b) = exp(-i w (a + b) / 2) sinc(w (b - a) / 2).
+    auto D = [&](double a, double b) {
+        double h = 0.5 * w * (b - a);
+        double s = std::abs(h) < 1e-8 ? 1.0 : std::sin(h) / h;
+        double mid = 0.5 * w * (a + b);
+        return std::complex<double>(std::cos(mid), -std::sin(mid)) * s;
+    };
+    // Divided differences in the variable t: d[a,b] = (f(b) - f(a)) / (b - a) = -i w D(a, b).
+    std::complex<double> mi(0, -w);
+    std::complex<double> dab = mi * D(v[0], v[1]), dbc = mi * D(v[1], v[2]);
+    std::complex<double> dd2 = (dbc - dab) / (v[2] - v[0]);
+    // Hermite-Genocchi: the mean of F'' over the triangle is 2 F[a, b, c]; F = f / (-i w)^2.
+    return 2.0 * dd2 / (mi * mi);
+}
+
+// Keeps the part of the convex polygon in[0..n) where sign (t - level) >= 0 (t linear on it).
+int clip(const Bp* in, int n, double level, double sign, Bp* out) {
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+        const Bp& p = in[i];
+        const Bp& q = in[(i + 1) % n];
+        double dp = sign * (p.t - level), dq = sign * (q.t - level);
+        if (dp >= 0) out[m++] = p;
+        if ((dp >= 0) != (dq >= 0)) {
+            double s = dp / (dp - dq);
+            out[m++] = {p.lb + s * (q.lb - p.lb), p.lc + s * (q.lc - p.lc), level};
+        }
+    }
+    return m;
+}
+
+// The sub-piece (a, b, c) of F, on which t is taken linear through its vertex values, cut along
+// the bin edges: each part adds its area times the field at its centroid to its bin.
+void clip_bins(Pair& P, const Field& F, const Bp& a, const Bp& b, const Bp& c) {
+    const Common& C = P.C;
+    double tmin = std::min({a.t, b.t, c.t}), tmax = std::max({a.t, b.t, c.t});
+    double klo = std::max(0.0, std::floor((tmin - C.t0) / C.dt));
+    double khi = std::min(static_cast<double>(C.bins) - 1, std::floor((tmax - C.t0) / C.dt));
+    for (double k = klo; k <= khi; k += 1) {
+        double lo = C.t0 + k * C.dt, hi = lo + C.dt;
+        Bp p0[8] = {a, b, c}, p1[8];
+        int n = clip(p0, 3, lo, 1.0, p1);
+        n = clip(p1, n, hi, -1.0, p0);
+        if (n < 3) continue;
+        double a2 = 0, cx = 0, cy = 0;
+        for (int i = 0; i < n; ++i) {
+            const Bp& p = p0[i];
+            const Bp& q = p0[(i + 1) % n];
+            double cr = p.lb * q.lc - q.lb * p.lc;
+            a2 += cr;
+            cx += (p.lb + q.lb) * cr;
+            cy += (p.lc + q.lc) * cr;
+        }
+        if (a2 == 0) continue;
+        cx /= 3 * a2;
+        cy /= 3 * a2;
+        P.h[static_cast<std::size_t>(k)] += std::abs(a2) * F.area * F.at(cx, cy);
+    }
+}
+
+inline Bp midpoint(const Pair& P, const Field& F, const Bp& a, const Bp& b) {
+    Bp m{0.5 * (a.lb + b.lb), 0.5 * (a.lc + b.lc), 0};
+    m.t = P.path(F.world(m.lb, m.lc));
+    return m;
+}
+
+// Distributes the field over the sub-piece (a, b, c) (barycentric in F) into bins or frequencies,
+// splitting by path length alone.
+void fine(Pair& P, const Field& F, const Bp& a, const Bp& b, const Bp& c, int depth) {
+    const Common& C = P.C;
+    Bp ab = midpoint(P, F, a, b), bc = midpoint(P, F, b, c), ca = midpoint(P, F, c, a);
+    // t is convex: its largest value is at a vertex, and the interpolation error of the edge
+    // midpoints bounds how far below the six samples it may dip (1.5x covers the interior).
+    double delta = std::max({0.0, 0.5 * (a.t + b.t) - ab.t, 0.5 * (b.t + c.t) - bc.t, 0.5 * (c.t + a.t) - ca.t});
+    double tmax = std::max({a.t, b.t, c.t, ab.t, bc.t, ca.t});
+    double tmin = std::min({a.t, b.t, c.t, ab.t, bc.t, ca.t}) - 1.5 * delta;
+    double rel = std::abs(area2(a, b, c));  // share of F's area
+    if (!C.fourier) {
+        if (tmax < C.t0 || tmin >= C.t_end) return;
+        double klo = std::floor((tmin - C.t0) / C.dt), khi = std::floor((tmax - C.t0) / C.dt);
+        if (klo == khi) {
+            // Wholly in one bin: the quadratic's exact integral (the edge-midpoint rule).
+            P.h[static_cast<std::size_t>(klo)] +=
+                rel * F.area * (F.at(ab.lb, ab.lc) + F.at(bc.lb, bc.lc) + F.at(ca.lb, ca.lc)) / 3;
+            return;
+        }
+        if (delta <= C.tol_t || depth >= kMaxFineDepth) {
+            clip_bins(P, F, a, ab, ca);
+            clip_bins(P, F, ab, b, bc);
+            clip_bins(P, F, ca, bc, c);
+            clip_bins(P, F, ab, bc, ca);
+            return;
+        }
+    } else if ((delta * C.omega_max <= C.tol && tmax - tmin <= C.max_span) || depth >= kMaxFineDepth) {
+        const Bp* kids[4][3] = {{&a, &ab, &ca}, {&ab, &b, &bc}, {&ca, &bc, &c}, {&ab, &bc, &ca}};
+        for (auto& k : kids) {
+            double lb = (k[0]->lb + k[1]->lb + k[2]->lb) / 3, lc = (k[0]->lc + k[1]->lc + k[2]->lc) / 3;
+            double v = 0.25 * rel * F.area * F.at(lb, lc);
+            if (v == 0) continue;
+            for (std::size_t q = 0; q < C.omega.size(); ++q)
+                P.f[q] += v * mean_phase(C.omega[q], k[0]->t, k[1]->t, k[2]->t);
+        }
+        return;
+    }
+    fine(P, F, a, ab, ca, depth + 1);
+    fine(P, F, ab, b, bc, depth + 1);
+    fine(P, F, ca, bc, c, depth + 1);
+    fine(P, F, ab, bc, ca, depth + 1);
+}
+
+// An accepted piece: its values go out through the quadratic (every point lit) or, where some
+// point is dark or shadowed, through the linear fields of its four halves (never negative).
+void accept(Pair& P, const Pt& a, const Pt& b, const Pt& c, const Pt& ab, const Pt& bc, const Pt& ca, double area) {
+    const Bp A{0, 0, a.t}, B{1, 0, b.t}, Cc{0, 1, c.t};
+    if (a.g > 0 && b.g > 0 && c.g > 0 && ab.g > 0 && bc.g > 0 && ca.g > 0) {
+        Field F{a.y, b.y, c.y, area, a.g, b.g, c.g, ab.g, bc.g, ca.g};
+        fine(P, F, A, B, Cc, 0);
+        return;
+    }
+    const Pt* kids[4][3] = {{&a, &ab, &ca}, {&ab, &b, &bc}, {&ca, &bc, &c}, {&ab, &bc, &ca}};
+    for (auto& k : kids) {
+        const Pt &x = *k[0], &y = *k[1], &z = *k[2];
+        if (x.g == 0 && y.g == 0 && z.g == 0) continue;
+        Field F{x.y, y.y, z.y, 0.25 * area, x.g, y.g, z.g, 0.5 * (x.g + y.g), 0.5 * (y.g + z.g), 0.5 * (z.g + x.g)};
+        fine(P, F, Bp{0, 0, x.t}, Bp{1, 0, y.t}, Bp{0, 1, z.t}, 0);
+    }
+}
+
+// Splits the piece (a, b, c) until its integral is within the tolerance (header), then accepts it.
+void coarse(Pair& P, const Pt& a, const Pt& b, const Pt& c, int depth) {
+    const Common& C = P.C;
+    Vec3 e1 = b.y - a.y, e2 = c.y - a.y, e3 = c.y - b.y;
+    double area = 0.5 * length(cross(e1, e2));
+    if (!(area > 0)) return;
+    Pt ab = P.eval((a.y + b.y) * 0.5), bc = P.eval((b.y + c.y) * 0.5), ca = P.eval((c.y + a.y) * 0.5);
+    double q3 = area * (a.g + b.g + c.g) / 3, q6 = area * (ab.g + bc.g + ca.g) / 3;
+    bool lit = false, dark = false, any = false;
+    const Pt* six[6] = {&a, &b, &c, &ab, &bc, &ca};
+    for (const Pt* p : six) {
+        if (p->g0 > 0) (p->g > 0 ? lit : dark) = true;
+        any = any || p->g > 0;
+    }
+    if (depth < kMaxCoarseDepth) {
+        double diam = std::sqrt(std::max({length_sq(e1), length_sq(e2), length_sq(e3)}));
+        double rmin = std::min({a.r, b.r, c.r});
+        bool split = (lit || dark || depth < 2) && diam > kMaxAngle * rmin;
+        split = split || (lit && dark && diam > C.h_vis);
+        split = split || std::abs(q6 - q3) > C.tol * (std::abs(q6) + P.floor_density * area);
+        if (split) {
+            coarse(P, a, ab, ca, depth + 1);
+            coarse(P, ab, b, bc, depth + 1);
+            coarse(P, ca, bc, c, depth + 1);
+            coarse(P, ab, bc, ca, depth + 1);
+            return;
+        }
+    }
+    ++P.pieces;
+    if (any) accept(P, a, b, c, ab, bc, ca, area);
+}
+
+// The triangle's side facing both spots (false: it adds nothing to this pair).
+bool facing(Pair& P, const Scene& scene, const Triangle& tri) {
+    const Material& m = scene.materials()[tri.material];
+    double sp = dot(tri.n, P.xp - tri.p0), sc = dot(tri.n, P.xc - tri.p0);
+    if (sp > 0 && sc > 0)
+        P.ns = tri.n;
+    else if (m.two_sided && sp < 0 && sc < 0)
+        P.ns = -tri.n;
+    else
+        return false;
+    P.mat = &m;
+    const Vec3 v[3] = {tri.p0, tri.p0 + tri.e1, tri.p0 + tri.e2};
+    double fp = -1e300, fc = -1e300;
+    for (const Vec3& x : v) {
+        fp = std::max(fp, dot(P.np, x - P.xp));
+        fc = std::max(fc, dot(P.nc, x - P.xc));
+    }
+    return fp > 0 && fc > 0;  // some of it in front of both spots' wall planes
+}
+
+Pt eval_unshadowed(const Pair& P, const Vec3& y) {
+    Pair Q = P;  // the integrand without the rays
+    Pt p;
+    p.y = y;
+    Vec3 dp = Q.xp - y, dc = Q.xc - y;
+    double rp = length(dp), rc = length(dc);
+    if (!(rp > 0 && rc > 0)) return p;
+    Vec3 wi = dp / rp, wo = dc / rc;
+    double cp = -dot(Q.np, wi), cc = -dot(Q.nc, wo), cyp = dot(Q.ns, wi), cyc = dot(Q.ns, wo);
+    if (cp <= 0 || cc <= 0 || cyp <= 0 || cyc <= 0) return p;
+    p.g0 = Q.C.rho2 * cp * cyp / (rp * rp) * bsdf_eval(*Q.mat, Q.ns, wi, wo) * cyc * cc / (rc * rc) * Q.fall;
+    return p;
+}
+
+void integrate_pair(Pair& P) {
+    const Scene& scene = P.C.scene;
+    const auto& tris = scene.triangles();
+    // The pair's mean integrand per unit area, unshadowed, from each triangle's centroid: the floor
+    // of the error allowed where the integrand is small.
+    double qsum = 0, asum = 0;
+    for (const Triangle& tri : tris) {
+        if (!facing(P, scene, tri)) continue;
+        Pt c = eval_unshadowed(P, tri.p0 + (tri.e1 + tri.e2) * (1.0 / 3));
+        qsum += c.g0 * tri.area;
+        asum += tri.area;
+    }
+    if (!(asum > 0)) return;
+    P.floor_density = qsum / asum;
+    for (const Triangle& tri : tris) {
+        if (!facing(P, scene, tri)) continue;
+        Pt a = P.eval(tri.p0), b = P.eval(tri.p0 + tri.e1), c = P.eval(tri.p0 + tri.e2);
+        if (!P.C.fourier && std::max({a.t, b.t, c.t}) < P.C.t0) continue;  // convex t: wholly before the window
+        coarse(P, a, b, c, 0);
+    }
+}
+
+// The device leg of a wall point (integrator.cpp's device_leg).
+void device_leg(const IntegratorOptions& opt, const Vec3& device, const Vec3& p, const Vec3& n, double& leg,
+                double& fall) {
+    leg = 0;
+    fall = 1;
+    Vec3 d = device - p;
+    double dl = length(d);
+    if (opt.include_wall_legs) leg = dl;
+    if (opt.device_falloff) fall = std::max(0.0, dot(n, d / dl)) / (dl * dl);
+}
+
+}  // namespace
+
+ThirdBounceStats integrate_third_bounce(const Scene& scene, const ScanGeometry& scan, const IntegratorOptions& opt,
+                                        double tolerance, IntegratorResult& res) {
+    Timer timer;
+    Common C(scene, opt);
+    C.tol = tolerance;
+    double rho = scene.wall().albedo * kInvPi;
+    C.rho2 = rho * rho;
+    C.fourier = !opt.frequencies.empty();
+    C.bins = C.fourier ? 0 : opt.bins;
+    C.t0 = opt.t_start;
+    C.dt = opt.delta_t;
+    C.t_end = C.t0 + static_cast<double>(C.bins) * C.dt;
+    for (double f : opt.frequencies) {
+        C.omega.push_back(2 * kPi * f);
+        C.omega_max = std::max(C.omega_max, std::abs(2 * kPi * f));
+    }
+    C.h_vis = std::sqrt(tolerance) * opt.delta_t;
+    C.tol_t = 0.5 * tolerance * opt.delta_t;
+    C.max_span = C.omega_max > 0 ? 2.0 / C.omega_max : 1e300;
+
+    const std::size_t spl = scan.sensors_per_laser();
+    const bool confocal = scan.type == ScanType::Confocal;
+    const std::size_t tasks = res.lasers * spl;
+    std::atomic<std::uint64_t> pieces{0}, rays{0};
+    Progress progress("render (third bounce)", res.lasers, opt.quiet);
+    std::atomic<std::size_t> done_pairs{0};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const tbb::blocked_range<std::size_t>& rg) {
+        for (std::size_t task = rg.begin(); task != rg.end(); ++task) {
+            std::size_t ll = task / spl, jj = task % spl;
+            std::size_t l = res.laser_begin + ll, js = confocal ? l : jj;
+            Pair P(C, scan.laser_grid.xyz[l], scan.laser_grid.normals[l], scan.sensor_grid.xyz[js],
+                   scan.sensor_grid.normals[js]);
+            double ll_leg, ll_fall, s_leg, s_fall;
+            device_leg(opt, opt.laser_position, P.xp, P.np, ll_leg, ll_fall);
+            device_leg(opt, opt.sensor_position, P.xc, P.nc, s_leg, s_fall);
+            P.leg = ll_leg + s_leg;
+            P.fall = ll_fall * s_fall;
+            P.same = P.xp.x == P.xc.x && P.xp.y == P.xc.y && P.xp.z == P.xc.z && P.np.x == P.nc.x &&
+                     P.np.y == P.nc.y && P.np.z == P.nc.z;
+            if (C.fourier)
+                P.f = res.F.data() + res.index(0, ll, jj, 0);
+            else
+                P.h = res.H.data() + res.index(0, ll, jj, 0);
+            integrate_pair(P);
+            pieces += P.pieces;
+            rays += P.rays;
+            if (++done_pairs % spl == 0) progress.advance();
+        }
+    });
+    progress.finish();
+    ThirdBounceStats st;
+    st.pieces = pieces.load();
+    st.rays = rays.load();
+    st.seconds = timer.seconds();
+    return st;
+}
+
+}  // namespace nlos::render

@@ -1,0 +1,420 @@
+// The deterministic third bounce (render/third_bounce.h) against the measurement equation
+// (docs/design.md) integrated here independently, for a rotated Lambertian patch in confocal,
+// single (with wall legs and the devices' cos/d^2) and exhaustive scans, a GGX patch, the
+// Fourier-domain output, and a patch half hidden by an occluder between it and the wall. Also:
+// "auto" is the deterministic third bounce plus the very paths of "monte-carlo" for the orders
+// above; bit-identical output for 1 and 2 threads; scene_info's records; the config's checks.
+//
+// The test's quadrature is a midpoint rule on an M x M grid of the patch whose cells are split
+// in four, again and again up to `levels` times, while the cell may straddle a bin edge (its path
+// length may vary by at most 2 x its half-diagonal: |grad t| <= 2) or a shadow edge (visibility
+// differs between its centre and corners). A cell still straddling at the last level goes
+// wholly to the bin of its centre, and its value is added to the error bound of every bin it may
+// reach: a bound on the binning and shadow error, not an estimate. The smooth midpoint-rule error
+// is bounded by |Q_M - Q_{M/2}| of the column total (second order: Q_M's error is a third of it),
+// shared over the bins in proportion. The renderer aims at `tol` per piece for the integrand and
+// per bin for the path-length split, so each bin may be off by 2 tol of its value, plus tol x the
+// pair's mean integrand x the bin's area (the error floor where the integrand is small), plus
+// tol / 2 of each neighbour's value (what a path length linear to within tol dt / 2 may move
+// across an edge: it matters in a bin that holds a sliver); the checks allow that plus the
+// quadrature's bound, plus 1e-6 of the peak (float32 output).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/units.h"
+#include "render/config.h"
+#include "render/render.h"
+#include "render/scene.h"
+
+using namespace nlos;
+using namespace nlos::render;
+
+namespace {
+
+// A rectangle: centre, unit axes ex, ey (sides a along ex, b along ey), the normal of the face
+// that reflects, albedo.
+struct Rect {
+    Vec3 c, ex, ey;
+    double a = 0, b = 0;
+    double albedo = 0.7;
+    Vec3 n() const { return normalize(cross(ex, ey)); }
+    Vec3 corner(double s, double t) const { return c + ex * (s * a / 2) + ey * (t * b / 2); }
+};
+
+// Rotation of v by `deg` about unit axis k (Rodrigues).
+Vec3 rotate(const Vec3& v, const Vec3& k, double deg) {
+    double th = deg * kPi / 180, cs = std::cos(th), sn = std::sin(th);
+    return v * cs + cross(k, v) * sn + k * (dot(k, v) * (1 - cs));
+}
+
+// A patch facing the wall (normal towards -z), rotated about `axis`.
+Rect facing_patch(const Vec3& c, double side, const Vec3& axis, double deg, double albedo) {
+    Rect r;
+    r.c = c;
+    r.ex = rotate(Vec3(0, 1, 0), axis, deg);
+    r.ey = rotate(Vec3(1, 0, 0), axis, deg);  // ex x ey = -z before the rotation
+    r.a = r.b = side;
+    r.albedo = albedo;
+    return r;
+}
+
+// The scene: the rectangles as two triangles each (the first is the target; the others, the
+// occluders, are one-sided black-backed boards of albedo `albedo`), material k for rectangle k,
+// the wall quad 2 m x 2 m at z = 0.
+Scene make_scene(const std::vector<Rect>& rects, double metallic = 0, double roughness = 1) {
+    std::vector<Triangle> tris;
+    std::vector<Material> mats;
+    std::vector<Box> boxes;
+    for (std::size_t k = 0; k < rects.size(); ++k) {
+        const Rect& r = rects[k];
+        Material m;
+        m.name = "rect" + std::to_string(k);
+        m.albedo = r.albedo;
+        if (k == 0) {
+            m.metallic = metallic;
+            m.alpha = roughness * roughness;
+        }
+        mats.push_back(m);
+        Vec3 p00 = r.corner(-1, -1), p10 = r.corner(1, -1), p11 = r.corner(1, 1), p01 = r.corner(-1, 1);
+        tris.push_back(make_triangle(p00, p10, p11, static_cast<int>(k), false));
+        tris.push_back(make_triangle(p00, p11, p01, static_cast<int>(k), false));
+        Box b;
+        for (const Vec3& p : {p00, p10, p11, p01}) b.expand(p);
+        boxes.push_back(b);
+    }
+    for (std::size_t i = 0; i < tris.size(); ++i) REQUIRE(dot(tris[i].n, rects[i / 2].n()) > 0.999);
+    WallSpec w;
+    return Scene::from_triangles(std::move(tris), std::move(mats), std::move(boxes), w);
+}
+
+struct Spot {
+    Vec3 x, n{0, 0, 1};
+};
+struct Devices {
+    bool legs = false, falloff = false;
+    Vec3 laser, sensor;
+};
+using Brdf = std::function<double(const Vec3& n, const Vec3& l, const Vec3& v)>;
+
+// Does the segment p -> q pass through rectangle R?
+bool crosses(const Rect& R, const Vec3& p, const Vec3& q) {
+    Vec3 n = R.n();
+    double dp = dot(n, p - R.c), dq = dot(n, q - R.c);
+    if (dp * dq >= 0) return false;
+    Vec3 x = p + (q - p) * (dp / (dp - dq)) - R.c;
+    return std::abs(dot(x, R.ex)) < R.a / 2 && std::abs(dot(x, R.ey)) < R.b / 2;
+}
+
+struct Reference {
+    std::vector<double> h, bound;
+    std::vector<double> area;  // the patch's area in each bin
+    double total = 0, total_area = 0;
+    std::vector<std::complex<double>> F;  // at `freqs`, unbinned
+};
+
+class Quadrature {
+public:
+    Rect P;
+    std::vector<Rect> occ;
+    Spot l, s;
+    Devices dev;
+    double rho_w = 0.8, t0 = 0, dt = 1;
+    std::size_t nb = 0;
+    Brdf brdf;
+    std::vector<double> freqs;
+
+    // Integrand and path length at patch coordinates (u, v); vis: visibility.
+    double g(double u, double v, double& t, bool& vis) const {
+        Vec3 y = P.c + P.ex * u + P.ey * v, np = P.n();
+        Vec3 dl = y - l.x, ds = y - s.x;
+        double rl = length(dl), rs = length(ds);
+        double extra = 0, fall = 1;
+        if (dev.legs || dev.falloff) {
+            Vec3 a = dev.laser - l.x, b = dev.sensor - s.x;
+            if (dev.legs) extra = length(a) + length(b);
+            if (dev.falloff)
+                fall = std::max(0.0, dot(l.n, a) / length(a)) / length_sq(a) * std::max(0.0, dot(s.n, b) / length(b)) /
+                       length_sq(b);
+        }
+        t = rl + rs + extra;
+        vis = true;
+        for (const Rect& o : occ) vis = vis && !crosses(o, l.x, y) && !crosses(o, y, s.x);
+        double cl = dot(l.n, dl) / rl, cyl = -dot(np, dl) / rl, cs = dot(s.n, ds) / rs, cys = -dot(np, ds) / rs;
+        if (cl <= 0 || cyl <= 0 || cs <= 0 || cys <= 0) return 0;
+        double f = brdf ? brdf(np, -dl / rl, -ds / rs) : P.albedo / kPi;
+        return rho_w / kPi * cl * cyl / (rl * rl) * f * cys * cs / (rs * rs) * rho_w / kPi * fall;
+    }
+
+    Reference run(int M, int levels) const {
+        Reference R;
+        R.h.assign(nb, 0.0);
+        R.bound.assign(nb, 0.0);
+        R.area.assign(nb, 0.0);
+        R.F.assign(freqs.size(), 0.0);
+        double hu = P.a / M / 2, hv = P.b / M / 2;
+        for (int i = 0; i < M; ++i)
+            for (int j = 0; j < M; ++j)
+                cell(-P.a / 2 + (2 * i + 1) * hu, -P.b / 2 + (2 * j + 1) * hv, hu, hv, levels, R);
+        // The smooth error: |Q_M - Q_{M/2}| of the total, shared in proportion.
+        double coarse = 0;
+        for (int i = 0; i < M / 2; ++i)
+            for (int j = 0; j < M / 2; ++j) {
+                double t;
+                bool vis;
+                double u = -P.a / 2 + (2 * i + 1) * 2 * hu, v = -P.b / 2 + (2 * j + 1) * 2 * hv;
+                double x = g(u, v, t, vis);
+                if (vis) coarse += x * 16 * hu * hv;
+            }
+        double plain = 0;
+        for (int i = 0; i < M; ++i)
+            for (int j = 0; j < M; ++j) {
+                double t;
+                bool vis;
+                double x = g(-P.a / 2 + (2 * i + 1) * hu, -P.b / 2 + (2 * j + 1) * hv, t, vis);
+                if (vis) plain += x * 4 * hu * hv;
+            }
+        double smooth = std::abs(plain - coarse);
+        for (std::size_t k = 0; k < nb; ++k)
+            if (R.total > 0) R.bound[k] += smooth * R.h[k] / R.total;
+        return R;
+    }
+
+private:
+    // The share of the square [0, 1]^2 where a x + b y <= c.
+    static double square_fraction(double a, double b, double c) {
+        if (a < 0) {
+            c -= a;
+            a = -a;
+        }
+        if (b < 0) {
+            c -= b;
+            b = -b;
+        }
+        auto cl = [](double x) { return std::min(1.0, std::max(0.0, x)); };
+        if (a < 1e-9 * b) return cl(c / b);
+        if (b < 1e-9 * a) return cl(c / a);
+        if (a + b == 0) return c >= 0 ? 1.0 : 0.0;
+        auto R2 = [](double z) { return z > 0 ? z * z : 0.0; };
+        return cl((R2(c) - R2(c - a) - R2(c - b) + R2(c - a - b)) / (2 * a * b));
+    }
+
+    void cell(double u, double v, double hu, double hv, int level, Reference& R) const {
+        double t;
+        bool vis;
+        double x = g(u, v, t, vis);
+        // t over the cell: within `span` of t at the centre (gradient in the patch's plane times
+        // the half-diagonal, plus the second-order bound below).
+        Vec3 y = P.c + P.ex * u + P.ey * v;
+        Vec3 gr = normalize(y - l.x) + normalize(y - s.x);
+        double gu = dot(gr, P.ex), gv = dot(gr, P.ey);
+        double d = std::sqrt(hu * hu + hv * hv);
+        // |t - linear| <= H d^2 / 2, H = the largest Hessian norm of |y - x_l| + |y - x_s| on the cell.
+        double e = 0.5 * (1 / (length(y - l.x) - d) + 1 / (length(y - s.x) - d)) * d * d;
+        double span = std::abs(gu) * hu + std::abs(gv) * hv + e;
+        double klo = std::floor((t - span - t0) / dt), khi = std::floor((t + span - t0) / dt);
+        bool bins_edge = freqs.empty() && klo != khi;
+        bool shadow = false;
+        if (!occ.empty()) {
+            for (int a = -1; a <= 1 && !shadow; a += 2)
+                for (int b = -1; b <= 1 && !shadow; b += 2) {
+                    double tc;
+                    bool vc;
+                    g(u + a * hu, v + b * hv, tc, vc);
+                    shadow = vc != vis;
+                }
+        }
+        if ((bins_edge || shadow) && level > 0) {
+            for (int a = -1; a <= 1; a += 2)
+                for (int b = -1; b <= 1; b += 2) cell(u + a * hu / 2, v + b * hv / 2, hu / 2, hv / 2, level - 1, R);
+            return;
+        }
+        double mg = x * 4 * hu * hv;  // what the cell holds if it were lit
+        double m = vis ? mg : 0.0;
+        R.total += m;
+        R.total_area += 4 * hu * hv;
+        {
+            double k = std::floor((t - t0) / dt);
+            if (k >= 0 && k < static_cast<double>(nb)) R.area[static_cast<std::size_t>(k)] += 4 * hu * hv;
+        }
+        for (std::size_t q = 0; q < freqs.size(); ++q)
+            R.F[q] += m * std::complex<double>(std::cos(2 * kPi * freqs[q] * t), -std::sin(2 * kPi * freqs[q] * t));
+        if (shadow)  // the cell goes wholly to its centre's visibility: all of it may be wrong
+            for (double kk = std::max(0.0, klo); kk <= std::min(khi, static_cast<double>(nb) - 1); kk += 1)
+                R.bound[static_cast<std::size_t>(kk)] += mg;
+        if (!bins_edge) {
+            double k = std::floor((t - t0) / dt);
+            if (k >= 0 && k < static_cast<double>(nb)) R.h[static_cast<std::size_t>(k)] += m;
+            return;
+        }
+        // Straddling a bin edge: the cell's value split by the linear path length t + gu u' + gv v'
+        // over the square (u', v' in [-hu, hu] x [-hv, hv]); the share below a level L, F(L), is
+        // exact for it, and the true t is within e of it, so the share lies in [F(L - e), F(L + e)].
+        // The integrand's own variation over the cell may move up to its relative change of the
+        // cell's value across each edge: both go into the bound.
+        double gvar = 0;
+        for (int a = -1; a <= 1; a += 2)
+            for (int b = -1; b <= 1; b += 2) {
+                double tc;
+                bool vc;
+                gvar = std::max(gvar, std::abs(g(u + a * hu, v + b * hv, tc, vc) - x));
+            }
+        auto below = [&](double L) {  // share of the cell with linear t < L
+            return square_fraction(2 * gu * hu, 2 * gv * hv, L - (t - gu * hu - gv * hv));
+        };
+        for (double kk = klo; kk <= khi; kk += 1) {
+            if (kk < 0 || kk >= static_cast<double>(nb)) continue;
+            double lo = t0 + kk * dt, hi = lo + dt;
+            std::size_t k = static_cast<std::size_t>(kk);
+            R.h[k] += m * (below(hi) - below(lo));
+            R.bound[k] += m * (below(hi + e) - below(hi - e) + below(lo + e) - below(lo - e)) +
+                          (vis ? gvar * 4 * hu * hv : 0.0) * 2;
+        }
+    }
+};
+
+// The quadrature's grid and refinement levels (its bound is then below a tenth of the renderer's
+// allowance on every bin of these cases).
+const int kM = 100;
+const int kLevels = 4;
+
+RenderConfig scan_config(ScanType type, std::size_t nx, std::size_t ny, double size) {
+    RenderConfig c;
+    c.json = nlohmann::json::object();
+    c.gt_resolution = 8;
+    c.scan_type = type;
+    c.sensor_nx = nx;
+    c.sensor_ny = ny;
+    c.scan_size_u = c.scan_size_v = size;
+    c.estimator = Estimator::Deterministic;
+    return c;
+}
+
+struct Verdict {
+    int tested = 0, failed = 0;
+    double worst = 0;       // largest |D - Q| / allowed
+    std::string first;      // the first failure
+};
+
+// Each bin and each column total of the capture against the reference of its column.
+Verdict compare(const Capture& c, const std::vector<Reference>& ref, double tol) {
+    Verdict v;
+    const std::size_t nb = c.nt(), cols = c.spatial_size();
+    double peak = 0;
+    for (auto& r : ref)
+        for (double x : r.h) peak = std::max(peak, x);
+    REQUIRE(peak > 0);
+    auto check = [&](double d, double q, double lim, const std::string& what) {
+        ++v.tested;
+        v.worst = std::max(v.worst, std::abs(d - q) / lim);
+        if (std::abs(d - q) > lim) {
+            if (v.failed == 0) {
+                char b[160];
+                std::snprintf(b, sizeof b, ": render %.7g, quadrature %.7g, allowed %.3g", d, q, lim);
+                v.first = what + b;
+            }
+            ++v.failed;
+        }
+    };
+    for (std::size_t col = 0; col < cols; ++col) {
+        double ds = 0, qs = 0, bs = 0;
+        for (std::size_t b = 0; b < nb; ++b) {
+            double d = c.H[b * cols + col], q = ref[col].h[b];
+            // The renderer's floor: tol x the mean integrand x the area (render/third_bounce.h).
+            double floor = tol * ref[col].total / ref[col].total_area * ref[col].area[b];
+            // The path-length split moves at most tol / 2 of a bin's value into each neighbour.
+            double moved = 0.5 * tol * ((b > 0 ? ref[col].h[b - 1] : 0.0) + (b + 1 < nb ? ref[col].h[b + 1] : 0.0));
+            check(d, q, 2 * tol * std::abs(q) + floor + moved + ref[col].bound[b] + 1e-6 * peak,
+                  "column " + std::to_string(col) + " bin " + std::to_string(b));
+            ds += d;
+            qs += q;
+            bs += ref[col].bound[b];
+        }
+        check(ds, qs, 2 * tol * qs + bs + 1e-6 * peak, "column " + std::to_string(col) + " total");
+    }
+    return v;
+}
+
+// The references of every column of capture c (laser-major, as the capture's columns).
+std::vector<Reference> references(Quadrature Q, const Capture& c, bool confocal, int M, int levels) {
+    std::vector<Reference> out;
+    const std::size_t ns = c.sensor_grid.size(), cols = c.spatial_size();
+    Q.t0 = c.t_start;
+    Q.dt = c.delta_t;
+    Q.nb = c.nt();
+    for (std::size_t col = 0; col < cols; ++col) {
+        if (confocal) {
+            Q.l = {c.sensor_grid.xyz[col], c.sensor_grid.normals[col]};
+            Q.s = Q.l;
+        } else {
+            Q.l = {c.laser_grid.xyz[col / ns], c.laser_grid.normals[col / ns]};
+            Q.s = {c.sensor_grid.xyz[col % ns], c.sensor_grid.normals[col % ns]};
+        }
+        out.push_back(Q.run(M, levels));
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("the deterministic third bounce of a rotated patch matches quadrature", "[render][third_bounce]") {
+    const Rect P = facing_patch(Vec3(0.1, -0.05, 0.9), 0.2, normalize(Vec3(1, 2, 0)), 25.0, 0.7);
+    REQUIRE(P.n().z < -0.8);
+    Scene scene = make_scene({P});
+    const double tol = 1e-3;  // the default
+    auto run = [&](RenderConfig cfg, const Devices& dev) {
+        cfg.tolerance = tol;
+        RenderOutput out = render_scene(scene, cfg, {});
+        const Capture& c = out.capture;
+        Quadrature Q;
+        Q.P = P;
+        Q.dev = dev;
+        bool confocal = cfg.scan_type == ScanType::Confocal;
+        Verdict v = compare(c, references(Q, c, confocal, kM, kLevels), tol);
+        INFO("tested " << v.tested << ", failed " << v.failed << " (" << v.first << "), worst |D - Q| / allowed "
+                       << v.worst);
+        CHECK(v.tested > static_cast<int>(c.spatial_size()) * 10);
+        CHECK(v.failed == 0);
+        // The patch's albedo 1 % off fails.
+        Q.P.albedo *= 1.01;
+        Verdict off = compare(c, references(Q, c, confocal, kM, kLevels), tol);
+        CHECK(off.failed > 0);
+        CHECK(out.paths == 0);
+        const auto& r = c.scene_info["render"];
+        CHECK(r["estimator"] == "deterministic");
+        CHECK(r["tolerance"].get<double>() == tol);
+        CHECK(r["estimators"]["deterministic"]["pieces"].get<std::uint64_t>() > 0);
+        CHECK(r["estimators"]["deterministic"]["rays"].get<std::uint64_t>() > 0);
+        CHECK(r["estimators"]["deterministic"]["bounce_orders"] == nlohmann::json({3, 3}));
+        CHECK_FALSE(r["estimators"].contains("monte_carlo"));
+    };
+    SECTION("confocal") { run(scan_config(ScanType::Confocal, 3, 2, 1.0), {}); }
+    SECTION("confocal, 8 ps bins") {
+        RenderConfig cfg = scan_config(ScanType::Confocal, 2, 2, 1.0);
+        cfg.bin_width = ps_to_m(8.0);
+        run(cfg, {});
+    }
+    SECTION("single, wall legs in t and the devices' cos/d^2") {
+        RenderConfig cfg = scan_config(ScanType::Single, 3, 2, 1.2);
+        cfg.laser_points = {Vec3(0.3, -0.2, 0)};
+        cfg.include_wall_legs = true;
+        cfg.device_falloff = true;
+        cfg.devices_given = true;
+        cfg.laser_position = Vec3(-1.2, 0.3, 1.5);
+        cfg.sensor_position = Vec3(1.1, -0.2, 1.3);
+        run(cfg, {true, true, cfg.laser_position, cfg.sensor_position});
+    }
+    SECTION("exhaustive") {
+        RenderConfig cfg = scan_config(ScanType::Exhaustive, 2, 2, 1.0);
+        cfg.laser_nx = 2;
+        cfg.laser_ny = 1;
+        run(cfg, {});
+    }
+}
