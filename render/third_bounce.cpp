@@ -21,7 +21,7 @@ constexpr double kSpawn = 1e-5;         // as the Monte Carlo estimator's shadow
 constexpr double kShadowShrink = 1e-4;  // idem
 constexpr int kMaxCoarseDepth = 18;     // 4-way splits of a triangle (pieces 2^-18 of its size)
 constexpr int kMaxFineDepth = 16;       // further path-length-only splits of a piece
-constexpr double kMaxAngle = 0.1;       // a piece's diameter over its distance to the nearer spot
+constexpr double kMaxAngle = 0.05;      // a piece's diameter over its distance to the nearer spot
 
 // An evaluated point: position, path length, the integrand without visibility (g0) and with it (g),
 // and its distance to the nearer spot.
@@ -275,8 +275,11 @@ void coarse(Pair& P, const Pt& a, const Pt& b, const Pt& c, int depth) {
         double diam = std::sqrt(std::max({length_sq(e1), length_sq(e2), length_sq(e3)}));
         double rmin = std::min({a.r, b.r, c.r});
         bool split = (lit || dark || depth < 2) && diam > kMaxAngle * rmin;
-        split = split || (lit && dark && diam > C.h_vis);
-        split = split || std::abs(q6 - q3) > C.tol * (std::abs(q6) + P.floor_density * area);
+        // Across a shadow edge the two rules cannot agree: there the piece's size decides.
+        if (lit && dark)
+            split = split || diam > C.h_vis;
+        else
+            split = split || std::abs(q6 - q3) > C.tol * (std::abs(q6) + P.floor_density * area);
         if (split) {
             coarse(P, a, ab, ca, depth + 1);
             coarse(P, ab, b, bc, depth + 1);

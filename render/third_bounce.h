@@ -13,10 +13,12 @@
 // - Coarse pieces: a triangle is split 4 ways at its edge midpoints until, on every piece, the
 //   integrand (visibility included) is integrated within the tolerance: the degree-1 rule on the
 //   vertices and the degree-2 rule on the edge midpoints agree to tol (|Q6| + the pair's mean
-//   integrand times the piece's area); its diameter is at most 0.1 of its distance to either spot
-//   (an occluder or a feature of more than ~6 degrees is seen by some sample); and, where the
+//   integrand times the piece's area); its diameter is at most 0.05 of its distance to either spot
+//   (an occluder or a shadow of more than ~3 degrees is seen by some sample: a smaller one may be
+//   missed, as a shadow corner inside a 0.1-rad piece was in the occluder test); and, where the
 //   visibility of its six points differs (silhouettes, occluders, self-shadow), its diameter is at
-//   most sqrt(tol) bin widths. Visibility is two Embree shadow rays per point (one in a confocal
+//   most sqrt(tol) bin widths (and the two rules, which cannot agree across a shadow edge, are not
+//   asked to). Visibility is two Embree shadow rays per point (one in a confocal
 //   scan, whose two legs are the same segment), cast as the Monte Carlo estimator casts them.
 // - On an accepted piece the integrand is the quadratic through its six values; its integral is
 //   the edge-midpoint rule. Time bins: the piece is split again by path length alone (no rays)

@@ -418,3 +418,199 @@ TEST_CASE("the deterministic third bounce of a rotated patch matches quadrature"
         run(cfg, {});
     }
 }
+
+TEST_CASE("the deterministic third bounce of a glossy (GGX) patch matches quadrature", "[render][third_bounce]") {
+    // Rough metal (metallic 1, roughness 0.4), tilted so the scan sees its lobe's flank; the GGX
+    // written out here (Walter et al. 2007), as tests/test_render_patch.cpp writes it.
+    const Rect P = facing_patch(Vec3(0.0, 0.05, 0.7), 0.3, Vec3(0, 1, 0), 12.0, 0.9);
+    Scene scene = make_scene({P}, 1.0, 0.4);
+    const double a = 0.4 * 0.4, F0 = 0.9;
+    Brdf ggx = [&](const Vec3& n, const Vec3& l, const Vec3& v) {
+        double nl = dot(n, l), nv = dot(n, v);
+        if (nl <= 0 || nv <= 0) return 0.0;
+        Vec3 h = normalize(l + v);
+        double nh = dot(n, h), lh = dot(l, h);
+        double D = a * a / (kPi * std::pow(nh * nh * (a * a - 1) + 1, 2));
+        auto G1 = [&](double c) { return 2 * c / (c + std::sqrt(a * a + (1 - a * a) * c * c)); };
+        double F = F0 + (1 - F0) * std::pow(1 - lh, 5);
+        return F * D * G1(nl) * G1(nv) / (4 * nl * nv);
+    };
+    RenderConfig cfg = scan_config(ScanType::Single, 3, 3, 0.9);
+    cfg.laser_points = {Vec3(-0.2, 0.1, 0)};
+    const double tol = 1e-3;
+    cfg.tolerance = tol;
+    Capture c = render_scene(scene, cfg, {}).capture;
+    Quadrature Q;
+    Q.P = P;
+    Q.brdf = ggx;
+    Verdict v = compare(c, references(Q, c, false, kM, kLevels), tol);
+    INFO("tested " << v.tested << ", failed " << v.failed << " (" << v.first << "), worst " << v.worst);
+    CHECK(v.failed == 0);
+    // The Lambertian of the same albedo instead: must fail.
+    Q.brdf = nullptr;
+    Q.P.albedo = 0.9;
+    CHECK(compare(c, references(Q, c, false, kM, kLevels), tol).failed > 0);
+}
+
+TEST_CASE("the deterministic third bounce in the Fourier domain matches the quadrature's transform",
+          "[render][third_bounce][fourier]") {
+    const Rect P = facing_patch(Vec3(0.1, -0.05, 0.9), 0.2, normalize(Vec3(1, 2, 0)), 25.0, 0.7);
+    Scene scene = make_scene({P});
+    RenderConfig cfg = scan_config(ScanType::Confocal, 2, 2, 1.0);
+    cfg.fourier_frequencies = {0.0, 3.0, 17.5, 41.0};  // cycles per metre of path
+    const double tol = 1e-3;
+    cfg.tolerance = tol;
+    Capture c = render_scene(scene, cfg, {}).capture;
+    REQUIRE(c.Hf.size() == 4 * 4);
+    Quadrature Q;
+    Q.P = P;
+    Q.freqs = cfg.fourier_frequencies;
+    Q.nb = 1;
+    Q.dt = 1e3;
+    for (std::size_t col = 0; col < 4; ++col) {
+        Q.l = Q.s = {c.sensor_grid.xyz[col], c.sensor_grid.normals[col]};
+        Reference R = Q.run(kM, 0), Rh = Q.run(kM / 2, 0);
+        for (std::size_t k = 0; k < 4; ++k) {
+            std::complex<double> d(c.Hf[k * 4 + col].real(), c.Hf[k * 4 + col].imag());
+            // The quadrature's error: |Q_M - Q_{M/2}| (second order, unbinned); the renderer's:
+            // tol of the magnitude at zero frequency (the phase error of its linear path length is
+            // below tol radians), twice over as for the bins; float32 slack.
+            double lim = 2 * tol * std::abs(R.F[0]) + std::abs(R.F[k] - Rh.F[k]) + 1e-6 * std::abs(R.F[0]);
+            INFO("column " << col << " frequency " << cfg.fourier_frequencies[k] << ": render " << d << ", quadrature "
+                           << R.F[k] << ", allowed " << lim);
+            CHECK(std::abs(d - R.F[k]) <= lim);
+            if (k <= 1) CHECK(std::abs(d - R.F[k] * 1.01) > lim);  // 1 % off fails
+        }
+    }
+}
+
+TEST_CASE("an occluder between the wall and a patch: visibility changes across the triangles",
+          "[render][third_bounce][occlusion]") {
+    // A 0.3 m patch at 0.9 m and a 0.12 m board at 0.5 m in front of it, off-centre, turned so that
+    // its shadow edges cross the patch's triangles obliquely. The quadrature tests visibility
+    // exactly (segment against rectangle); without it the comparison fails.
+    const Rect P = facing_patch(Vec3(0.0, 0.0, 0.9), 0.3, Vec3(0, 1, 0), 10.0, 0.7);
+    const Rect O = facing_patch(Vec3(0.05, 0.04, 0.5), 0.12, normalize(Vec3(0.3, 0.2, 1)), 30.0, 0.5);
+    Scene scene = make_scene({P, O});
+    const double tol = 1e-3;
+    for (ScanType st : {ScanType::Confocal, ScanType::Single}) {
+        RenderConfig cfg = scan_config(st, 3, 3, 0.8);
+        if (st == ScanType::Single) cfg.laser_points = {Vec3(-0.25, 0.1, 0)};
+        cfg.tolerance = tol;
+        cfg.start_given = true;  // the patch's window only (the board's own light is earlier)
+        cfg.t_start = 1.6;
+        cfg.bins = 110;
+        Capture c = render_scene(scene, cfg, {}).capture;
+        // The board's own third bounce arrives before 1.6 m of path (it is at most 0.55 m from
+        // every scan point): the window holds the patch's light alone.
+        Quadrature Q;
+        Q.P = P;
+        Q.occ = {O};
+        bool confocal = st == ScanType::Confocal;
+        auto refs = references(Q, c, confocal, kM, kLevels + 2);
+        Verdict v = compare(c, refs, tol);
+        INFO("scan " << (confocal ? "confocal" : "single") << ": tested " << v.tested << ", failed " << v.failed << " ("
+                     << v.first << "), worst " << v.worst);
+        CHECK(v.failed == 0);
+        // Some scan pair must see the board's shadow on the patch, or the case tests nothing.
+        double shadowed = 0, lit = 0;
+        for (auto& r : refs) shadowed += r.total;
+        Q.occ.clear();
+        auto open = references(Q, c, confocal, kM, kLevels);
+        for (auto& r : open) lit += r.total;
+        INFO("light with the board " << shadowed << ", without " << lit);
+        CHECK(shadowed < 0.97 * lit);
+        CHECK(compare(c, open, tol).failed > 0);
+    }
+}
+
+TEST_CASE("auto: the deterministic third bounce plus the very paths of monte-carlo above it",
+          "[render][third_bounce][auto]") {
+    // A patch facing the wall and a floor below it facing up: light goes floor -> patch and back.
+    const Rect P = facing_patch(Vec3(0.0, 0.1, 0.6), 0.4, Vec3(1, 0, 0), 10.0, 0.9);
+    Rect F;
+    F.c = Vec3(0, -0.3, 0.7);
+    F.ex = Vec3(0, 0, 1);
+    F.ey = Vec3(1, 0, 0);  // normal +y
+    F.a = 0.5;
+    F.b = 0.8;
+    F.albedo = 0.6;
+    Scene scene = make_scene({P, F});
+    RenderConfig cfg = scan_config(ScanType::Confocal, 2, 2, 0.8);
+    cfg.max_bounces = 5;
+    cfg.per_bounce = true;
+    cfg.samples_per_point = 2000;
+    cfg.start_given = true;  // one window for the three renders (the default one grows with the order)
+    cfg.t_start = 0.8;
+    cfg.bins = 400;
+    cfg.estimator = Estimator::Auto;
+    RenderOutput a = render_scene(scene, cfg, {});
+    cfg.estimator = Estimator::MonteCarlo;
+    RenderOutput m = render_scene(scene, cfg, {});
+    cfg.estimator = Estimator::Deterministic;
+    cfg.max_bounces = 3;
+    cfg.per_bounce = false;
+    RenderOutput d = render_scene(scene, cfg, {});
+    REQUIRE(a.per_bounce.size() == 3);
+    REQUIRE(m.per_bounce.size() == 3);
+    // Order 3 is the deterministic render's; orders 4 and 5 are the Monte Carlo render's, bit for bit
+    // (the same paths, only their third-bounce connections are left out).
+    CHECK(a.per_bounce[0].H == d.capture.H);
+    CHECK(a.per_bounce[1].H == m.per_bounce[1].H);
+    CHECK(a.per_bounce[2].H == m.per_bounce[2].H);
+    double e4 = 0;
+    for (float x : a.per_bounce[1].H) e4 += x;
+    CHECK(e4 > 0);  // fourth-bounce light exists (floor -> patch)
+    CHECK(a.per_bounce[0].H != m.per_bounce[0].H);
+    const auto& r = a.capture.scene_info["render"];
+    CHECK(r["estimator"] == "auto");
+    CHECK(r["estimators"]["monte_carlo"]["bounce_orders"] == nlohmann::json({4, 5}));
+    CHECK(r["estimators"]["deterministic"]["bounce_orders"] == nlohmann::json({3, 3}));
+    CHECK(r["estimators"]["monte_carlo"]["paths"].get<std::uint64_t>() == 4 * 2000);
+    CHECK(m.capture.scene_info["render"]["estimators"]["monte_carlo"]["bounce_orders"] == nlohmann::json({3, 5}));
+}
+
+TEST_CASE("the deterministic third bounce is bit-identical for any thread count", "[render][third_bounce][determinism]") {
+    const Rect P = facing_patch(Vec3(0.0, 0.1, 0.7), 0.3, Vec3(0, 1, 0), 15.0, 0.6);
+    const Rect O = facing_patch(Vec3(0.05, 0.0, 0.4), 0.1, Vec3(1, 0, 0), 20.0, 0.5);
+    Scene scene = make_scene({P, O});
+    for (ScanType st : {ScanType::Confocal, ScanType::Single}) {
+        RenderConfig cfg = scan_config(st, 3, 3, 1.0);
+        cfg.estimator = Estimator::Auto;
+        cfg.max_bounces = 4;
+        cfg.samples_per_point = 500;
+        Capture one = render_scene(scene, cfg, {1, true}).capture;
+        Capture two = render_scene(scene, cfg, {2, true}).capture;
+        Capture all = render_scene(scene, cfg, {0, true}).capture;
+        REQUIRE(one.H.size() == two.H.size());
+        CHECK(std::memcmp(one.H.data(), two.H.data(), one.H.size() * sizeof(float)) == 0);
+        CHECK(std::memcmp(one.H.data(), all.H.data(), one.H.size() * sizeof(float)) == 0);
+    }
+}
+
+TEST_CASE("render.estimator and render.tolerance are checked", "[render][third_bounce][config]") {
+    auto cfg = [](nlohmann::json render) {
+        nlohmann::json j = {{"scene", "x.gltf"}, {"render", render}};
+        return parse_render_config(j, "cap.json", "/base");
+    };
+    CHECK(cfg(nlohmann::json::object()).estimator == Estimator::Auto);
+    CHECK(cfg(nlohmann::json::object()).tolerance == 1e-3);
+    CHECK(cfg({{"estimator", "monte-carlo"}}).estimator == Estimator::MonteCarlo);
+    CHECK(cfg({{"estimator", "deterministic"}, {"tolerance", 0.01}}).tolerance == 0.01);
+    auto fails = [&](nlohmann::json render, const std::string& key) {
+        try {
+            cfg(render);
+        } catch (const InputError& e) {
+            CHECK(std::string(e.what()).find("cap.json") != std::string::npos);
+            CHECK(std::string(e.what()).find(key) != std::string::npos);
+            return true;
+        }
+        return false;
+    };
+    CHECK(fails({{"estimator", "exact"}}, "render.estimator"));
+    CHECK(fails({{"estimator", 3}}, "render.estimator"));
+    CHECK(fails({{"estimator", "deterministic"}, {"max_bounces", 4}}, "render.estimator"));
+    CHECK(fails({{"tolerance", 0}}, "render.tolerance"));
+    CHECK(fails({{"tolerance", 0.9}}, "render.tolerance"));
+    CHECK(fails({{"tolerance", "small"}}, "render.tolerance"));
+}
