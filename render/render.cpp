@@ -259,7 +259,6 @@ static nlohmann::json render_info(const Scene& scene, const RenderConfig& cfg, c
         est["deterministic"] = {{"bounce_orders", {3, 3}},
                                 {"pieces", R.pieces},
                                 {"rays", R.deterministic_rays},
-                                {"seconds", R.deterministic_seconds},
                                 {"relative_tolerance", cfg.tolerance}};
     if (R.paths > 0 || cfg.estimator == Estimator::MonteCarlo)
         est["monte_carlo"] = {{"bounce_orders", {cfg.estimator == Estimator::MonteCarlo ? 3 : 4, cfg.max_bounces}},

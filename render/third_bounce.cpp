@@ -377,7 +377,7 @@ ThirdBounceStats integrate_third_bounce(const Scene& scene, const ScanGeometry& 
         C.omega.push_back(2 * kPi * f);
         C.omega_max = std::max(C.omega_max, std::abs(2 * kPi * f));
     }
-    C.h_vis = std::sqrt(tolerance) * opt.delta_t;
+    C.h_vis = 8 * std::sqrt(tolerance) * opt.delta_t;
     C.tol_t = 0.5 * tolerance * opt.delta_t;
     C.max_span = C.omega_max > 0 ? 2.0 / C.omega_max : 1e300;
 

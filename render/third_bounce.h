@@ -17,7 +17,7 @@
 //   (an occluder or a shadow of more than ~3 degrees is seen by some sample: a smaller one may be
 //   missed, as a shadow corner inside a 0.1-rad piece was in the occluder test); and, where the
 //   visibility of its six points differs (silhouettes, occluders, self-shadow), its diameter is at
-//   most sqrt(tol) bin widths (and the two rules, which cannot agree across a shadow edge, are not
+//   most 8 sqrt(tol) bin widths (and the two rules, which cannot agree across a shadow edge, are not
 //   asked to). Visibility is two Embree shadow rays per point (one in a confocal
 //   scan, whose two legs are the same segment), cast as the Monte Carlo estimator casts them.
 // - On an accepted piece the integrand is the quadratic through its six values; its integral is

@@ -453,6 +453,7 @@ TEST_CASE("Fourier-domain output equals the transform of the same paths' arrival
     mat.albedo = 0.5;
     Scene scene = Scene::from_triangles(tris, {mat}, {}, WallSpec{});
     RenderConfig cfg;
+    cfg.estimator = Estimator::MonteCarlo;  // the time bins and the frequencies of the same paths
     cfg.json = nlohmann::json::object();
     cfg.sensor_nx = cfg.sensor_ny = 2;
     cfg.samples_per_point = 2000;

@@ -614,3 +614,65 @@ TEST_CASE("render.estimator and render.tolerance are checked", "[render][third_b
     CHECK(fails({{"tolerance", 0.9}}, "render.tolerance"));
     CHECK(fails({{"tolerance", "small"}}, "render.tolerance"));
 }
+
+namespace {
+
+// The bias-corrected error of H against two independent Monte Carlo renders a, b of the same
+// scene (mean m): E2 = |H - m|^2 - |a - b|^2 / 4 estimates |H - truth|^2 (|a - b|^2 / 4 is the
+// noise variance of m summed over the entries). Where H is the truth, E2 has mean 0 and standard
+// deviation 2 sqrt(sum v_i^2), v_i the variance of m_i, estimated from (a_i - b_i)^2 / 4 by its
+// fourth moment (sum ((a_i - b_i)^2 / 4)^2 / 3).
+struct BiasCorrected {
+    double e2 = 0, sd = 0, norm2 = 0, noise2 = 0;
+};
+BiasCorrected bias_corrected(const std::vector<float>& H, const std::vector<float>& a, const std::vector<float>& b,
+                             double scale = 1.0) {
+    BiasCorrected r;
+    double v4 = 0;
+    for (std::size_t i = 0; i < H.size(); ++i) {
+        double m = 0.5 * (double(a[i]) + b[i]), d = double(a[i]) - b[i], h = scale * H[i];
+        double v = d * d / 4;
+        r.e2 += (h - m) * (h - m) - v;
+        r.noise2 += v;
+        r.norm2 += m * m;
+        v4 += v * v / 3;
+    }
+    r.sd = 2 * std::sqrt(v4);
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("the deterministic third bounce sits within Monte Carlo's resolution on the stock scenes",
+          "[render][third_bounce][stock]") {
+    // Each stock scene's own config, on a 4 x 4 scan and 64 ps bins (so that Monte Carlo resolves
+    // a few per cent with 2 x 32768 paths a point: 0.2-3 % noise of the mean, a 5 % error fails on
+    // every scene); third bounce only.
+    for (const char* name : {"patch", "letter4", "three_patches", "bars", "room", "shelf"}) {
+        RenderConfig cfg = load_render_config(std::string(NLOS_SOURCE_DIR) + "/scenes/stock/" + name + ".json");
+        cfg.sensor_nx = cfg.sensor_ny = 4;
+        cfg.bin_width = ps_to_m(64.0);
+        cfg.bins = 0;
+        cfg.start_given = false;
+        cfg.max_bounces = 3;
+        cfg.gt_resolution = 8;
+        Scene scene = Scene::load_gltf(cfg.scene_path, cfg.wall, cfg.wall_given);
+        cfg.estimator = Estimator::Deterministic;
+        RenderOutput d = render_scene(scene, cfg, {});
+        cfg.estimator = Estimator::MonteCarlo;
+        cfg.samples_per_point = 32768;
+        cfg.seed = 11;
+        Capture a = render_scene(scene, cfg, {}).capture;
+        cfg.seed = 12;
+        Capture b = render_scene(scene, cfg, {}).capture;
+        BiasCorrected e = bias_corrected(d.capture.H, a.H, b.H);
+        BiasCorrected off = bias_corrected(d.capture.H, a.H, b.H, 1.05);
+        INFO(name << ": bias-corrected |H - truth|^2 " << e.e2 << " +- " << e.sd << " (relative error "
+                  << std::sqrt(std::max(0.0, e.e2) / e.norm2) << ", Monte Carlo noise of the mean "
+                  << std::sqrt(e.noise2 / e.norm2) << "); H 5 % high: " << off.e2 << "; pieces "
+                  << d.capture.scene_info["render"]["estimators"]["deterministic"]["pieces"] << ", "
+                  << d.seconds << " s");
+        CHECK(e.e2 <= 5 * e.sd);   // within 5 standard deviations of zero
+        CHECK(off.e2 > 5 * off.sd);  // the resolution is finer than 5 %
+    }
+}
