@@ -168,7 +168,9 @@ nlohmann::json render_item(const DatasetSpec& s, const ItemPlan& p, const render
             const double* f = reinterpret_cast<const double*>(part.F.data());
             mine.assign(f, f + 2 * part.F.size());
         }
-        std::vector<double> counts = comm->sum({static_cast<double>(part.paths), static_cast<double>(part.rays)});
+        std::vector<double> counts =
+            comm->sum({static_cast<double>(part.paths), static_cast<double>(part.rays), static_cast<double>(part.pieces),
+                       static_cast<double>(part.deterministic_rays)});
         std::vector<double> all = comm->gather(mine);
         if (rank != 0) return nullptr;
         R = part;
@@ -176,6 +178,9 @@ nlohmann::json render_item(const DatasetSpec& s, const ItemPlan& p, const render
         R.lasers = L;
         R.paths = static_cast<std::uint64_t>(counts[0]);
         R.rays = static_cast<std::uint64_t>(counts[1]);
+        R.pieces = static_cast<std::uint64_t>(counts[2]);
+        R.deterministic_rays = static_cast<std::uint64_t>(counts[3]);
+        R.deterministic = plan.opt.estimator != render::Estimator::MonteCarlo;
         if (plan.opt.frequencies.empty()) {
             R.H = std::move(all);
         } else {

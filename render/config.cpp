@@ -147,7 +147,7 @@ void parse_render(ConfigNode r, RenderConfig& c) {
     c.area_fraction = r.get_number("area_fraction", 0.5);
     if (!(c.area_fraction > 0 && c.area_fraction < 1)) throw InputError(r.where("area_fraction"), "must be in (0, 1)");
     c.device_falloff = r.get_bool("device_falloff", false);
-    std::string est = r.get_string("estimator", "auto");
+    std::string est = r.get_string("estimator", "monte-carlo");
     if (est == "auto")
         c.estimator = Estimator::Auto;
     else if (est == "monte-carlo")
