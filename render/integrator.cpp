@@ -104,11 +104,21 @@ struct FirstVertexSample {
 // i - ia of the direction sequence, rotated by rot[2..3], then a ray). False when the sample
 // reaches no visible point.
 inline bool sample_first_vertex(const Setup& S, const Vec3& xp, const Vec3& np, std::uint64_t i, std::uint64_t ia,
-                                bool by_area, const double rot[4], Counters& cnt, FirstVertexSample& v) {
+                                bool by_area, const double rot[4], Pcg32& rng, Counters& cnt,
+                                FirstVertexSample& v) {
     const Scene& scene = S.scene;
     double u0, u1;
     if (by_area) {
+        // The sequence's first coordinate picks the triangle's slot of the alias table (so each
+        // triangle gets its share of the samples evenly); where in the slot, and where in the
+        // triangle, come from the path's own random numbers. The sequence's points stretched over one
+        // slot (x T triangles) fall on a few lines for some T: reused as barycentrics they stopped
+        // the error falling as 1/sqrt(N) (noise 7.8 % at 1e6 paths a point on a 13k-triangle mesh
+        // where independent points give 4.4 %; benchmarks/README.md, "Monte Carlo at many paths").
         r2_point(ia, rot[0], rot[1], u0, u1);
+        const double T = static_cast<double>(scene.hidden_triangle_count());
+        u0 = (std::floor(u0 * T) + rng.uniform()) / T;
+        u1 = rng.uniform();
         v.y = scene.sample_hidden(u0, u1, v.prim);
         Vec3 d = v.y - xp;
         v.r = length(d);
@@ -184,7 +194,7 @@ void trace_path(const Setup& S, std::size_t l, std::uint64_t i, double rot[4], s
     device_leg(opt, opt.laser_position, xp, np, laser_leg, laser_fall);
 
     FirstVertexSample v;
-    if (!sample_first_vertex(S, xp, np, i, ia, by_area, rot, cnt, v)) return;
+    if (!sample_first_vertex(S, xp, np, i, ia, by_area, rot, rng, cnt, v)) return;
     Surface s;
     if (!surface_at(scene, v.prim, v.w, s)) return;
     double cos_p = dot(np, v.w);

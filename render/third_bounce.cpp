@@ -1,12 +1,16 @@
 #include "render/third_bounce.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <complex>
+#include <cstring>
+#include <unordered_map>
 #include <vector>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "core/progress.h"
@@ -22,12 +26,68 @@ constexpr double kShadowShrink = 1e-4;  // idem
 constexpr int kMaxCoarseDepth = 18;     // 4-way splits of a triangle (pieces 2^-18 of its size)
 constexpr int kMaxFineDepth = 16;       // further path-length-only splits of a piece
 constexpr double kMaxAngle = 0.05;      // a piece's diameter over its distance to the nearer spot
+constexpr std::uint8_t kUnknown = 0, kLit = 1, kBlocked = 2;  // a shared point's visibility
 
 // An evaluated point: position, path length, the integrand without visibility (g0) and with it (g),
 // and its distance to the nearer spot.
 struct Pt {
     Vec3 y;
     double t = 0, g0 = 0, g = 0, r = 0;
+};
+
+// The mesh's vertices and edges, so that the triangles that share one share its rays. Vertices
+// are matched by position rounded to float (glTF stores floats, so p0 + e1 finds its vertex
+// again); each takes the position of its first triangle, each edge the midpoint of its two
+// vertices, so neighbouring triangles integrate over exactly the same points.
+struct Topology {
+    std::vector<Vec3> vertex, edge_mid;
+    std::vector<std::array<std::uint32_t, 3>> tri_vertex;  // vertices p0, p0 + e1, p0 + e2
+    std::vector<std::array<std::uint32_t, 3>> tri_edge;    // edges (0 1), (1 2), (2 0)
+
+    explicit Topology(const std::vector<Triangle>& tris) {
+        struct KeyHash {
+            std::size_t operator()(const std::array<float, 3>& k) const {
+                std::uint32_t u[3];
+                std::memcpy(u, k.data(), sizeof u);
+                std::uint64_t h = u[0] * 0x9E3779B97F4A7C15ull;
+                h = (h ^ u[1]) * 0xC2B2AE3D27D4EB4Full;
+                h = (h ^ u[2]) * 0x165667B19E3779F9ull;
+                return static_cast<std::size_t>(h ^ (h >> 29));
+            }
+        };
+        struct PairHash {
+            std::size_t operator()(std::uint64_t k) const { return static_cast<std::size_t>(k * 0x9E3779B97F4A7C15ull >> 17); }
+        };
+        std::unordered_map<std::array<float, 3>, std::uint32_t, KeyHash> vid;
+        std::unordered_map<std::uint64_t, std::uint32_t, PairHash> eid;
+        vid.reserve(tris.size());
+        eid.reserve(2 * tris.size());
+        tri_vertex.resize(tris.size());
+        tri_edge.resize(tris.size());
+        for (std::size_t i = 0; i < tris.size(); ++i) {
+            const Triangle& t = tris[i];
+            const Vec3 p[3] = {t.p0, t.p0 + t.e1, t.p0 + t.e2};
+            for (int k = 0; k < 3; ++k) {
+                std::array<float, 3> key = {static_cast<float>(p[k].x), static_cast<float>(p[k].y),
+                                            static_cast<float>(p[k].z)};
+                auto it = vid.emplace(key, static_cast<std::uint32_t>(vertex.size()));
+                if (it.second) vertex.push_back(p[k]);
+                tri_vertex[i][k] = it.first->second;
+            }
+            for (int k = 0; k < 3; ++k) {
+                std::uint32_t u = tri_vertex[i][k], w = tri_vertex[i][(k + 1) % 3];
+                std::uint64_t key = (static_cast<std::uint64_t>(std::min(u, w)) << 32) | std::max(u, w);
+                auto it = eid.emplace(key, static_cast<std::uint32_t>(edge_mid.size()));
+                if (it.second) edge_mid.push_back((vertex[std::min(u, w)] + vertex[std::max(u, w)]) * 0.5);
+                tri_edge[i][k] = it.first->second;
+            }
+        }
+    }
+};
+
+// One thread's visibility of the shared points, for the pair it is integrating.
+struct Shared {
+    std::vector<std::uint8_t> vertex, edge;
 };
 
 // What every pair shares.
@@ -64,7 +124,11 @@ struct Pair {
 
     double path(const Vec3& y) const { return length(xp - y) + length(xc - y) + leg; }
 
-    Pt eval(const Vec3& y) {
+    // The integrand at y on the current triangle. `vis` caches the point's visibility from both
+    // spots (kUnknown, kLit, kBlocked): it does not depend on the triangle, so the triangles that
+    // share a vertex or an edge share its rays. Both rays leave from the spots, as the Monte Carlo
+    // estimator's first ray does.
+    Pt eval(const Vec3& y, std::uint8_t* vis = nullptr) {
         Pt p;
         p.y = y;
         Vec3 dp = xp - y, dc = xc - y;
@@ -79,11 +143,17 @@ struct Pair {
         double g0 = C.rho2 * cp * cyp / (rp * rp) * fr * cyc * cc / (rc * rc) * fall;
         if (!(g0 > 0)) return p;
         p.g0 = g0;
-        ++rays;
-        bool blocked = C.scene.occluded(xp + np * kSpawn, -wi, 0.0, rp * (1 - kShadowShrink));
-        if (!blocked && !same) {
+        bool blocked;
+        if (vis && *vis != kUnknown) {
+            blocked = *vis == kBlocked;
+        } else {
             ++rays;
-            blocked = C.scene.occluded(y + ns * kSpawn, wo, 0.0, rc * (1 - kShadowShrink));
+            blocked = C.scene.occluded(xp + np * kSpawn, -wi, 0.0, rp * (1 - kShadowShrink));
+            if (!blocked && !same) {
+                ++rays;
+                blocked = C.scene.occluded(xc + nc * kSpawn, -wo, 0.0, rc * (1 - kShadowShrink));
+            }
+            if (vis) *vis = blocked ? kBlocked : kLit;
         }
         p.g = blocked ? 0.0 : g0;
         return p;
@@ -257,13 +327,14 @@ void accept(Pair& P, const Pt& a, const Pt& b, const Pt& c, const Pt& ab, const 
     }
 }
 
-// Splits the piece (a, b, c) until its integral is within the tolerance (header), then accepts it.
-void coarse(Pair& P, const Pt& a, const Pt& b, const Pt& c, int depth) {
+// Splits the piece (a, b, c), whose edge midpoints are ab, bc and ca, until its integral is
+// within the tolerance (header), then accepts it. A split evaluates nine new points, not twelve:
+// the three inner edges' midpoints serve the centre piece and a corner piece each.
+void coarse(Pair& P, const Pt& a, const Pt& b, const Pt& c, const Pt& ab, const Pt& bc, const Pt& ca, int depth) {
     const Common& C = P.C;
     Vec3 e1 = b.y - a.y, e2 = c.y - a.y, e3 = c.y - b.y;
     double area = 0.5 * length(cross(e1, e2));
     if (!(area > 0)) return;
-    Pt ab = P.eval((a.y + b.y) * 0.5), bc = P.eval((b.y + c.y) * 0.5), ca = P.eval((c.y + a.y) * 0.5);
     double q3 = area * (a.g + b.g + c.g) / 3, q6 = area * (ab.g + bc.g + ca.g) / 3;
     bool lit = false, dark = false, any = false;
     const Pt* six[6] = {&a, &b, &c, &ab, &bc, &ca};
@@ -281,10 +352,14 @@ void coarse(Pair& P, const Pt& a, const Pt& b, const Pt& c, int depth) {
         else
             split = split || std::abs(q6 - q3) > C.tol * (std::abs(q6) + P.floor_density * area);
         if (split) {
-            coarse(P, a, ab, ca, depth + 1);
-            coarse(P, ab, b, bc, depth + 1);
-            coarse(P, ca, bc, c, depth + 1);
-            coarse(P, ab, bc, ca, depth + 1);
+            auto mid = [&](const Pt& u, const Pt& v) { return P.eval((u.y + v.y) * 0.5); };
+            Pt a_ab = mid(a, ab), ab_b = mid(ab, b), b_bc = mid(b, bc), bc_c = mid(bc, c), c_ca = mid(c, ca),
+               ca_a = mid(ca, a);
+            Pt ab_ca = mid(ab, ca), ab_bc = mid(ab, bc), bc_ca = mid(bc, ca);
+            coarse(P, a, ab, ca, a_ab, ab_ca, ca_a, depth + 1);
+            coarse(P, ab, b, bc, ab_b, b_bc, ab_bc, depth + 1);
+            coarse(P, ca, bc, c, bc_ca, bc_c, c_ca, depth + 1);
+            coarse(P, ab, bc, ca, ab_bc, bc_ca, ab_ca, depth + 1);
             return;
         }
     }
@@ -326,7 +401,7 @@ Pt eval_unshadowed(const Pair& P, const Vec3& y) {
     return p;
 }
 
-void integrate_pair(Pair& P) {
+void integrate_pair(Pair& P, const Topology& topo, Shared& sh) {
     const Scene& scene = P.C.scene;
     const auto& tris = scene.triangles();
     // The pair's mean integrand per unit area, unshadowed, from each triangle's centroid: the floor
@@ -340,11 +415,18 @@ void integrate_pair(Pair& P) {
     }
     if (!(asum > 0)) return;
     P.floor_density = qsum / asum;
-    for (const Triangle& tri : tris) {
-        if (!facing(P, scene, tri)) continue;
-        Pt a = P.eval(tri.p0), b = P.eval(tri.p0 + tri.e1), c = P.eval(tri.p0 + tri.e2);
+    sh.vertex.assign(topo.vertex.size(), kUnknown);
+    sh.edge.assign(topo.edge_mid.size(), kUnknown);
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+        if (!facing(P, scene, tris[i])) continue;
+        const auto& v = topo.tri_vertex[i];
+        const auto& e = topo.tri_edge[i];
+        Pt a = P.eval(topo.vertex[v[0]], &sh.vertex[v[0]]), b = P.eval(topo.vertex[v[1]], &sh.vertex[v[1]]),
+           c = P.eval(topo.vertex[v[2]], &sh.vertex[v[2]]);
         if (!P.C.fourier && std::max({a.t, b.t, c.t}) < P.C.t0) continue;  // convex t: wholly before the window
-        coarse(P, a, b, c, 0);
+        Pt ab = P.eval(topo.edge_mid[e[0]], &sh.edge[e[0]]), bc = P.eval(topo.edge_mid[e[1]], &sh.edge[e[1]]),
+           ca = P.eval(topo.edge_mid[e[2]], &sh.edge[e[2]]);
+        coarse(P, a, b, c, ab, bc, ca, 0);
     }
 }
 
@@ -385,6 +467,8 @@ ThirdBounceStats integrate_third_bounce(const Scene& scene, const ScanGeometry& 
     const bool confocal = scan.type == ScanType::Confocal;
     const std::size_t tasks = res.lasers * spl;
     std::atomic<std::uint64_t> pieces{0}, rays{0};
+    const Topology topo(scene.triangles());
+    tbb::enumerable_thread_specific<Shared> shared;
     Progress progress("render (third bounce)", res.lasers, opt.quiet);
     std::atomic<std::size_t> done_pairs{0};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const tbb::blocked_range<std::size_t>& rg) {
@@ -404,7 +488,7 @@ ThirdBounceStats integrate_third_bounce(const Scene& scene, const ScanGeometry& 
                 P.f = res.F.data() + res.index(0, ll, jj, 0);
             else
                 P.h = res.H.data() + res.index(0, ll, jj, 0);
-            integrate_pair(P);
+            integrate_pair(P, topo, shared.local());
             pieces += P.pieces;
             rays += P.rays;
             if (++done_pairs % spl == 0) progress.advance();
