@@ -147,7 +147,7 @@ void parse_render(ConfigNode r, RenderConfig& c) {
     c.area_fraction = r.get_number("area_fraction", 0.5);
     if (!(c.area_fraction > 0 && c.area_fraction < 1)) throw InputError(r.where("area_fraction"), "must be in (0, 1)");
     c.device_falloff = r.get_bool("device_falloff", false);
-    std::string est = r.get_string("estimator", "monte-carlo");
+    std::string est = r.get_string("estimator", "auto");
     if (est == "auto")
         c.estimator = Estimator::Auto;
     else if (est == "monte-carlo")
@@ -160,7 +160,7 @@ void parse_render(ConfigNode r, RenderConfig& c) {
         throw InputError(r.where("estimator"),
                          "\"deterministic\" integrates the third bounce only: max_bounces must be 3 (\"auto\" adds "
                          "Monte Carlo for the orders above)");
-    c.tolerance = r.get_number("tolerance", 1e-3);
+    c.tolerance = r.get_number("tolerance", 1e-2);
     if (!(c.tolerance >= 1e-6 && c.tolerance <= 0.5))
         throw InputError(r.where("tolerance"), "must be in [1e-6, 0.5] (a relative error)");
     c.gt_resolution = positive_count(r, "ground_truth_resolution", 128, 4096);

@@ -51,8 +51,8 @@ struct RenderConfig {
     FirstVertex first_vertex = FirstVertex::Mis;
     double area_fraction = 0.5;   // share of first vertices sampled by area under MIS
     bool device_falloff = false;  // multiply by the laser and sensor legs' cos/d^2
-    Estimator estimator = Estimator::MonteCarlo;  // render.estimator ("monte-carlo")
-    double tolerance = 1e-3;  // relative error the deterministic third bounce aims at
+    Estimator estimator = Estimator::Auto;  // render.estimator ("auto")
+    double tolerance = 1e-2;  // relative error of each bin the deterministic third bounce aims at
 
     double jitter_fwhm_ps = 0;
     double photons_per_point = 0;

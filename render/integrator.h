@@ -42,7 +42,7 @@ struct IntegratorOptions {
     // then skip their third-bounce connections); MonteCarlo: every order by paths; Deterministic:
     // the third bounce alone (max_bounces 3).
     Estimator estimator = Estimator::MonteCarlo;
-    double tolerance = 1e-3;  // the deterministic part's relative error
+    double tolerance = 1e-2;  // the deterministic part's relative error per bin
     bool quiet = true;
     std::size_t block_size = 256;  // samples per block (fixed: part of the output's definition;
                                    // scans with more than 16 sensors per laser use fewer)

@@ -214,48 +214,50 @@ std::complex<double> mean_phase(double w, double ta, double tb, double tc) {
     return 2.0 * dd2 / (mi * mi);
 }
 
-// Keeps the part of the convex polygon in[0..n) where sign (t - level) >= 0 (t linear on it).
-int clip(const Bp* in, int n, double level, double sign, Bp* out) {
-    int m = 0;
-    for (int i = 0; i < n; ++i) {
-        const Bp& p = in[i];
-        const Bp& q = in[(i + 1) % n];
-        double dp = sign * (p.t - level), dq = sign * (q.t - level);
-        if (dp >= 0) out[m++] = p;
-        if ((dp >= 0) != (dq >= 0)) {
-            double s = dp / (dp - dq);
-            out[m++] = {p.lb + s * (q.lb - p.lb), p.lc + s * (q.lc - p.lc), level};
-        }
-    }
-    return m;
+// The part of the triangle (a, b, c) (vertices sorted by t, t linear on it) where t <= s: its
+// share of the triangle's area and its centroid times that share (in (lb, lc)). For s between
+// the first two vertices' t it is a triangle at the first vertex, above the second the triangle
+// at the last vertex is taken away.
+struct Below {
+    double area, mb, mc;
+};
+inline Below below(const Bp& v0, const Bp& v1, const Bp& v2, double s) {
+    if (s <= v0.t) return {0, 0, 0};
+    if (s >= v2.t) return {1, (v0.lb + v1.lb + v2.lb) / 3, (v0.lc + v1.lc + v2.lc) / 3};
+    auto corner = [](const Bp& o, const Bp& p, const Bp& q, double al, double be) {
+        double ar = al * be;
+        double lb = o.lb + (al * (p.lb - o.lb) + be * (q.lb - o.lb)) / 3;
+        double lc = o.lc + (al * (p.lc - o.lc) + be * (q.lc - o.lc)) / 3;
+        return Below{ar, ar * lb, ar * lc};
+    };
+    if (s <= v1.t) return corner(v0, v1, v2, (s - v0.t) / (v1.t - v0.t), (s - v0.t) / (v2.t - v0.t));
+    Below c = corner(v2, v1, v0, (v2.t - s) / (v2.t - v1.t), (v2.t - s) / (v2.t - v0.t));
+    return {1 - c.area, (v0.lb + v1.lb + v2.lb) / 3 - c.mb, (v0.lc + v1.lc + v2.lc) / 3 - c.mc};
 }
 
 // The sub-piece (a, b, c) of F, on which t is taken linear through its vertex values, cut along
-// the bin edges: each part adds its area times the field at its centroid to its bin.
+// the bin edges: each part adds its area times the field at its centroid to its bin (exact for a
+// linear field). The parts' areas and centroids are differences of below(), not clipped polygons.
 void clip_bins(Pair& P, const Field& F, const Bp& a, const Bp& b, const Bp& c) {
     const Common& C = P.C;
-    double tmin = std::min({a.t, b.t, c.t}), tmax = std::max({a.t, b.t, c.t});
-    double klo = std::max(0.0, std::floor((tmin - C.t0) / C.dt));
-    double khi = std::min(static_cast<double>(C.bins) - 1, std::floor((tmax - C.t0) / C.dt));
+    const Bp* v[3] = {&a, &b, &c};
+    if (v[0]->t > v[1]->t) std::swap(v[0], v[1]);
+    if (v[1]->t > v[2]->t) std::swap(v[1], v[2]);
+    if (v[0]->t > v[1]->t) std::swap(v[0], v[1]);
+    const double share = std::abs(area2(a, b, c)) * F.area;
+    if (!(share > 0)) return;
+    double klo = std::max(0.0, std::floor((v[0]->t - C.t0) / C.dt));
+    double khi = std::min(static_cast<double>(C.bins) - 1, std::floor((v[2]->t - C.t0) / C.dt));
+    if (klo > khi) return;
+    Below lo = below(*v[0], *v[1], *v[2], C.t0 + klo * C.dt);
     for (double k = klo; k <= khi; k += 1) {
-        double lo = C.t0 + k * C.dt, hi = lo + C.dt;
-        Bp p0[8] = {a, b, c}, p1[8];
-        int n = clip(p0, 3, lo, 1.0, p1);
-        n = clip(p1, n, hi, -1.0, p0);
-        if (n < 3) continue;
-        double a2 = 0, cx = 0, cy = 0;
-        for (int i = 0; i < n; ++i) {
-            const Bp& p = p0[i];
-            const Bp& q = p0[(i + 1) % n];
-            double cr = p.lb * q.lc - q.lb * p.lc;
-            a2 += cr;
-            cx += (p.lb + q.lb) * cr;
-            cy += (p.lc + q.lc) * cr;
+        Below hi = below(*v[0], *v[1], *v[2], C.t0 + (k + 1) * C.dt);
+        double part = hi.area - lo.area;
+        if (part > 0) {
+            double cb = (hi.mb - lo.mb) / part, cc = (hi.mc - lo.mc) / part;
+            P.h[static_cast<std::size_t>(k)] += part * share * F.at(cb, cc);
         }
-        if (a2 == 0) continue;
-        cx /= 3 * a2;
-        cy /= 3 * a2;
-        P.h[static_cast<std::size_t>(k)] += std::abs(a2) * F.area * F.at(cx, cy);
+        lo = hi;
     }
 }
 

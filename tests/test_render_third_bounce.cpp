@@ -593,9 +593,8 @@ TEST_CASE("render.estimator and render.tolerance are checked", "[render][third_b
         nlohmann::json j = {{"scene", "x.gltf"}, {"render", render}};
         return parse_render_config(j, "cap.json", "/base");
     };
-    CHECK(cfg(nlohmann::json::object()).estimator == Estimator::MonteCarlo);
-    CHECK(cfg({{"estimator", "auto"}}).estimator == Estimator::Auto);
-    CHECK(cfg(nlohmann::json::object()).tolerance == 1e-3);
+    CHECK(cfg(nlohmann::json::object()).estimator == Estimator::Auto);
+    CHECK(cfg(nlohmann::json::object()).tolerance == 1e-2);
     CHECK(cfg({{"estimator", "monte-carlo"}}).estimator == Estimator::MonteCarlo);
     CHECK(cfg({{"estimator", "deterministic"}, {"tolerance", 0.01}}).tolerance == 0.01);
     auto fails = [&](nlohmann::json render, const std::string& key) {
