@@ -471,8 +471,8 @@ ThirdBounceStats integrate_third_bounce(const Scene& scene, const ScanGeometry& 
     std::atomic<std::uint64_t> pieces{0}, rays{0};
     const Topology topo(scene.triangles());
     tbb::enumerable_thread_specific<Shared> shared;
-    Progress progress("render (third bounce)", res.lasers, opt.quiet);
-    std::atomic<std::size_t> done_pairs{0};
+    // One step a scan pair, so that a single laser point's render reports (and can be cancelled).
+    Progress progress("render (third bounce)", tasks, opt.quiet);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks, 1), [&](const tbb::blocked_range<std::size_t>& rg) {
         for (std::size_t task = rg.begin(); task != rg.end(); ++task) {
             std::size_t ll = task / spl, jj = task % spl;
@@ -493,7 +493,7 @@ ThirdBounceStats integrate_third_bounce(const Scene& scene, const ScanGeometry& 
             integrate_pair(P, topo, shared.local());
             pieces += P.pieces;
             rays += P.rays;
-            if (++done_pairs % spl == 0) progress.advance();
+            progress.advance();
         }
     });
     progress.finish();

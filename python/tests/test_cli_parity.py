@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 import nlos
-from conftest import run_cli, run_cli_all
+from conftest import SMALL_CONFIG, run_cli, run_cli_all
 
 # Keys that measure the run rather than describe the result (see the module docstring).
 RUN_MEASURES = ("run_time_s", "peak_memory_bytes")
@@ -82,10 +82,12 @@ def test_render_dict_config_equals_cli(rendered, small_config_path):
 
 
 def test_seed_changes_render(rendered, small_config_path):
-    """The seed is really passed: another seed gives another Monte Carlo estimate."""
-    _, _, _, cap = rendered
-    other = nlos.render(small_config_path, seed=8)
-    assert other.H.tobytes() != cap.H.tobytes()
+    """The seed is really passed: another seed gives another Monte Carlo estimate (the default
+    estimator's third bounce is deterministic: the seed moves orders 4 and up)."""
+    cfg = dict(SMALL_CONFIG, render=dict(SMALL_CONFIG["render"], estimator="monte-carlo"))
+    one = nlos.render(cfg)
+    other = nlos.render(cfg, seed=8)
+    assert other.H.tobytes() != one.H.tobytes()
     assert other.scene_info["config"]["render"]["seed"] == 8
 
 

@@ -10,10 +10,12 @@ import nlos
 from conftest import SMALL_CONFIG
 
 
-def _config(grid=16, spp=64, bins=200):
+def _config(grid=16, spp=64, bins=200, **render):
+    # Monte Carlo for every order, so that the time is set by the paths (the default estimator
+    # integrates this patch's third bounce, in a time set by the tolerance).
     return dict(SMALL_CONFIG, scan={"type": "confocal", "sensor_grid": [grid, grid]},
                 time={"bins": bins, "bin_width_ps": 32},
-                render=dict(SMALL_CONFIG["render"], samples_per_point=spp))
+                render=dict(SMALL_CONFIG["render"], samples_per_point=spp, **dict(dict(estimator="monte-carlo"), **render)))
 
 
 # About a second of tracing on the 2-core test machine (7-8 million paths a second).
@@ -138,6 +140,17 @@ def test_ctrl_c_interrupts_render_and_writes_nothing(tmp_path):
     assert os.listdir(tmp_path) == []  # neither the file nor a temporary
     # The module is usable after the interrupt.
     assert nlos.render(SMALL_CONFIG).H.any()
+
+
+def test_ctrl_c_interrupts_the_deterministic_third_bounce(tmp_path):
+    out = tmp_path / "long.h5"
+    cfg = _config(grid=32, estimator="deterministic", tolerance=1e-5)  # about 15 s
+    with _CtrlCAfter(0.5) as c:
+        with pytest.raises(KeyboardInterrupt):
+            nlos.render(cfg, output=str(out))
+    assert not c.late
+    assert c.elapsed < 3.0, f"the render went on for {c.elapsed - 0.5:.1f} s after Ctrl-C"
+    assert os.listdir(tmp_path) == []
 
 
 def test_ctrl_c_interrupts_recon(tmp_path):
