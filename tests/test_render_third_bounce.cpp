@@ -676,3 +676,72 @@ TEST_CASE("the deterministic third bounce sits within Monte Carlo's resolution o
         CHECK(off.e2 > 5 * off.sd);  // the resolution is finer than 5 %
     }
 }
+
+TEST_CASE("the deterministic third bounce sits within Monte Carlo's resolution on a self-shadowing mesh",
+          "[render][third_bounce][occlusion]") {
+    // A closed bumpy sphere of 1104 triangles, 0.25 m across at 0.9 m: its bumps shadow each other
+    // from the scan points (checked below), so visibility changes inside and across triangles.
+    const int rings = 24, segs = 24;
+    const double radius = 0.25;
+    const Vec3 centre(0.0, 0.05, 0.9);
+    std::vector<Vec3> pos;
+    for (int i = 0; i <= rings; ++i)
+        for (int j = 0; j < segs; ++j) {
+            double th = kPi * i / rings, ph = 2 * kPi * j / segs;
+            double r = radius * (1 + 0.3 * std::sin(5 * th) * std::cos(4 * ph));
+            pos.push_back(centre + Vec3(r * std::sin(th) * std::cos(ph), r * std::cos(th), r * std::sin(th) * std::sin(ph)));
+        }
+    std::vector<Triangle> tris;
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < segs; ++j) {
+            int a = i * segs + j, b = i * segs + (j + 1) % segs, c = a + segs, d = b + segs;
+            if (i > 0) tris.push_back(make_triangle(pos[a], pos[b], pos[c], 0, false));
+            if (i < rings - 1) tris.push_back(make_triangle(pos[b], pos[d], pos[c], 0, false));
+        }
+    REQUIRE(tris.size() == 1104);
+    // Outward winding: the normal points away from the centre on (nearly) every triangle.
+    int outward = 0;
+    for (const Triangle& t : tris) outward += dot(t.n, t.p0 + (t.e1 + t.e2) * (1.0 / 3) - centre) > 0;
+    REQUIRE(outward > 1080);
+    Material m;
+    m.name = "blob";
+    m.albedo = 0.7;
+    Box box;
+    for (const Vec3& p : pos) box.expand(p);
+    Scene scene = Scene::from_triangles(tris, {m}, {box}, WallSpec{});
+
+    for (ScanType st : {ScanType::Confocal, ScanType::Single}) {
+        RenderConfig cfg = scan_config(st, 4, 4, 1.0);
+        if (st == ScanType::Single) cfg.laser_points = {Vec3(0.3, -0.2, 0)};
+        cfg.bin_width = ps_to_m(64.0);
+        cfg.max_bounces = 3;
+        RenderOutput d = render_scene(scene, cfg, {});
+        // Some triangles facing a scan point are hidden from it by the mesh itself.
+        std::size_t facing = 0, hidden = 0;
+        for (const Vec3& x : d.capture.sensor_grid.xyz) {
+            for (const Triangle& t : tris) {
+                Vec3 y = t.p0 + (t.e1 + t.e2) * (1.0 / 3), w = y - x;
+                double r = length(w);
+                if (dot(t.n, -w) <= 0) continue;
+                ++facing;
+                hidden += scene.occluded(x + Vec3(0, 0, 1e-5), w / r, 0.0, r * (1 - 1e-4));
+            }
+        }
+        INFO("facing triangle centroids hidden by the mesh: " << hidden << " of " << facing);
+        CHECK(hidden > facing / 20);
+        cfg.estimator = Estimator::MonteCarlo;
+        cfg.samples_per_point = 32768;
+        cfg.seed = 21;
+        Capture a = render_scene(scene, cfg, {}).capture;
+        cfg.seed = 22;
+        Capture b = render_scene(scene, cfg, {}).capture;
+        BiasCorrected e = bias_corrected(d.capture.H, a.H, b.H);
+        BiasCorrected off = bias_corrected(d.capture.H, a.H, b.H, 1.05);
+        INFO((st == ScanType::Confocal ? "confocal" : "single") << ": bias-corrected |H - truth|^2 " << e.e2 << " +- "
+                                                                << e.sd << " (Monte Carlo noise of the mean "
+                                                                << std::sqrt(e.noise2 / e.norm2) << "); H 5 % high: "
+                                                                << off.e2);
+        CHECK(e.e2 <= 5 * e.sd);
+        CHECK(off.e2 > 5 * off.sd);
+    }
+}
