@@ -329,6 +329,38 @@ void accept(Pair& P, const Pt& a, const Pt& b, const Pt& c, const Pt& ab, const 
     }
 }
 
+// The distance from p to the triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
+double distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    Vec3 ab = b - a, ac = c - a, ap = p - a;
+    double d1 = dot(ab, ap), d2 = dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return length(ap);
+    Vec3 bp = p - b;
+    double d3 = dot(ab, bp), d4 = dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return length(bp);
+    double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return length(p - (a + ab * (d1 / (d1 - d3))));
+    Vec3 cp = p - c;
+    double d5 = dot(ab, cp), d6 = dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return length(cp);
+    double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return length(p - (a + ac * (d2 / (d2 - d6))));
+    double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+        return length(p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
+    double den = 1 / (va + vb + vc);
+    return length(p - (a + ab * (vb * den) + ac * (vc * den)));
+}
+
+// Time domain: true when no point of the triangle (a, b, c) has a path length in the window. The
+// path length is convex, so its largest value is at a vertex; its smallest is at least the sum of
+// the spots' distances to the triangle.
+bool outside_window(const Pair& P, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Common& C = P.C;
+    if (C.fourier) return false;
+    if (std::max({P.path(a), P.path(b), P.path(c)}) < C.t0) return true;
+    return distance_to_triangle(P.xp, a, b, c) + distance_to_triangle(P.xc, a, b, c) + P.leg >= C.t_end;
+}
+
 // Splits the piece (a, b, c), whose edge midpoints are ab, bc and ca, until its integral is
 // within the tolerance (header), then accepts it. A split evaluates nine new points, not twelve:
 // the three inner edges' midpoints serve the centre piece and a corner piece each.
@@ -337,6 +369,7 @@ void coarse(Pair& P, const Pt& a, const Pt& b, const Pt& c, const Pt& ab, const 
     Vec3 e1 = b.y - a.y, e2 = c.y - a.y, e3 = c.y - b.y;
     double area = 0.5 * length(cross(e1, e2));
     if (!(area > 0)) return;
+    if (depth > 0 && outside_window(P, a.y, b.y, c.y)) return;  // (the whole triangle was tested)
     double q3 = area * (a.g + b.g + c.g) / 3, q6 = area * (ab.g + bc.g + ca.g) / 3;
     bool lit = false, dark = false, any = false;
     const Pt* six[6] = {&a, &b, &c, &ab, &bc, &ca};
@@ -423,9 +456,9 @@ void integrate_pair(Pair& P, const Topology& topo, Shared& sh) {
         if (!facing(P, scene, tris[i])) continue;
         const auto& v = topo.tri_vertex[i];
         const auto& e = topo.tri_edge[i];
+        if (outside_window(P, topo.vertex[v[0]], topo.vertex[v[1]], topo.vertex[v[2]])) continue;
         Pt a = P.eval(topo.vertex[v[0]], &sh.vertex[v[0]]), b = P.eval(topo.vertex[v[1]], &sh.vertex[v[1]]),
            c = P.eval(topo.vertex[v[2]], &sh.vertex[v[2]]);
-        if (!P.C.fourier && std::max({a.t, b.t, c.t}) < P.C.t0) continue;  // convex t: wholly before the window
         Pt ab = P.eval(topo.edge_mid[e[0]], &sh.edge[e[0]]), bc = P.eval(topo.edge_mid[e[1]], &sh.edge[e[1]]),
            ca = P.eval(topo.edge_mid[e[2]], &sh.edge[e[2]]);
         coarse(P, a, b, c, ab, bc, ca, 0);
