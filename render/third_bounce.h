@@ -18,8 +18,11 @@
 //   missed, as a shadow corner inside a 0.1-rad piece was in the occluder test); and, where the
 //   visibility of its six points differs (silhouettes, occluders, self-shadow), its diameter is at
 //   most 8 sqrt(tol) bin widths (and the two rules, which cannot agree across a shadow edge, are not
-//   asked to). Visibility is two Embree shadow rays per point (one in a confocal
-//   scan, whose two legs are the same segment), cast as the Monte Carlo estimator casts them.
+//   asked to). Visibility is two Embree shadow rays per point, one from each spot (one in a
+//   confocal scan, whose two legs are the same segment); the triangles that share a vertex or an
+//   edge share its rays, and a split evaluates nine new points. Triangles and pieces whose path
+//   lengths all fall outside the time window (the spots' distances to them bound it below, its
+//   vertices above) are skipped before their rays.
 // - On an accepted piece the integrand is the quadratic through its six values; its integral is
 //   the edge-midpoint rule. Time bins: the piece is split again by path length alone (no rays)
 //   until each sub-piece lies in one bin (its whole value goes there) or its path length is linear
