@@ -108,6 +108,7 @@ int main(int argc, char** argv) {
     {
         RenderConfig cfg;
         cfg.json = nlohmann::json::object();
+        cfg.estimator = Estimator::MonteCarlo;  // the paths are what this measures
         cfg.scene_path = scene_path;
         cfg.sensor_nx = cfg.sensor_ny = 32;
         cfg.samples_per_point = 16384;  // about a second of tracing: long enough for a stable rate
@@ -154,6 +155,7 @@ int main(int argc, char** argv) {
         const char* name = fv == FirstVertex::Area ? "area" : "mis";
         RenderConfig cfg;
         cfg.json = nlohmann::json::object();
+        cfg.estimator = Estimator::MonteCarlo;  // the paths are what this measures
         cfg.sensor_nx = cfg.sensor_ny = 64;
         cfg.bins = 256;
         cfg.bin_width = ps_to_m(32);

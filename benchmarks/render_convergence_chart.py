@@ -31,7 +31,7 @@ SCANS = {
 
 
 def cfg_for(scan, fv, spp):
-    c = cl.with_changes(base, render={"samples_per_point": spp, "first_vertex": fv})
+    c = cl.with_changes(base, render={"samples_per_point": spp, "first_vertex": fv, "estimator": "monte-carlo"})
     c["scan"] = dict(SCANS[scan])
     return c
 

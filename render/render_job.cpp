@@ -72,13 +72,16 @@ void RenderJob::write(const RenderOutput& r) const {
 
 std::string RenderJob::summary(const RenderOutput& r, double seconds) const {
     const double s = r.seconds > 0 ? r.seconds : 1e-9;
-    const char* format = "render: %s in %s (tracing %s): %.3g paths/s, %.3g rays/s, peak memory %s\n";
+    // Without paths (the deterministic third bounce alone) there is no path rate to give.
+    char rate[64] = "";
+    if (r.paths > 0) std::snprintf(rate, sizeof rate, " %.3g paths/s,", r.paths / s);
+    const char* format = "render: %s in %s (tracing %s):%s %.3g rays/s, peak memory %s\n";
     const std::string total = format_seconds(seconds), tracing = format_seconds(r.seconds),
                       peak = format_bytes(peak_memory_bytes());
     std::string line(1, '\0');
     for (int pass = 0; pass < 2; ++pass) {  // the length, then the text
-        const int n = std::snprintf(line.data(), line.size(), format, output.c_str(), total.c_str(), tracing.c_str(),
-                                    r.paths / s, r.rays / s, peak.c_str());
+        const int n = std::snprintf(line.data(), line.size(), format, output.c_str(), total.c_str(), tracing.c_str(), rate,
+                                    r.rays / s, peak.c_str());
         if (n < 0) return "";
         if (static_cast<std::size_t>(n) < line.size()) break;
         line.assign(static_cast<std::size_t>(n) + 1, '\0');
