@@ -100,23 +100,26 @@ struct FirstVertexSample {
 };
 
 // Samples the first vertex of sample `i`, whose area-sampling index is `ia`: by area (point ia of
-// the R3 sequence, rotated by rot[0], rot[1], rot[4], then a shadow ray) or by a cosine direction (point
+// the area sequence, rotated by rot[0..1], then a shadow ray) or by a cosine direction (point
 // i - ia of the direction sequence, rotated by rot[2..3], then a ray). False when the sample
 // reaches no visible point.
 inline bool sample_first_vertex(const Setup& S, const Vec3& xp, const Vec3& np, std::uint64_t i, std::uint64_t ia,
-                                bool by_area, const double rot[5], Counters& cnt,
+                                bool by_area, const double rot[4], Pcg32& rng, Counters& cnt,
                                 FirstVertexSample& v) {
     const Scene& scene = S.scene;
     double u0, u1;
     if (by_area) {
-        // A point of the R3 sequence: its first coordinate picks the triangle (the alias table's slot
-        // and side), the other two are the barycentrics. The R2 points with the first coordinate
-        // reused, stretched over a slot (x T triangles), fall on a few lines for some T: the error
-        // stopped falling as 1/sqrt(N) on a 13k-triangle mesh (benchmarks/README.md, "Monte Carlo
-        // at many paths").
-        double u2;
-        r3_point(ia, rot[0], rot[1], rot[4], u0, u1, u2);
-        v.y = scene.sample_hidden(u0, u1, u2, v.prim);
+        // The sequence's first coordinate picks the triangle's slot of the alias table (so each
+        // triangle gets its share of the samples evenly); where in the slot, and where in the
+        // triangle, come from the path's own random numbers. The sequence's points stretched over one
+        // slot (x T triangles) fall on a few lines for some T: reused as barycentrics they stopped
+        // the error falling as 1/sqrt(N) (noise 7.8 % at 1e6 paths a point on a 13k-triangle mesh
+        // where independent points give 4.4 %; benchmarks/README.md, "Monte Carlo at many paths").
+        r2_point(ia, rot[0], rot[1], u0, u1);
+        const double T = static_cast<double>(scene.hidden_triangle_count());
+        u0 = (std::floor(u0 * T) + rng.uniform()) / T;
+        u1 = rng.uniform();
+        v.y = scene.sample_hidden(u0, u1, v.prim);
         Vec3 d = v.y - xp;
         v.r = length(d);
         if (!(v.r > 0)) return false;
@@ -173,7 +176,7 @@ inline void connect_sensors(const Setup& S, std::size_t l, const Vec3& y, const 
 }
 
 // One path from laser point `l`, sample index `i`; adds to the block accumulators.
-void trace_path(const Setup& S, std::size_t l, std::uint64_t i, double rot[5], std::vector<Deposit>* acc,
+void trace_path(const Setup& S, std::size_t l, std::uint64_t i, double rot[4], std::vector<Deposit>* acc,
                 std::complex<double>* facc, Counters& cnt) {
     const Scene& scene = S.scene;
     const IntegratorOptions& opt = S.opt;
@@ -191,7 +194,7 @@ void trace_path(const Setup& S, std::size_t l, std::uint64_t i, double rot[5], s
     device_leg(opt, opt.laser_position, xp, np, laser_leg, laser_fall);
 
     FirstVertexSample v;
-    if (!sample_first_vertex(S, xp, np, i, ia, by_area, rot, cnt, v)) return;
+    if (!sample_first_vertex(S, xp, np, i, ia, by_area, rot, rng, cnt, v)) return;
     Surface s;
     if (!surface_at(scene, v.prim, v.w, s)) return;
     double cos_p = dot(np, v.w);
@@ -324,7 +327,7 @@ IntegratorResult integrate(const Scene& scene, const ScanGeometry& scan, const I
                 if (fa) std::fill(fa, fa + per_point, std::complex<double>(0, 0));
                 // QMC rotations for this laser point (area, direction), from the seed.
                 Pcg32 rr(hash_seed_point(opt.seed, l), 0xFFFFFFFFFFFFFFFFULL);
-                double rot[5] = {rr.uniform(), rr.uniform(), rr.uniform(), rr.uniform(), rr.uniform()};
+                double rot[4] = {rr.uniform(), rr.uniform(), rr.uniform(), rr.uniform()};
                 Counters cnt;
                 std::uint64_t i0 = static_cast<std::uint64_t>(b) * block;
                 std::uint64_t i1 = std::min<std::uint64_t>(N, i0 + block);

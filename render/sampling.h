@@ -56,18 +56,6 @@ inline void r2_point(std::uint64_t i, double r0, double r1, double& u0, double& 
     u1 = y - std::floor(y);
 }
 
-// The R3 sequence (Roberts 2018; g the root of x^4 = x + 1), rotated by (r0, r1, r2).
-inline void r3_point(std::uint64_t i, double r0, double r1, double r2, double& u0, double& u1, double& u2) {
-    constexpr double a1 = 0.8191725133961645;  // 1/g
-    constexpr double a2 = 0.6710436067037893;  // 1/g^2
-    constexpr double a3 = 0.5497004779019703;  // 1/g^3
-    const double k = static_cast<double>(i % (1ULL << 52));
-    double x = r0 + a1 * k, y = r1 + a2 * k, z = r2 + a3 * k;
-    u0 = x - std::floor(x);
-    u1 = y - std::floor(y);
-    u2 = z - std::floor(z);
-}
-
 // Orthonormal basis around unit n (Duff et al. 2017).
 inline void basis(const Vec3& n, Vec3& t, Vec3& b) {
     double s = std::copysign(1.0, n.z);

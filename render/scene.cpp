@@ -272,17 +272,6 @@ Vec3 Scene::sample_hidden(double u0, double u1, std::uint32_t& prim) const {
     return t.p0 + t.e1 * (1 - b1 - b2) + t.e2 * b2;
 }
 
-Vec3 Scene::sample_hidden(double u0, double u1, double u2, std::uint32_t& prim) const {
-    double x = u0 * static_cast<double>(hidden_count_);
-    std::size_t slot = std::min(static_cast<std::size_t>(x), hidden_count_ - 1);
-    std::size_t i = x - static_cast<double>(slot) < alias_p_[slot] ? slot : alias_i_[slot];
-    double su = std::sqrt(std::clamp(u1, 0.0, 1.0));
-    double b1 = 1 - su, b2 = u2 * su;
-    prim = static_cast<std::uint32_t>(i);
-    const Triangle& t = tris_[i];
-    return t.p0 + t.e1 * (1 - b1 - b2) + t.e2 * b2;
-}
-
 Box Scene::hidden_bounds() const {
     Box b;
     for (auto& x : boxes_) {

@@ -86,8 +86,6 @@ public:
     // u0 picks the triangle (Walker's alias table over the areas: O(1)) and is reused, rescaled,
     // for the barycentrics.
     Vec3 sample_hidden(double u0, double u1, std::uint32_t& prim) const;
-    // The same with the triangle from u0 alone and the point in it from (u1, u2).
-    Vec3 sample_hidden(double u0, double u1, double u2, std::uint32_t& prim) const;
     double hidden_area() const { return hidden_area_; }
 
     const std::vector<Triangle>& triangles() const { return tris_; }
