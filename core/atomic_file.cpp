@@ -35,9 +35,11 @@ namespace {
 // Live temporary files, for the signal handler: fixed slots (no allocation in the handler), each
 // claimed by compare-and-swap. state: 0 free, 1 being filled or emptied, 2 live.
 constexpr int kSlots = 256;
+// Every member initialised, so that the table is constant-initialised (zero pages of .bss): with
+// `path` left uninitialised it was filled at start-up, 1 MiB of page faults in every run.
 struct Slot {
     std::atomic<int> state{0};
-    char path[4096];
+    char path[4096]{};
 };
 Slot g_slots[kSlots];
 

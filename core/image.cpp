@@ -1,14 +1,15 @@
 #include "core/image.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <utility>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/image_plugin.h"
+#include "core/plugin.h"
 
 namespace nlos {
 
@@ -25,18 +26,40 @@ void write_image_file(const std::string& path, const std::function<void(const st
     out.commit();
 }
 
-static void write_oiio(const std::string& path, const std::vector<float>& px, std::size_t w, std::size_t h, int ch) {
+namespace {
+
+// The image plugin (nlos-image.so), opened on the first image written or read.
+// `what`: the work that needs it ("writing <path>"), for the error if it cannot be opened.
+const NlosImagePlugin& image_plugin(const std::string& path, const char* what = "writing ") {
+#ifdef NLOS_IMAGE_PLUGIN_PATH
+    const char* built = NLOS_IMAGE_PLUGIN_PATH;
+#else
+    const char* built = nullptr;
+#endif
+    auto entry = reinterpret_cast<const NlosImagePlugin* (*)()>(
+        plugin_symbol("nlos-image.so", "NLOS_IMAGE_PLUGIN", built, "nlos_image_plugin", what + path));
+    const NlosImagePlugin* p = entry();
+    if (!p || p->abi != NLOS_IMAGE_PLUGIN_ABI)
+        throw Error(path + ": the image plugin nlos-image.so is from another build of nlos");
+    return *p;
+}
+
+// A plugin call's result as the exception core/image.h's functions throw.
+void check(const NlosImagePlugin& p, int code, const std::string& path) {
+    if (code == 1) throw InputError(path, p.last_error());
+    if (code != 0) throw Error(p.last_error());
+}
+
+void write_plugin(const std::string& path, const std::vector<float>& px, std::size_t w, std::size_t h, int ch) {
+    const NlosImagePlugin& p = image_plugin(path);
     write_image_file(path, [&](const std::string& tmp) {
-        auto img = OIIO::ImageOutput::create(path);
-        if (!img) throw InputError(path, "no image writer for this file extension");
         std::string ext = std::filesystem::path(path).extension().string();
         bool is_float = ext == ".exr" || ext == ".hdr" || ext == ".pfm";
-        OIIO::ImageSpec spec((int)w, (int)h, ch, is_float ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-        if (!img->open(tmp, spec)) throw InputError(path, "cannot write image: " + img->geterror());
-        if (!img->write_image(OIIO::TypeDesc::FLOAT, px.data())) throw Error(path + ": cannot write image");
-        img->close();
+        check(p, p.write(path.c_str(), tmp.c_str(), px.data(), w, h, ch, is_float ? 1 : 0), path);
     });
 }
+
+}  // namespace
 
 void write_image(const std::string& path, const std::vector<float>& pixels, std::size_t width, std::size_t height,
                  bool normalize) {
@@ -50,12 +73,12 @@ void write_image(const std::string& path, const std::vector<float>& pixels, std:
             if (std::isfinite(v)) mx = std::max(mx, v);
         for (float& v : px) v = (mx > 0 && std::isfinite(v)) ? std::clamp(v / mx, 0.0f, 1.0f) : 0.0f;
     }
-    write_oiio(path, px, width, height, 1);
+    write_plugin(path, px, width, height, 1);
 }
 
 void write_image_rgb(const std::string& path, const std::vector<float>& rgb, std::size_t width, std::size_t height) {
     if (rgb.size() != 3 * width * height || width == 0 || height == 0) throw Error(path + ": image size mismatch");
-    write_oiio(path, rgb, width, height, 3);
+    write_plugin(path, rgb, width, height, 3);
 }
 
 void front_projection(const Volume& v, std::vector<float>& maxv, std::vector<float>& depth) {
@@ -80,16 +103,37 @@ void front_projection(const Volume& v, std::vector<float>& maxv, std::vector<flo
 }
 
 std::vector<float> read_image(const std::string& path, std::size_t& width, std::size_t& height) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw InputError(path, "cannot read image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    width = static_cast<std::size_t>(spec.width);
-    height = static_cast<std::size_t>(spec.height);
-    std::vector<float> px(width * height);
-    if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, px.data()))  // channel 0 of subimage 0
-        throw InputError(path, "cannot read image: " + in->geterror());
-    in->close();
-    return px;
+    const NlosImagePlugin& p = image_plugin(path, "reading ");
+    struct Out {
+        std::vector<float> px;
+        std::size_t w = 0, h = 0;
+    } out;
+    auto alloc = [](void* ctx, std::size_t w, std::size_t h) {
+        Out& o = *static_cast<Out*>(ctx);
+        o.w = w;
+        o.h = h;
+        o.px.resize(w * h);
+        return o.px.data();
+    };
+    check(p, p.read(path.c_str(), alloc, &out), path);
+    width = out.w;
+    height = out.h;
+    return std::move(out.px);
+}
+
+void write_animation(const std::string& path, std::size_t width, std::size_t height, std::size_t frames, double fps,
+                     const std::function<void(std::size_t frame, float* rgb)>& frame) {
+    const NlosImagePlugin& p = image_plugin(path);
+    write_image_file(path, [&](const std::string& tmp) {
+        auto fill = [](void* ctx, std::size_t f, float* rgb) {
+            (*static_cast<const std::function<void(std::size_t, float*)>*>(ctx))(f, rgb);
+        };
+        auto* ctx = const_cast<void*>(static_cast<const void*>(&frame));
+        check(p,
+              p.write_frames(path.c_str(), tmp.c_str(), width, height, frames, static_cast<int>(std::lround(fps)), fill,
+                             ctx),
+              path);
+    });
 }
 
 std::vector<std::string> write_volume_views(const std::string& prefix, const Volume& v, double depth_threshold,

@@ -1,4 +1,7 @@
 // Image output through OpenImageIO (PNG, EXR, ... by extension), and the standard views of a volume.
+// OpenImageIO is reached through the image plugin nlos-image.so (core/plugins/image_oiio.cpp),
+// opened on the first image written or read (core/plugin.h says where it is looked for): Error if
+// it cannot be found.
 #pragma once
 #include <functional>
 #include <string>
@@ -19,6 +22,12 @@ void write_image_rgb(const std::string& path, const std::vector<float>& rgb, std
 // extension: write(tmp) writes the file at tmp, a temporary beside `path` with the same extension,
 // which is then renamed into place. Nothing is left behind if write() throws.
 void write_image_file(const std::string& path, const std::function<void(const std::string& tmp)>& write);
+
+// Writes an animation (an animated GIF for ".gif") of `frames` RGB frames, w x h each, at `fps`
+// (rounded to an integer), looping forever, atomically: frame(f, rgb) fills frame f's 3 w h
+// interleaved values in [0, 1], row 0 at the top.
+void write_animation(const std::string& path, std::size_t width, std::size_t height, std::size_t frames, double fps,
+                     const std::function<void(std::size_t frame, float* rgb)>& frame);
 
 // Reads a single-channel image (the first channel of a multi-channel one) as floats, row 0 at the
 // top; 8-bit formats give values in [0, 1]. InputError naming the file if it cannot be read.

@@ -24,6 +24,11 @@ foreach(f ${NLOS_PY_PACKAGE})
                      DEPENDS ${f} COMMENT "python/nlos/${name}")
   list(APPEND copied ${NLOS_PY_DIR}/${name})
 endforeach()
+# The image plugin (core/CMakeLists.txt) beside the extension too, so that a copied package finds it.
+add_custom_command(OUTPUT ${NLOS_PY_DIR}/nlos-image.so
+                   COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:nlos-image> ${NLOS_PY_DIR}/nlos-image.so
+                   DEPENDS nlos-image COMMENT "python/nlos/nlos-image.so")
+list(APPEND copied ${NLOS_PY_DIR}/nlos-image.so)
 add_custom_target(nlos_python ALL DEPENDS ${copied} _nlos)
 
 # pytest, registered with CTest (python/tests/). The tests run the nlos executable for the CLI

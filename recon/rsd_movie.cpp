@@ -1,7 +1,5 @@
 #include "recon/rsd_movie.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -70,28 +68,11 @@ std::string write_transient_movie(const std::string& prefix, const Volume& v, do
     float gmax = 0;
     const std::vector<float> frames = frame_projections(v, gmax);
     std::string path = prefix + "_movie.gif";
-    write_image_file(path, [&](const std::string& tmp) {
-        auto img = OIIO::ImageOutput::create(path);
-        if (!img) throw Error(path + ": OpenImageIO has no GIF writer here");
-        std::vector<OIIO::ImageSpec> specs(
-            nt, OIIO::ImageSpec(static_cast<int>(nx), static_cast<int>(ny), 3, OIIO::TypeDesc::UINT8));
-        int rate[2] = {static_cast<int>(std::lround(fps)), 1};
-        for (auto& s : specs) {
-            s.attribute("FramesPerSecond", OIIO::TypeRational, rate);
-            s.attribute("oiio:LoopCount", 0);
+    write_animation(path, nx, ny, nt, fps, [&](std::size_t f, float* rgb) {
+        for (std::size_t i = 0; i < nx * ny; ++i) {
+            float a = gmax > 0 ? std::clamp(frames[f * nx * ny + i] / gmax, 0.0f, 1.0f) : 0.0f;
+            rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = a;
         }
-        if (!img->open(tmp, static_cast<int>(nt), specs.data())) throw Error(path + ": " + img->geterror());
-        std::vector<float> rgb(3 * nx * ny);
-        for (std::size_t f = 0; f < nt; ++f) {
-            if (f > 0 && !img->open(tmp, specs[f], OIIO::ImageOutput::AppendSubimage))
-                throw Error(path + ": " + img->geterror());
-            for (std::size_t i = 0; i < nx * ny; ++i) {
-                float a = gmax > 0 ? std::clamp(frames[f * nx * ny + i] / gmax, 0.0f, 1.0f) : 0.0f;
-                rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = a;
-            }
-            if (!img->write_image(OIIO::TypeDesc::FLOAT, rgb.data())) throw Error(path + ": " + img->geterror());
-        }
-        img->close();
     });
     return path;
 }

@@ -1,6 +1,6 @@
 // The transient camera's movie: per frame, the front maximum projection (x-y, seen from the wall)
-// of |P(x_v, t)|, all frames on one brightness scale. Written as an animated GIF through
-// OpenImageIO (its GIF writer takes subimages as frames), atomically; or as float EXR frames.
+// of |P(x_v, t)|, all frames on one brightness scale. Written as an animated GIF (core/image.h's
+// write_animation: OpenImageIO's GIF writer, through the image plugin), atomically; or as float EXR frames.
 #pragma once
 #include <string>
 #include <vector>
