@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the thesis's figures this project reproduces, with their numbers: the Chapter 4 and 5
-# analyses (`nlos analyze`) into out/figures/, drawn by scripts/reproduction.py into
+# analyses (`nlos analyze`) into out/figures/, drawn by reproduction/analyses.py into
 # docs/images/repro_*.png and docs/reproduction.md; then the pages rendered and reconstructed by
-# scripts/repro_<topic>.py (Ch. 2 and 3 and the rotating S; the room comparison; the PSF from
+# reproduction/<topic>.py (Ch. 2 and 3 and the rotating S; the room comparison; the PSF from
 # point targets; multibounce light; the rotating patch's gap to the cone) into
 # docs/reproduction_<topic>.md. Each figure: the command, our numbers, the
 # thesis's value or claim beside them, and whether it holds.
@@ -124,22 +124,22 @@ if [ "$MODE" = full ]; then
   NLOS=$NLOS bash scripts/visibility_experiment.sh lct out/visibility
   NLOS=$NLOS bash scripts/visibility_experiment.sh fbp out/visibility
   cp out/visibility/visibility_lct.json out/visibility/visibility_fbp.json $OUT/
-  "$PYTHON" scripts/visibility_figure.py docs/images/visibility_patch.png \
+  "$PYTHON" -m reproduction.visibility_figure docs/images/visibility_patch.png \
     fbp=out/visibility/visibility_fbp.json lct=out/visibility/visibility_lct.json
 fi
 
 # Chapters 2 and 3, the room comparison, the PSF measured from reconstructions and the
-# multibounce scene: one script each (scripts/repro_<topic>.py), each writing its figures to
+# multibounce scene: one script each (reproduction/<topic>.py), each writing its figures to
 # docs/images/repro_<topic>_*.png and its page, copied to docs/reproduction_<topic>.md.
 PYDIR=$(cd "$(dirname "$NLOS")" && pwd)/python
 for topic in $PAGES; do
-  log "page $topic: scripts/repro_$topic.py --$MODE"
-  PYTHONPATH="$PYDIR${PYTHONPATH:+:$PYTHONPATH}" "$PYTHON" scripts/repro_$topic.py --nlos "$NLOS" --out "$OUT/$topic" --$MODE
+  log "page $topic: python3 -m reproduction.$topic --$MODE"
+  PYTHONPATH="$PYDIR${PYTHONPATH:+:$PYTHONPATH}" "$PYTHON" -m reproduction.$topic --nlos "$NLOS" --out "$OUT/$topic" --$MODE
   cp "$OUT/$topic/section.md" docs/reproduction_$topic.md
 done
 
 T1=$(date +%s)
 log "analyses done; drawing"
-"$PYTHON" scripts/reproduction.py --mode "$MODE" --out "$OUT" --analysis-seconds $((T1 - T0)) \
+"$PYTHON" -m reproduction.analyses --mode "$MODE" --out "$OUT" --analysis-seconds $((T1 - T0)) \
   --nlos-version "$($NLOS --version 2>/dev/null || echo unknown)"
 log "done"

@@ -18,8 +18,11 @@ import nlos
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE_DIR = os.environ.get("NLOS_SOURCE_DIR", os.path.abspath(os.path.join(HERE, "..", "..")))
-# The C++ tests' folder holds the writers these tests share with tests/tal_compat.py.
+# The C++ tests' folder holds the writers these tests share with tests/tal_compat.py; the source
+# tree's root the reproduction package, whose references (point targets, the multibounce
+# quadrature, a movie's peak) some tests check.
 sys.path.insert(0, os.path.join(SOURCE_DIR, "tests"))
+sys.path.insert(0, SOURCE_DIR)
 
 
 def _find_exe():

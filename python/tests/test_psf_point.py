@@ -1,7 +1,7 @@
 """A synthetic point target's rsd reconstruction: it peaks at the point, and its lateral width is
 the aperture's diffraction limit (the thesis's Eq. 4.16, Fig. 4.3).
 
-Capture: an ideal point scatterer written from the measurement equation (tests/point_capture.py),
+Capture: an ideal point scatterer written from the measurement equation (reproduction/point_capture.py),
 confocal (H = delta(t - 2r) / r^4) and with one laser at the wall's centre. Prediction for the lateral
 FWHM of |P|^2 through the peak, derived without the reconstruction code:
   - d0 = lambda / (2 sin theta) (one laser) or lambda / (4 sin theta) (confocal: Eq. 2.20's doubled
@@ -18,17 +18,11 @@ FWHM of |P|^2 through the peak, derived without the reconstruction code:
 Tolerance: 0.886 d0 (1 - s^2) <= FWHM <= taper FWHM (1 + s^2). Reconstructed at twice the wavelength
 the FWHM doubles, far outside it: the test checks that too.
 """
-import os
-import sys
-
 import numpy as np
 import pytest
 
 import nlos
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "tests"))
-import point_capture as pc  # noqa: E402
+from reproduction import point_capture as pc
 
 N, DX = 81, 0.01
 W = N * DX / 2  # the lattice's cells reach half a spacing past its end points

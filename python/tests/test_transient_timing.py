@@ -11,27 +11,10 @@ import numpy as np
 import pytest
 
 import nlos
+from reproduction.common import course_peak  # the movie's peak reader, tested here
 
 # Two patches facing the wall at two depths, 16 x 16 scan of the 1 m wall, 32 ps bins.
 DEPTHS = (0.6, 0.9)
-
-
-def course_peak(P, t, z, i, j, z0):
-    """The peak of |P| over time at scan pixel (i, j) and depth z0 (linear between the two planes
-    around it): its time, read with a parabola through the top three frames, and its value.
-    P is (nt, nx, ny, nz) on time axis t and depth axis z. scripts/repro_ch23.py uses it too."""
-    dt = t[1] - t[0]
-    k = min(max(int(np.searchsorted(z, z0)), 1), len(z) - 1)
-    w = (z0 - z[k - 1]) / (z[k] - z[k - 1])
-    course = (1 - w) * P[:, i, j, k - 1] + w * P[:, i, j, k]
-    m = int(np.argmax(course))
-    tp = t[m]
-    if 0 < m < len(t) - 1:
-        y0, y1, y2 = course[m - 1], course[m], course[m + 1]
-        den = y0 - 2 * y1 + y2
-        if den < 0:
-            tp += 0.5 * (y0 - y2) / den * dt
-    return tp, float(course[m])
 
 
 def peak_errors(vol, depth_map, n):

@@ -2,7 +2,7 @@
 """The thesis's Chapter 4 resolution results measured from RECONSTRUCTIONS of point targets.
 
 1. Fig. 4.3 (measured): synthetic point-target captures (an ideal point scatterer, straight from the
-   measurement equation, tests/point_capture.py) at several depths and lateral offsets, confocal and
+   measurement equation, reproduction/point_capture.py) at several depths and lateral offsets, confocal and
    with one laser at the wall's centre, reconstructed with `rsd`; the lateral FWHM of |P|^2 (and of
    |P|) and the axial FWHM against lambda / (2 sin theta); bp and lct on the centred confocal
    targets for contrast; a path-traced 1 cm square checks that synthetic and rendered agree.
@@ -12,7 +12,7 @@
    offset, confocal and one laser.
 
 Usage (the nlos Python module must be importable, e.g. PYTHONPATH=/work/snap/python):
-    /usr/bin/python3 scripts/repro_psf.py --nlos PATH/nlos --out out/figures/psf [--quick|--full]
+    /usr/bin/python3 -m reproduction.psf --nlos PATH/nlos --out out/figures/psf [--quick|--full]
 Writes docs/images/repro_psf_*.png and OUT/section.md (copied by hand to docs/reproduction_psf.md).
 
 Run time on the 2-core development VM: --quick 151-214 s on the shared VM (151 s at a lighter load, 193-214 s at load average 5-6;
@@ -20,11 +20,8 @@ Run time on the 2-core development VM: --quick 151-214 s on the shared VM (151 s
 4 offsets = 2.3x the targets, 256 paths a point for the render) is not measured: expect about
 2.3x the quick mode's target time. The fragment's first line records each run's time.
 """
-import argparse
 import json
 import os
-import subprocess
-import sys
 import time
 
 import matplotlib
@@ -33,34 +30,22 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-sys.path.insert(0, os.path.join(ROOT, "tests"))
-import point_capture as pc  # noqa: E402
+from reproduction import common  # noqa: E402
+from reproduction import point_capture as pc  # noqa: E402
 
-# FFTW's estimated plans: no once-per-machine measuring (minutes for LCT's cube), and every run
-# plans alike (core/fft.h); set NLOS_FFT_PLANNER to override.
-os.environ.setdefault("NLOS_FFT_PLANNER", "estimate")
-try:
-    import nlos  # noqa: E402
-except ImportError as e:  # fail loudly: the script needs the module
-    sys.exit(f"repro_psf.py: cannot import the nlos Python module ({e}); set PYTHONPATH to its build folder")
+ROOT = common.ROOT
+nlos = common.import_nlos("reproduction.psf", estimate_plans=True)
 
 T0 = time.time()
-ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-ap.add_argument("--nlos", required=True, help="the nlos executable (scene, render, analyze)")
-ap.add_argument("--out", default="out/figures/psf")
-g = ap.add_mutually_exclusive_group()
-g.add_argument("--quick", action="store_true")
-g.add_argument("--full", action="store_true")
-ap.add_argument("--images", default=os.path.join(ROOT, "docs", "images"))
-args = ap.parse_args()
+ap = common.parser(__doc__.split("\n")[0], out_default="out/figures/psf")
+ap.add_argument("--images", default=common.IMAGES)
+args = common.parse(ap)
 FULL = args.full
-MODE = "full" if FULL else "quick"
+MODE = args.mode
 OUT = args.out
 os.makedirs(OUT, exist_ok=True)
 os.makedirs(args.images, exist_ok=True)
-DPI = 72
+DPI = common.DPI
 
 # ---------------------------------------------------------------------------------------------
 # Geometry: a 1 m x 1 m wall (the stock scenes' relay wall), 201 x 201 points at 5 mm; the
@@ -74,22 +59,8 @@ DEPTHS = [0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0] if FULL else [0.5, 1.0, 1.5, 2.0
 OFFSETS = [0.0, 0.25 * W, 0.5 * W, 0.75 * W] if FULL else [0.0, 0.25 * W, 0.5 * W]
 LASER = (0.0, 0.0, 0.0)
 COMMON = dict(background="none", wavelength=LAM, cycles=CYCLES, quiet=True)
-timers = {"synthesis": 0.0, "reconstruction": 0.0, "analysis": 0.0, "render": 0.0}
-
-
-def tick(key, t):
-    timers[key] += time.time() - t
-
-
-def fail(msg):
-    sys.exit(f"repro_psf.py: {msg}")
-
-
-def cli(*a):
-    p = subprocess.run([args.nlos, *map(str, a)], capture_output=True, text=True)
-    if p.returncode != 0:
-        fail(f"nlos {' '.join(map(str, a))} failed ({p.returncode}): {p.stderr.strip()}")
-    return p.stdout
+page = common.Page("reproduction.psf", args.nlos, ("synthesis", "reconstruction", "analysis", "render"))
+timers, tick, fail, cli = page.timers, page.tick, page.fail, page.cli
 
 
 def recon(path, method, **kw):
@@ -376,9 +347,7 @@ for r in rows:
 # ---------------------------------------------------------------------------------------------
 # Figures.
 def save(fig, name):
-    fig.savefig(os.path.join(args.images, name), dpi=DPI)
-    plt.close(fig)
-    return f"images/{name}"
+    return common.save_figure(fig, args.images, name, DPI)
 
 
 cm = 100.0
@@ -471,17 +440,17 @@ def f2(x, s=cm):
 
 
 L = []
-L.append(f"<!-- written by scripts/repro_psf.py --{MODE}; {time.time() - T0:.0f} s on the 2-core VM "
+L.append(f"<!-- written by reproduction/psf.py --{MODE}; {time.time() - T0:.0f} s on the 2-core VM "
          f"(synthesis {timers['synthesis']:.0f} s, reconstructions {timers['reconstruction']:.0f} s, "
          f"analysis {timers['analysis']:.0f} s, render {timers['render']:.0f} s) -->")
 L.append("")
 L.append(f"# Chapter 4's resolution from reconstructions of point targets ({MODE} mode)")
 L.append("")
-L.append("Regenerate: `PYTHONPATH=<build>/python /usr/bin/python3 scripts/repro_psf.py --nlos <build>/nlos "
+L.append("Regenerate: `PYTHONPATH=<build>/python /usr/bin/python3 -m reproduction.psf --nlos <build>/nlos "
          f"--out out/figures/psf --{MODE}` ({time.time() - T0:.0f} s in {MODE} mode on the 2-core VM).")
 L.append("")
 L.append("**Targets.** Ideal point scatterers written straight from the measurement equation "
-         "(`tests/point_capture.py`): confocal H(x, t) = δ(t − 2|x − p|)/|x − p|⁴ and, with one laser at the "
+         "(`reproduction/point_capture.py`): confocal H(x, t) = δ(t − 2|x − p|)/|x − p|⁴ and, with one laser at the "
          "wall's centre, H(x_c, t) = δ(t − |x_l − p| − |p − x_c|)/(|x_l − p|² |p − x_c|²), each δ a Gaussian of "
          f"FWHM {GAMMA * cm:.0f} cm of path integrated over {BIN * 1000:.0f} mm bins, on a {N} × {N} wall lattice at "
          f"{DX * 1000:.0f} mm (aperture half-width W = {W:.4f} m: the cells reach half a spacing past the end points). "
@@ -714,4 +683,4 @@ with open(os.path.join(OUT, "results.json"), "w") as f:
     json.dump(dict(rows=rows, baselines=base_rows, letter=letter,
                    rendered={k: dict(fwhm2=v["fwhm2"], fwhm_z=v["fwhm_z"], peak=v["peak"]) for k, v in rend.items()},
                    timers=timers, seconds=time.time() - T0, mode=MODE), f, indent=1)
-print(f"repro_psf.py: {MODE} mode, {time.time() - T0:.0f} s; wrote {OUT}/section.md and {args.images}/repro_psf_*.png")
+print(f"reproduction.psf: {MODE} mode, {time.time() - T0:.0f} s; wrote {OUT}/section.md and {args.images}/repro_psf_*.png")

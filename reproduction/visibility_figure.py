@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """E(psi)/E(0) of rotated-patch reconstructions beside the Fourier cone's prediction, from the
 JSON files `nlos analyze visibility --volumes ...` writes.
-Usage: visibility_figure.py out.png label=visibility.json [label=visibility.json ...]"""
+Usage: python3 -m reproduction.visibility_figure out.png label=visibility.json [label=visibility.json ...]"""
 import json
 import sys
 

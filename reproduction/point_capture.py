@@ -9,7 +9,7 @@ each delta band-limited into the bins as a Gaussian of FWHM `gamma` metres (its 
 each bin). With `cosines` the Lambertian cosines of the rendered measurement equation
 (docs/design.md) are included: cos at the laser and sensor wall points and at the target (a
 patch facing the wall), i.e. (z/r_l)(z/r_c) twice. Shared by python/tests/test_psf_point.py and
-scripts/repro_psf.py.
+reproduction/psf.py and visibility.py.
 """
 import h5py
 import numpy as np

@@ -2,7 +2,7 @@
 """Draws docs/images/repro_*.png and writes docs/reproduction.md from the JSON figures and maps
 that scripts/figures.sh has `nlos analyze` write into out/figures/. Every number printed here is
 read from those files; the thesis's values and claims are quoted beside them.
-Usage: reproduction.py --mode quick|full --out out/figures --analysis-seconds S [--nlos-version V]"""
+Usage: python3 -m reproduction.analyses --mode quick|full --out out/figures --analysis-seconds S [--nlos-version V]"""
 import argparse
 import datetime
 import json
@@ -17,6 +17,9 @@ import h5py
 import matplotlib.pyplot as plt
 import numpy as np
 
+from reproduction import common
+from reproduction.common import table
+
 T_START = time.time()
 ap = argparse.ArgumentParser()
 ap.add_argument("--mode", default="quick")
@@ -28,7 +31,7 @@ args = ap.parse_args()
 OUT, DOCS = args.out, args.docs
 IMG = os.path.join(DOCS, "images")
 os.makedirs(IMG, exist_ok=True)
-DPI = 72
+DPI = common.DPI
 
 
 def load(*parts):
@@ -50,10 +53,7 @@ def mtf_xz(*parts):
 
 
 def save(fig, name):
-    path = os.path.join(IMG, name)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return f"images/{name}"
+    return common.save_figure(fig, IMG, name, DPI)
 
 
 def f1(x):
@@ -62,13 +62,6 @@ def f1(x):
 
 def yes(b):
     return "holds" if b else "does not hold"
-
-
-def table(header, rows):
-    s = "| " + " | ".join(header) + " |\n|" + "---|" * len(header) + "\n"
-    for r in rows:
-        s += "| " + " | ".join(str(c) for c in r) + " |\n"
-    return s
 
 
 sections = []
@@ -556,7 +549,7 @@ def rotating_section():
 
 **Computed:** `scripts/visibility_experiment.sh lct` and `... fbp` (render a 0.2 m patch at 0.8 m
 rotated by ψ = 0…60°, 48 × 48 confocal on a 1 m wall, reconstruct, score E(ψ)/E(0)), drawn by
-`scripts/visibility_figure.py`. """
+`reproduction/visibility_figure.py`. """
     if have:
         rows = []
         for m in ("fbp", "lct"):
@@ -868,7 +861,7 @@ def pages_section():
 head = f"""# Reproduction: the thesis's Chapters 2 to 5
 
 Every figure below is computed by `nlos analyze` (and, for the three patches, `nlos render` and
-`nlos recon`) and drawn by `scripts/reproduction.py`; this page is written by the same script.
+`nlos recon`) and drawn by `reproduction/analyses.py`; this page is written by the same script.
 Regenerate it with
 
 ```sh

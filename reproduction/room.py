@@ -14,7 +14,7 @@ front view against the same method's noiseless reconstruction (what the noise al
 depth each method finds where the occluder stands in front of the box, and the run times (Table 2.1).
 
 Usage:
-    /usr/bin/python3 scripts/repro_room.py --nlos build/nlos --out out/figures/room [--quick|--full]
+    /usr/bin/python3 -m reproduction.room --nlos build/nlos --out out/figures/room [--quick|--full]
 
 `--nlos` must be a build with `nlos scene room --occluder` (this branch); the Python module is taken
 from `<dir of nlos>/python` unless `import nlos` already works.
@@ -24,12 +24,9 @@ heaviest of the repro scripts (2 renders of 50 x 50 sensors x 32768 paths, 50 re
 10 bp ones about 8 s each); --full (100 x 100 sensors at 1 cm, 131072 paths, a 200 x 200 x 121
 volume; renders and bp each about 16x the quick ones) estimated at 40-60 min, not run.
 """
-import argparse
 import json
 import math
 import os
-import subprocess
-import sys
 import time
 
 import numpy as np
@@ -39,8 +36,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-IMAGES = os.path.join(REPO, "docs", "images")
+from reproduction import common  # noqa: E402
+
+REPO = common.ROOT
+IMAGES = common.IMAGES
 
 EXPOSURES_MS = [1, 10, 100, 1000]
 # The project's exposure convention (benchmarks/stability_chart.py, the photon-budget sweep):
@@ -78,14 +77,8 @@ OCCLUDER_Z, BOX_FRONT_Z = 1.0, 1.3
 
 
 def run(cmd, log):
-    log.write("$ " + " ".join(cmd) + "\n")
-    log.flush()
-    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    log.write(r.stdout)
-    if r.returncode != 0:
-        sys.stderr.write(r.stdout)
-        raise SystemExit(f"command failed ({r.returncode}): {' '.join(cmd)}")
-    return r.stdout
+    """Runs a command with its output (stdout and stderr in order) recorded in log; fails loudly."""
+    return common.run(cmd, log=log, merge=True)
 
 
 def jitter_kernel(sigma_bins):
@@ -180,21 +173,17 @@ def support_box(fr, ext):
     y = np.linspace(ext[2], ext[3], ny)
     m = (fr > 0) & (np.abs(x)[:, None] <= 0.5 + 1e-9) & (np.abs(y)[None, :] <= 0.5 + 1e-9)
     if not m.any():
-        raise SystemExit("repro_room: a noiseless reconstruction is empty over the aperture")
+        raise SystemExit("reproduction.room: a noiseless reconstruction is empty over the aperture")
     ix, iy = np.where(m.any(axis=1))[0], np.where(m.any(axis=0))[0]
     return slice(ix[0], ix[-1] + 1), slice(iy[0], iy[-1] + 1)
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--nlos", required=True)
-    ap.add_argument("--out", required=True)
-    g = ap.add_mutually_exclusive_group()
-    g.add_argument("--quick", action="store_true", help="50 x 50 sensors at 2 cm (default)")
-    g.add_argument("--full", action="store_true", help="100 x 100 sensors at 1 cm")
+    ap = common.parser(__doc__.split("\n")[0],
+                       mode_help=("50 x 50 sensors at 2 cm (default)", "100 x 100 sensors at 1 cm"))
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--report-only", action="store_true", help="rewrite DIR/section.md from DIR/results.json")
-    opt = ap.parse_args()
+    opt = common.parse(ap)
     if opt.report_only:
         with open(os.path.join(opt.out, "results.json")) as f:
             res = json.load(f)
@@ -202,11 +191,7 @@ def main():
         return
     full = opt.full
     nlos_bin = os.path.abspath(opt.nlos)
-    try:
-        import nlos  # noqa: F401
-    except ImportError:
-        sys.path.insert(0, os.path.join(os.path.dirname(nlos_bin), "python"))
-    import nlos
+    nlos = common.import_nlos("reproduction.room", nlos_bin)
 
     out = os.path.abspath(opt.out)
     os.makedirs(out, exist_ok=True)
@@ -348,7 +333,7 @@ def main():
     write_section(out, rows, meta)
     total = meta["total_s"]
     log.close()
-    print(f"repro_room: {mode} done in {total:.0f} s; section at {os.path.join(out, 'section.md')}")
+    print(f"reproduction.room: {mode} done in {total:.0f} s; section at {os.path.join(out, 'section.md')}")
 
 
 def fmt(v, d=2):
@@ -374,7 +359,7 @@ def write_section(out, rows, meta):
              f"— the project's photon-budget convention, benchmarks/stability_chart.py; numpy's random stream, not the "
              f"renderer's). Every method on one volume: `{' '.join(volume)}`.\n")
     L.append("```sh")
-    L.append(f"/usr/bin/python3 scripts/repro_room.py --nlos build/nlos --out out/figures/room --{mode}")
+    L.append(f"/usr/bin/python3 -m reproduction.room --nlos build/nlos --out out/figures/room --{mode}")
     L.append("# which runs, per scene (occluder 1 and 0):")
     L.append(" ".join(["nlos"] + cs[1:]).replace(out + "/", ""))
     L.append("nlos render room_with.json   # " + json.dumps(cfg))

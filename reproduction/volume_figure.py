@@ -2,7 +2,7 @@
 """Front (max over z) and top (max over y) views of several nlos volumes side by side, labelled,
 drawn as the project draws views (core/image.h): the front as seen from the wall (x runs right to
 left, y up), the top as seen from above with the wall along the bottom edge.
-Usage: volume_figure.py out.png label=vol.h5 [label=vol.h5 ...]   (Debian's python3 + h5py + matplotlib)"""
+Usage: python3 -m reproduction.volume_figure out.png label=vol.h5 [label=vol.h5 ...]   (Debian's python3 + h5py + matplotlib)"""
 import sys
 
 import h5py

@@ -3,7 +3,7 @@
 and the reconstruction, the per-bounce captures and their reconstructions side by side, and the
 renderer's orders 3-5 checked against an independent quadrature.
 
-Scenes (glTF written here from quads; python/tests/multibounce_quadrature.py):
+Scenes (glTF written here from quads; reproduction/multibounce_quadrature.py):
   corner  a concave 90-degree corner of two 0.5 m x 0.5 m Lambertian panels (albedo 0.9), apex 1 m
           from the wall, opening toward it;
   room    a room without its far wall (and without the near one, where the relay wall looks in):
@@ -16,11 +16,11 @@ and lct on one volume, and scored: energy per order, each order's reconstruction
 3's, the sum against order 3 alone (volume change, SSIM of front views, depth changes, light
 behind the scene), both against the ground truth (`nlos analyze metrics`).
 
-The check: python/tests/test_render_multibounce.py's configuration (a corner with unequal
+The check: reproduction/multibounce_check.py's configuration (python/tests/test_render_multibounce.py's) (a corner with unequal
 albedos, one laser spot, 2 x 2 sensors), rendered here through the CLI over 16 seeds, against the
 quadrature's totals, mean path and per-bin histograms of orders 3, 4 and 5.
 
-Usage: /usr/bin/python3 scripts/repro_multibounce.py --nlos PATH --out DIR [--quick|--full]
+Usage: /usr/bin/python3 -m reproduction.multibounce --nlos PATH --out DIR [--quick|--full]
   --quick  32 x 32 scan points, 8192 paths a point, 64 ps bins: 49 s on the 2-core VM when it is
            otherwise idle, 100-140 s while other jobs kept the load at 4-7 (measured 2026-12-16)
   --full   64 x 64 scan points, 16384 paths a point, 32 ps bins: 192 s (same machine and day)
@@ -28,12 +28,10 @@ The independent check (16 renders of the pytest's configuration and the quadratu
 in both modes, about 30 s of either.
 Writes DIR (scratch), docs/images/repro_multibounce_*.png and DIR/section.md.
 """
-import argparse
 import io
 import json
 import os
 import shutil
-import subprocess
 import sys
 import time
 
@@ -41,31 +39,26 @@ import h5py
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-import numpy as np
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from reproduction import common  # noqa: E402
+from reproduction import multibounce_check as tmb  # noqa: E402
+from reproduction import multibounce_quadrature as mq  # noqa: E402
+from reproduction.common import table  # noqa: E402
 
 T0 = time.time()
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-sys.path.insert(0, os.path.join(ROOT, "python", "tests"))
-import multibounce_quadrature as mq  # noqa: E402
-import test_render_multibounce as tmb  # noqa: E402
-
-ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-ap.add_argument("--nlos", required=True, help="the nlos executable")
-ap.add_argument("--out", required=True, help="scratch folder (renders, volumes, section.md)")
-g = ap.add_mutually_exclusive_group()
-g.add_argument("--quick", action="store_true")
-g.add_argument("--full", action="store_true")
-ap.add_argument("--docs", default=os.path.join(ROOT, "docs"))
-args = ap.parse_args()
-MODE = "full" if args.full else "quick"
+ROOT = common.ROOT
+ap = common.parser(__doc__.split("\n")[0])
+ap.add_argument("--docs", default=common.DOCS)
+args = common.parse(ap)
+MODE = args.mode
 NLOS = os.path.abspath(args.nlos)
 OUT = os.path.abspath(args.out)
 IMG = os.path.join(args.docs, "images")
 os.makedirs(OUT, exist_ok=True)
 os.makedirs(IMG, exist_ok=True)
-DPI = 72
+DPI = common.DPI
 if MODE == "quick":
     GRID, SPP, BIN_PS, BINS = 32, 8192, 64, 512
 else:
@@ -92,20 +85,12 @@ def log(msg):
 
 
 def run(*cmd, record=True):
+    """Runs a command, fails loudly, returns its stdout; recorded for the fragment unless not record."""
     cmd = [str(c) for c in cmd]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"error: {' '.join(cmd)} failed ({p.returncode}):\n{p.stderr}")
+    out = common.run(cmd, keep_stderr=False, fail=lambda m: sys.exit(f"error: {m}"))
     if record:
         COMMANDS.append(" ".join(c.replace(OUT, "$OUT").replace(NLOS, "$NLOS") for c in cmd))
-    return p.stdout
-
-
-def table(header, rows):
-    s = "| " + " | ".join(header) + " |\n|" + "---|" * len(header) + "\n"
-    for r in rows:
-        s += "| " + " | ".join(str(c) for c in r) + " |\n"
-    return s
+    return out
 
 
 # ------------------------------------------------------------------------------------------ scenes
@@ -436,7 +421,7 @@ reconstructed on one volume (z {Z_RANGE[0]}–{Z_RANGE[1]} m) with rsd and lct (
 confocal points over 1 m × 1 m, {SPP} paths a point, {BIN_PS} ps bins).
 
 ```sh
-/usr/bin/python3 scripts/repro_multibounce.py --nlos $NLOS --out $OUT --{MODE}
+/usr/bin/python3 -m reproduction.multibounce --nlos $NLOS --out $OUT --{MODE}
 ```
 """)
 for name, res in results.items():
@@ -543,7 +528,7 @@ sec.append(f"""
 
 `python/tests/test_render_multibounce.py` (pytest, run by `ctest -R python_pytest`; alone:
 `PYTHONPATH=build/python /usr/bin/python3 -m pytest python/tests/test_render_multibounce.py`, about 20 s)
-checks the renderer's per-bounce captures against `python/tests/multibounce_quadrature.py`, which uses
+checks the renderer's per-bounce captures against `reproduction/multibounce_quadrature.py`, which uses
 none of the renderer's code: the measurement equation of docs/design.md continued to higher orders,
 by midpoint quadrature over n × n elements per panel and m × m on the relay wall, the sums over
 element pairs (order 4) and triples (order 5: panel, panel or wall, panel) of the Lambertian

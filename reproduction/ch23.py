@@ -4,7 +4,7 @@ sweep of the perspective solver) and Fig. 5.7 (the rotating letter S), rendered,
 measured with `nlos`, drawn beside the thesis's claims.
 
 Usage:
-  PYTHONPATH=build/python /usr/bin/python3 scripts/repro_ch23.py --nlos build/nlos --out out/figures/ch23 [--quick|--full]
+  PYTHONPATH=build/python /usr/bin/python3 -m reproduction.ch23 --nlos build/nlos --out out/figures/ch23 [--quick|--full]
 
 Writes the renders, volumes and JSON into --out (scratch), the PNGs into docs/images/repro_ch23_*.png
 and the markdown fragment --out/section.md (one section per figure; committed as
@@ -16,56 +16,45 @@ Run time on the 2-core development VM, shared with other jobs (load average 5-6)
 --full 280 s wall (110 s user). The first run on a machine adds the FFT plan measurements (a few
 seconds).
 """
-import argparse
 import json
 import os
 import re
 import shutil
-import subprocess
 import sys
 import time
 
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-import numpy as np
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from reproduction import common  # noqa: E402
+from reproduction.common import course_peak, table  # noqa: E402  (the movie's peak reader)
 
 T0 = time.time()
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-ap = argparse.ArgumentParser()
-ap.add_argument("--nlos", default=os.path.join(ROOT, "build", "nlos"))
-ap.add_argument("--out", default=os.path.join(ROOT, "out", "figures", "ch23"))
-ap.add_argument("--docs", default=os.path.join(ROOT, "docs"))
-g = ap.add_mutually_exclusive_group()
-g.add_argument("--quick", action="store_true", help="small grids (default)")
-g.add_argument("--full", action="store_true", help="finer grids, more paths, more angles")
-args = ap.parse_args()
+ROOT = common.ROOT
+ap = common.parser(nlos_default=os.path.join(ROOT, "build", "nlos"),
+                   out_default=os.path.join(ROOT, "out", "figures", "ch23"),
+                   mode_help=("small grids (default)", "finer grids, more paths, more angles"))
+ap.add_argument("--docs", default=common.DOCS)
+args = common.parse(ap)
 FULL = args.full
-MODE = "full" if FULL else "quick"
+MODE = args.mode
 NLOS = os.path.abspath(args.nlos)
 OUT = os.path.abspath(args.out)
 IMG = os.path.join(os.path.abspath(args.docs), "images")
 os.makedirs(OUT, exist_ok=True)
 os.makedirs(IMG, exist_ok=True)
-DPI = 72
+DPI = common.DPI
 C_MM_PER_PS = 0.299792458  # mm of path per ps
 
-try:
-    import nlos  # the Python module (PYTHONPATH=build/python)
-except ImportError as e:
-    sys.exit(f"repro_ch23: cannot import the nlos Python module ({e}); set PYTHONPATH=build/python")
-sys.path.insert(0, os.path.join(ROOT, "python", "tests"))
-from test_transient_timing import course_peak  # noqa: E402  (the movie's peak reader, tested there)
+nlos = common.import_nlos("reproduction.ch23")
 
 
 def run(cmd, cwd=None):
     """Runs a command, fails loudly, returns its stdout+stderr."""
-    r = subprocess.run([str(c) for c in cmd], cwd=cwd, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.stderr.write(r.stdout + r.stderr)
-        sys.exit(f"repro_ch23: command failed ({r.returncode}): {' '.join(map(str, cmd))}")
-    return r.stdout + r.stderr
+    return common.run(cmd, cwd=cwd, fail=lambda m: sys.exit(f"reproduction.ch23: {m}"))
 
 
 def shown(cmd):
@@ -81,46 +70,25 @@ def shown(cmd):
     return " ".join(parts)
 
 
-def write_config(path, scene, grid, spp, bin_ps, output, wall=1.0, jitter_ps=0):
-    cfg = {
-        "scene": scene,
-        "relay_wall": {"center": [0, 0, 0], "normal": [0, 0, 1], "up": [0, 1, 0], "size": [wall, wall], "albedo": 0.8},
-        "scan": {"type": "confocal", "sensor_grid": [grid, grid]},
-        "time": {"bin_width_ps": bin_ps},
-        "render": {"samples_per_point": spp, "max_bounces": 3, "seed": 1},
-        "sensor": {"jitter_fwhm_ps": jitter_ps},
-        "output": output,
-    }
-    with open(path, "w") as f:
-        json.dump(cfg, f, indent=1)
-    return cfg
+write_config = common.write_capture_config
 
 
 def parse_bytes(s):
     m = re.search(r"peak memory ([0-9.]+) (B|KiB|MiB|GiB)", s)
     if not m:
-        sys.exit("repro_ch23: no 'peak memory' in the recon output")
+        sys.exit("reproduction.ch23: no 'peak memory' in the recon output")
     return float(m.group(1)) * {"B": 1, "KiB": 2**10, "MiB": 2**20, "GiB": 2**30}[m.group(2)]
 
 
-def table(header, rows):
-    s = "| " + " | ".join(header) + " |\n|" + "---|" * len(header) + "\n"
-    for r in rows:
-        s += "| " + " | ".join(str(c) for c in r) + " |\n"
-    return s
-
-
 def save(fig, name):
-    fig.savefig(os.path.join(IMG, name), dpi=DPI)
-    plt.close(fig)
-    return f"images/{name}"
+    return common.save_figure(fig, IMG, name, DPI)
 
 
 def gt_blocks(depth, n):
     """The 128 x 128 ground-truth depth map (indexed [X, Y]) in n x n blocks, one per scan pixel."""
     f = depth.shape[0] // n
     if f * n != depth.shape[0] or depth.shape[0] != depth.shape[1]:
-        sys.exit(f"repro_ch23: ground truth {depth.shape} does not tile a {n} x {n} grid")
+        sys.exit(f"reproduction.ch23: ground truth {depth.shape} does not tile a {n} x {n} grid")
     return depth.reshape(n, f, n, f).transpose(0, 2, 1, 3).reshape(n, n, f * f)
 
 
@@ -151,7 +119,7 @@ def fig25():
     x = np.asarray(vol.x, dtype=np.float64)
     dt = float(cap.delta_t)
     if P.shape[0] != cap.nt:
-        sys.exit("repro_ch23: the transient volume does not hold one frame per bin")
+        sys.exit("reproduction.ch23: the transient volume does not hold one frame per bin")
     D = gt_blocks(np.asarray(cap.ground_truth["depth"]), n)
     dz = z[1] - z[0]
 
@@ -168,7 +136,7 @@ def fig25():
             label = "b" if z0 > 0.9 else ("a" if x[i] > 0 else "c")
             rows.append((label, x[i], z0, tp, amp))
     if not rows:
-        sys.exit("repro_ch23: no scan pixel covered by the ground truth")
+        sys.exit("reproduction.ch23: no scan pixel covered by the ground truth")
     amp_max = max(r[4] for r in rows)
     objs = []
     for lab, desc in (("a", "a (x = +0.35 m, yaw 30°)"), ("b", "b (x = 0, facing the wall)"),
@@ -673,13 +641,13 @@ def fig57():
 
 for f in (fig25, fig32, fig57):
     f()
-    print(f"repro_ch23: {f.__name__} done, {time.time() - T0:.1f} s", file=sys.stderr)
+    print(f"reproduction.ch23: {f.__name__} done, {time.time() - T0:.1f} s", file=sys.stderr)
 
 total = time.time() - T0
 version = run([NLOS, "--version"]).strip()
 head = ("# Reproduction: the thesis's Fig. 2.5, 3.2 and 5.7\n\n"
-        "Rendered, reconstructed and measured by `scripts/repro_ch23.py` (this page is its fragment):\n\n"
-        "```sh\nPYTHONPATH=build/python /usr/bin/python3 scripts/repro_ch23.py --nlos build/nlos "
+        "Rendered, reconstructed and measured by `reproduction/ch23.py` (this page is its fragment):\n\n"
+        "```sh\nPYTHONPATH=build/python /usr/bin/python3 -m reproduction.ch23 --nlos build/nlos "
         f"--out out/figures/ch23 --{MODE}\n```\n\n"
         f"This page: **{MODE} mode**, {total:.0f} s on the 2-core development VM "
         f"({', '.join(f'{k} {v:.0f} s' for k, v in timings.items())}), {version}, "
@@ -688,4 +656,4 @@ head += "## Summary\n\n" + table(["figure", "the thesis's claim", "in our measur
 text = head + "\n".join(sections)
 with open(os.path.join(OUT, "section.md"), "w") as f:
     f.write(text)
-print(f"repro_ch23: {MODE} mode, {total:.1f} s; wrote {os.path.join(OUT, 'section.md')}")
+print(f"reproduction.ch23: {MODE} mode, {total:.1f} s; wrote {os.path.join(OUT, 'section.md')}")
