@@ -78,6 +78,19 @@ function(nlos_module name)
   endif()
 endfunction()
 
+# nlos_plugin(name source opener define deps...): the plugin <build>/<name>.so (core/plugin.h), built
+# from `source` with `deps`, its symbols hidden but for its entry point; the library `opener` that
+# opens it is built after it and knows its built path as the macro `define`.
+function(nlos_plugin name source opener define)
+  add_library(${name} MODULE ${source})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARGN})
+  set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+                                           CXX_VISIBILITY_PRESET hidden)
+  add_dependencies(${opener} ${name})
+  target_compile_definitions(${opener} PRIVATE ${define}="$<TARGET_FILE:${name}>")
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(render)
 add_subdirectory(recon)

@@ -51,10 +51,4 @@ target_compile_definitions(nlos_core PRIVATE NLOS_H5PROBE_PATH="$<TARGET_FILE:nl
 # OpenImageIO's chain (codecs, OpenCV, ffmpeg, GStreamer, ...) load only in runs that write images.
 # Beside the nlos executable; the library finds it at its built path (and otherwise beside the
 # executable or the Python module, or at NLOS_IMAGE_PLUGIN: core/plugin.h).
-add_library(nlos-image MODULE plugins/image_oiio.cpp)
-target_include_directories(nlos-image PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(nlos-image PRIVATE PkgConfig::OIIO)
-set_target_properties(nlos-image PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
-                                            CXX_VISIBILITY_PRESET hidden)
-add_dependencies(nlos_core nlos-image)
-target_compile_definitions(nlos_core PRIVATE NLOS_IMAGE_PLUGIN_PATH="$<TARGET_FILE:nlos-image>")
+nlos_plugin(nlos-image plugins/image_oiio.cpp nlos_core NLOS_IMAGE_PLUGIN_PATH PkgConfig::OIIO)
