@@ -641,6 +641,26 @@ BiasCorrected bias_corrected(const std::vector<float>& H, const std::vector<floa
     return r;
 }
 
+// Renders `scene` by Monte Carlo (32768 paths a point) with seeds `seed` and seed + 1 and checks
+// the deterministic capture `d` against them: its bias-corrected error within 5 standard
+// deviations of zero, and the comparison able to see H 5 % high.
+void check_against_monte_carlo(const Scene& scene, RenderConfig cfg, const Capture& d, std::uint64_t seed,
+                               const std::string& what) {
+    cfg.estimator = Estimator::MonteCarlo;
+    cfg.samples_per_point = 32768;
+    cfg.seed = seed;
+    Capture a = render_scene(scene, cfg, {}).capture;
+    cfg.seed = seed + 1;
+    Capture b = render_scene(scene, cfg, {}).capture;
+    BiasCorrected e = bias_corrected(d.H, a.H, b.H);
+    BiasCorrected off = bias_corrected(d.H, a.H, b.H, 1.05);
+    INFO(what << ": bias-corrected |H - truth|^2 " << e.e2 << " +- " << e.sd << " (relative error "
+              << std::sqrt(std::max(0.0, e.e2) / e.norm2) << ", Monte Carlo noise of the mean "
+              << std::sqrt(e.noise2 / e.norm2) << "); H 5 % high: " << off.e2);
+    CHECK(e.e2 <= 5 * e.sd);     // within 5 standard deviations of zero
+    CHECK(off.e2 > 5 * off.sd);  // the resolution is finer than 5 %
+}
+
 }  // namespace
 
 TEST_CASE("the deterministic third bounce sits within Monte Carlo's resolution on the stock scenes",
@@ -659,21 +679,9 @@ TEST_CASE("the deterministic third bounce sits within Monte Carlo's resolution o
         Scene scene = Scene::load_gltf(cfg.scene_path, cfg.wall, cfg.wall_given);
         cfg.estimator = Estimator::Deterministic;
         RenderOutput d = render_scene(scene, cfg, {});
-        cfg.estimator = Estimator::MonteCarlo;
-        cfg.samples_per_point = 32768;
-        cfg.seed = 11;
-        Capture a = render_scene(scene, cfg, {}).capture;
-        cfg.seed = 12;
-        Capture b = render_scene(scene, cfg, {}).capture;
-        BiasCorrected e = bias_corrected(d.capture.H, a.H, b.H);
-        BiasCorrected off = bias_corrected(d.capture.H, a.H, b.H, 1.05);
-        INFO(name << ": bias-corrected |H - truth|^2 " << e.e2 << " +- " << e.sd << " (relative error "
-                  << std::sqrt(std::max(0.0, e.e2) / e.norm2) << ", Monte Carlo noise of the mean "
-                  << std::sqrt(e.noise2 / e.norm2) << "); H 5 % high: " << off.e2 << "; pieces "
-                  << d.capture.scene_info["render"]["estimators"]["deterministic"]["pieces"] << ", "
-                  << d.seconds << " s");
-        CHECK(e.e2 <= 5 * e.sd);   // within 5 standard deviations of zero
-        CHECK(off.e2 > 5 * off.sd);  // the resolution is finer than 5 %
+        INFO("pieces " << d.capture.scene_info["render"]["estimators"]["deterministic"]["pieces"] << ", " << d.seconds
+                       << " s");
+        check_against_monte_carlo(scene, cfg, d.capture, 11, name);
     }
 }
 
@@ -729,19 +737,6 @@ TEST_CASE("the deterministic third bounce sits within Monte Carlo's resolution o
         }
         INFO("facing triangle centroids hidden by the mesh: " << hidden << " of " << facing);
         CHECK(hidden > facing / 20);
-        cfg.estimator = Estimator::MonteCarlo;
-        cfg.samples_per_point = 32768;
-        cfg.seed = 21;
-        Capture a = render_scene(scene, cfg, {}).capture;
-        cfg.seed = 22;
-        Capture b = render_scene(scene, cfg, {}).capture;
-        BiasCorrected e = bias_corrected(d.capture.H, a.H, b.H);
-        BiasCorrected off = bias_corrected(d.capture.H, a.H, b.H, 1.05);
-        INFO((st == ScanType::Confocal ? "confocal" : "single") << ": bias-corrected |H - truth|^2 " << e.e2 << " +- "
-                                                                << e.sd << " (Monte Carlo noise of the mean "
-                                                                << std::sqrt(e.noise2 / e.norm2) << "); H 5 % high: "
-                                                                << off.e2);
-        CHECK(e.e2 <= 5 * e.sd);
-        CHECK(off.e2 > 5 * off.sd);
+        check_against_monte_carlo(scene, cfg, d.capture, 21, st == ScanType::Confocal ? "confocal" : "single");
     }
 }
