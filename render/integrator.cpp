@@ -114,7 +114,7 @@ inline bool sample_first_vertex(const Setup& S, const Vec3& xp, const Vec3& np, 
         // triangle, come from the path's own random numbers. The sequence's points stretched over one
         // slot (x T triangles) fall on a few lines for some T: reused as barycentrics they stopped
         // the error falling as 1/sqrt(N) (noise 7.8 % at 1e6 paths a point on a 13k-triangle mesh
-        // where independent points give 4.4 %; benchmarks/README.md, "Monte Carlo at many paths").
+        // where these give 4.1 %; benchmarks/README.md, "Monte Carlo at many paths").
         r2_point(ia, rot[0], rot[1], u0, u1);
         const double T = static_cast<double>(scene.hidden_triangle_count());
         u0 = (std::floor(u0 * T) + rng.uniform()) / T;
