@@ -853,7 +853,7 @@ def pages_section():
     rows = [[f"[{name}]({name})", figs, what] for name, figs, what in PAGES if os.path.exists(os.path.join(DOCS, name))]
     return ("## Rendered and reconstructed: the other pages\n\nThese figures need renders and reconstructions "
             "rather than `nlos analyze` alone; `scripts/figures.sh` runs one script per page "
-            "(`scripts/repro_<topic>.py`, in the same mode) and copies its page here. Each page gives its commands, "
+            "(`reproduction/<topic>.py`, in the same mode) and copies its page here. Each page gives its commands, "
             "our numbers, the thesis's claim beside them and whether it holds.\n\n"
             + table(["page", "figures", "what it shows"], rows))
 
