@@ -12,6 +12,12 @@ namespace {
 
 thread_local std::string last;
 
+// OpenImageIO's own thread pool, one thread: these images are small and written whole, and a pool
+// of OpenImageIO's threads still alive when the process exits made LeakSanitizer's tracer crash
+// ("Tracer caught signal 11") in `nlos recon --png` under scripts/test.sh --sanitize. The bytes
+// written do not depend on it.
+const bool one_thread = OIIO::attribute("threads", 1);
+
 int fail(int code, const std::string& message) {
     last = message;
     return code;
