@@ -169,8 +169,8 @@ nlohmann::json render_item(const DatasetSpec& s, const ItemPlan& p, const render
             mine.assign(f, f + 2 * part.F.size());
         }
         std::vector<double> counts =
-            comm->sum({static_cast<double>(part.paths), static_cast<double>(part.rays), static_cast<double>(part.pieces),
-                       static_cast<double>(part.deterministic_rays)});
+            comm->sum({static_cast<double>(part.paths), static_cast<double>(part.rays),
+                       static_cast<double>(part.pieces), static_cast<double>(part.deterministic_rays)});
         std::vector<double> all = comm->gather(mine);
         if (rank != 0) return nullptr;
         R = part;

@@ -49,10 +49,10 @@ struct RenderConfig {
     bool per_bounce = false;
     std::uint64_t seed = 1;
     FirstVertex first_vertex = FirstVertex::Mis;
-    double area_fraction = 0.5;   // share of first vertices sampled by area under MIS
-    bool device_falloff = false;  // multiply by the laser and sensor legs' cos/d^2
+    double area_fraction = 0.5;             // share of first vertices sampled by area under MIS
+    bool device_falloff = false;            // multiply by the laser and sensor legs' cos/d^2
     Estimator estimator = Estimator::Auto;  // render.estimator ("auto")
-    double tolerance = 1e-2;  // relative error of each bin the deterministic third bounce aims at
+    double tolerance = 1e-2;                // relative error of each bin the deterministic third bounce aims at
 
     double jitter_fwhm_ps = 0;
     double photons_per_point = 0;

@@ -104,8 +104,7 @@ struct FirstVertexSample {
 // i - ia of the direction sequence, rotated by rot[2..3], then a ray). False when the sample
 // reaches no visible point.
 inline bool sample_first_vertex(const Setup& S, const Vec3& xp, const Vec3& np, std::uint64_t i, std::uint64_t ia,
-                                bool by_area, const double rot[4], Pcg32& rng, Counters& cnt,
-                                FirstVertexSample& v) {
+                                bool by_area, const double rot[4], Pcg32& rng, Counters& cnt, FirstVertexSample& v) {
     const Scene& scene = S.scene;
     double u0, u1;
     if (by_area) {

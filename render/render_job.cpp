@@ -80,8 +80,8 @@ std::string RenderJob::summary(const RenderOutput& r, double seconds) const {
                       peak = format_bytes(peak_memory_bytes());
     std::string line(1, '\0');
     for (int pass = 0; pass < 2; ++pass) {  // the length, then the text
-        const int n = std::snprintf(line.data(), line.size(), format, output.c_str(), total.c_str(), tracing.c_str(), rate,
-                                    r.rays / s, peak.c_str());
+        const int n = std::snprintf(line.data(), line.size(), format, output.c_str(), total.c_str(), tracing.c_str(),
+                                    rate, r.rays / s, peak.c_str());
         if (n < 0) return "";
         if (static_cast<std::size_t>(n) < line.size()) break;
         line.assign(static_cast<std::size_t>(n) + 1, '\0');

@@ -56,7 +56,9 @@ struct Topology {
             }
         };
         struct PairHash {
-            std::size_t operator()(std::uint64_t k) const { return static_cast<std::size_t>(k * 0x9E3779B97F4A7C15ull >> 17); }
+            std::size_t operator()(std::uint64_t k) const {
+                return static_cast<std::size_t>(k * 0x9E3779B97F4A7C15ull >> 17);
+            }
         };
         std::unordered_map<std::array<float, 3>, std::uint32_t, KeyHash> vid;
         std::unordered_map<std::uint64_t, std::uint32_t, PairHash> eid;
@@ -102,8 +104,8 @@ struct Common {
     double t0 = 0, dt = 1, t_end = 0;
     std::vector<double> omega;
     double omega_max = 0;
-    double h_vis = 0;   // diameter to which pieces of mixed visibility are split
-    double tol_t = 0;   // allowed departure of a piece's path length from linear (metres)
+    double h_vis = 0;     // diameter to which pieces of mixed visibility are split
+    double tol_t = 0;     // allowed departure of a piece's path length from linear (metres)
     double max_span = 0;  // Fourier: largest path-length span of a sub-piece (metres)
 };
 
@@ -116,9 +118,9 @@ struct Pair {
     double leg = 0, fall = 1;
     bool same = false;  // confocal: the two spots coincide, one ray serves both legs
     const Material* mat = nullptr;
-    Vec3 ns;                   // the triangle's normal on the spots' side
-    double floor_density = 0;  // the pair's mean integrand per unit area (error floor)
-    double* h = nullptr;       // this pair's bins (time domain)
+    Vec3 ns;                            // the triangle's normal on the spots' side
+    double floor_density = 0;           // the pair's mean integrand per unit area (error floor)
+    double* h = nullptr;                // this pair's bins (time domain)
     std::complex<double>* f = nullptr;  // or its frequencies
     std::uint64_t pieces = 0, rays = 0;
 
@@ -517,8 +519,8 @@ ThirdBounceStats integrate_third_bounce(const Scene& scene, const ScanGeometry& 
             device_leg(opt, opt.sensor_position, P.xc, P.nc, s_leg, s_fall);
             P.leg = ll_leg + s_leg;
             P.fall = ll_fall * s_fall;
-            P.same = P.xp.x == P.xc.x && P.xp.y == P.xc.y && P.xp.z == P.xc.z && P.np.x == P.nc.x &&
-                     P.np.y == P.nc.y && P.np.z == P.nc.z;
+            P.same = P.xp.x == P.xc.x && P.xp.y == P.xc.y && P.xp.z == P.xc.z && P.np.x == P.nc.x && P.np.y == P.nc.y &&
+                     P.np.z == P.nc.z;
             if (C.fourier)
                 P.f = res.F.data() + res.index(0, ll, jj, 0);
             else

@@ -46,7 +46,8 @@ Run run_nlos(const std::string& args) { return nlos::test::run_cli(args, dir());
 
 std::string config(const std::string& extra_scan = "", const std::string& time = R"("bins": 96, "bin_width_ps": 32)") {
     return std::string(R"({"scene": "quad.gltf", "scan": {"type": "confocal", "sensor_grid": [4, 4])") + extra_scan +
-           R"(}, "time": {)" + time + R"(}, "render": {"samples_per_point": 64, "seed": 3, "estimator": "monte-carlo"}, "output": "out.h5"})";
+           R"(}, "time": {)" + time +
+           R"(}, "render": {"samples_per_point": 64, "seed": 3, "estimator": "monte-carlo"}, "output": "out.h5"})";
 }
 
 void write(const std::string& name, const std::string& text) { std::ofstream(dir() + "/" + name) << text; }

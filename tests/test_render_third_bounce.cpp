@@ -299,8 +299,8 @@ RenderConfig scan_config(ScanType type, std::size_t nx, std::size_t ny, double s
 
 struct Verdict {
     int tested = 0, failed = 0;
-    double worst = 0;       // largest |D - Q| / allowed
-    std::string first;      // the first failure
+    double worst = 0;   // largest |D - Q| / allowed
+    std::string first;  // the first failure
 };
 
 // Each bin and each column total of the capture against the reference of its column.
@@ -570,7 +570,8 @@ TEST_CASE("auto: the deterministic third bounce plus the very paths of monte-car
     CHECK(m.capture.scene_info["render"]["estimators"]["monte_carlo"]["bounce_orders"] == nlohmann::json({3, 5}));
 }
 
-TEST_CASE("the deterministic third bounce is bit-identical for any thread count", "[render][third_bounce][determinism]") {
+TEST_CASE("the deterministic third bounce is bit-identical for any thread count",
+          "[render][third_bounce][determinism]") {
     const Rect P = facing_patch(Vec3(0.0, 0.1, 0.7), 0.3, Vec3(0, 1, 0), 15.0, 0.6);
     const Rect O = facing_patch(Vec3(0.05, 0.0, 0.4), 0.1, Vec3(1, 0, 0), 20.0, 0.5);
     Scene scene = make_scene({P, O});
@@ -697,7 +698,8 @@ TEST_CASE("the deterministic third bounce sits within Monte Carlo's resolution o
         for (int j = 0; j < segs; ++j) {
             double th = kPi * i / rings, ph = 2 * kPi * j / segs;
             double r = radius * (1 + 0.3 * std::sin(5 * th) * std::cos(4 * ph));
-            pos.push_back(centre + Vec3(r * std::sin(th) * std::cos(ph), r * std::cos(th), r * std::sin(th) * std::sin(ph)));
+            pos.push_back(centre +
+                          Vec3(r * std::sin(th) * std::cos(ph), r * std::cos(th), r * std::sin(th) * std::sin(ph)));
         }
     std::vector<Triangle> tris;
     for (int i = 0; i < rings; ++i)
