@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/units.h"
+#include "ggx_reference.h"
 #include "render/config.h"
 #include "render/render.h"
 #include "render/scene.h"
@@ -508,19 +509,9 @@ TEST_CASE("third-bounce H of a glossy (GGX) patch matches quadrature", "[render]
     Patch P = write_patch_gltf(path, Vec3(0.0, 0.05, 0.7), 0.3, q, 0.9, false, 1.0, 0.4);
     WallSpec wall;
     Scene scene = Scene::load_gltf(path, wall, false);
-    // GGX written out here (Walter et al. 2007): D = a^2 / (pi ((n.h)^2 (a^2 - 1) + 1)^2),
-    // Smith G1 = 2 (n.v) / ((n.v) + sqrt(a^2 + (1 - a^2)(n.v)^2)), F = F0 + (1 - F0)(1 - l.h)^5.
+    // GGX written out independently of the renderer (tests/ggx_reference.h).
     const double a = 0.4 * 0.4, F0 = 0.9;
-    Brdf ggx = [&](const Vec3& n, const Vec3& l, const Vec3& v) {
-        double nl = dot(n, l), nv = dot(n, v);
-        if (nl <= 0 || nv <= 0) return 0.0;
-        Vec3 h = normalize(l + v);
-        double nh = dot(n, h), lh = dot(l, h);
-        double D = a * a / (kPi * std::pow(nh * nh * (a * a - 1) + 1, 2));
-        auto G1 = [&](double c) { return 2 * c / (c + std::sqrt(a * a + (1 - a * a) * c * c)); };
-        double F = F0 + (1 - F0) * std::pow(1 - lh, 5);
-        return F * D * G1(nl) * G1(nv) / (4 * nl * nv);
-    };
+    Brdf ggx = [&](const Vec3& n, const Vec3& l, const Vec3& v) { return test::ggx_reference(a, F0, n, l, v); };
     RenderConfig cfg = scan_config(path, ScanType::Single, 3, 3, 0.9);
     cfg.laser_points = {Vec3(-0.2, 0.1, 0)};
     cfg.samples_per_point = 1 << 15;

@@ -30,6 +30,7 @@
 
 #include "core/error.h"
 #include "core/units.h"
+#include "ggx_reference.h"
 #include "render/config.h"
 #include "render/render.h"
 #include "render/scene.h"
@@ -421,20 +422,11 @@ TEST_CASE("the deterministic third bounce of a rotated patch matches quadrature"
 
 TEST_CASE("the deterministic third bounce of a glossy (GGX) patch matches quadrature", "[render][third_bounce]") {
     // Rough metal (metallic 1, roughness 0.4), tilted so the scan sees its lobe's flank; the GGX
-    // written out here (Walter et al. 2007), as tests/test_render_patch.cpp writes it.
+    // written out independently of the renderer (tests/ggx_reference.h).
     const Rect P = facing_patch(Vec3(0.0, 0.05, 0.7), 0.3, Vec3(0, 1, 0), 12.0, 0.9);
     Scene scene = make_scene({P}, 1.0, 0.4);
     const double a = 0.4 * 0.4, F0 = 0.9;
-    Brdf ggx = [&](const Vec3& n, const Vec3& l, const Vec3& v) {
-        double nl = dot(n, l), nv = dot(n, v);
-        if (nl <= 0 || nv <= 0) return 0.0;
-        Vec3 h = normalize(l + v);
-        double nh = dot(n, h), lh = dot(l, h);
-        double D = a * a / (kPi * std::pow(nh * nh * (a * a - 1) + 1, 2));
-        auto G1 = [&](double c) { return 2 * c / (c + std::sqrt(a * a + (1 - a * a) * c * c)); };
-        double F = F0 + (1 - F0) * std::pow(1 - lh, 5);
-        return F * D * G1(nl) * G1(nv) / (4 * nl * nv);
-    };
+    Brdf ggx = [&](const Vec3& n, const Vec3& l, const Vec3& v) { return test::ggx_reference(a, F0, n, l, v); };
     RenderConfig cfg = scan_config(ScanType::Single, 3, 3, 0.9);
     cfg.laser_points = {Vec3(-0.2, 0.1, 0)};
     const double tol = 1e-3;
