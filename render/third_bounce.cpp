@@ -126,38 +126,52 @@ struct Pair {
 
     double path(const Vec3& y) const { return length(xp - y) + length(xc - y) + leg; }
 
+    // The legs from y to the spots: unit directions and lengths (the rays follow them).
+    struct Legs {
+        Vec3 wi, wo;
+        double rp = 0, rc = 0;
+    };
+
+    // The integrand at y on the current triangle without visibility (p.g0; 0 where a cosine is
+    // not positive), and its legs.
+    Pt unshadowed(const Vec3& y, Legs& L) const {
+        Pt p;
+        p.y = y;
+        Vec3 dp = xp - y, dc = xc - y;
+        const double rp = length(dp), rc = length(dc);
+        p.t = rp + rc + leg;
+        p.r = std::min(rp, rc);
+        if (!(rp > 0 && rc > 0)) return p;
+        const Vec3 wi = dp / rp, wo = dc / rc;
+        L = {wi, wo, rp, rc};
+        double cp = -dot(np, wi), cc = -dot(nc, wo), cyp = dot(ns, wi), cyc = dot(ns, wo);
+        if (cp <= 0 || cc <= 0 || cyp <= 0 || cyc <= 0) return p;
+        double g0 = C.rho2 * cp * cyp / (rp * rp) * bsdf_eval(*mat, ns, wi, wo) * cyc * cc / (rc * rc) * fall;
+        if (g0 > 0) p.g0 = g0;
+        return p;
+    }
+
     // The integrand at y on the current triangle. `vis` caches the point's visibility from both
     // spots (kUnknown, kLit, kBlocked): it does not depend on the triangle, so the triangles that
     // share a vertex or an edge share its rays. Both rays leave from the spots, as the Monte Carlo
     // estimator's first ray does.
     Pt eval(const Vec3& y, std::uint8_t* vis = nullptr) {
-        Pt p;
-        p.y = y;
-        Vec3 dp = xp - y, dc = xc - y;
-        double rp = length(dp), rc = length(dc);
-        p.t = rp + rc + leg;
-        p.r = std::min(rp, rc);
-        if (!(rp > 0 && rc > 0)) return p;
-        Vec3 wi = dp / rp, wo = dc / rc;
-        double cp = -dot(np, wi), cc = -dot(nc, wo), cyp = dot(ns, wi), cyc = dot(ns, wo);
-        if (cp <= 0 || cc <= 0 || cyp <= 0 || cyc <= 0) return p;
-        double fr = bsdf_eval(*mat, ns, wi, wo);
-        double g0 = C.rho2 * cp * cyp / (rp * rp) * fr * cyc * cc / (rc * rc) * fall;
-        if (!(g0 > 0)) return p;
-        p.g0 = g0;
+        Legs L;
+        Pt p = unshadowed(y, L);
+        if (!(p.g0 > 0)) return p;
         bool blocked;
         if (vis && *vis != kUnknown) {
             blocked = *vis == kBlocked;
         } else {
             ++rays;
-            blocked = C.scene.occluded(xp + np * kSpawn, -wi, 0.0, rp * (1 - kShadowShrink));
+            blocked = C.scene.occluded(xp + np * kSpawn, -L.wi, 0.0, L.rp * (1 - kShadowShrink));
             if (!blocked && !same) {
                 ++rays;
-                blocked = C.scene.occluded(xc + nc * kSpawn, -wo, 0.0, rc * (1 - kShadowShrink));
+                blocked = C.scene.occluded(xc + nc * kSpawn, -L.wo, 0.0, L.rc * (1 - kShadowShrink));
             }
             if (vis) *vis = blocked ? kBlocked : kLit;
         }
-        p.g = blocked ? 0.0 : g0;
+        p.g = blocked ? 0.0 : p.g0;
         return p;
     }
 };
@@ -424,20 +438,6 @@ bool facing(Pair& P, const Scene& scene, const Triangle& tri) {
     return fp > 0 && fc > 0;  // some of it in front of both spots' wall planes
 }
 
-Pt eval_unshadowed(const Pair& P, const Vec3& y) {
-    Pair Q = P;  // the integrand without the rays
-    Pt p;
-    p.y = y;
-    Vec3 dp = Q.xp - y, dc = Q.xc - y;
-    double rp = length(dp), rc = length(dc);
-    if (!(rp > 0 && rc > 0)) return p;
-    Vec3 wi = dp / rp, wo = dc / rc;
-    double cp = -dot(Q.np, wi), cc = -dot(Q.nc, wo), cyp = dot(Q.ns, wi), cyc = dot(Q.ns, wo);
-    if (cp <= 0 || cc <= 0 || cyp <= 0 || cyc <= 0) return p;
-    p.g0 = Q.C.rho2 * cp * cyp / (rp * rp) * bsdf_eval(*Q.mat, Q.ns, wi, wo) * cyc * cc / (rc * rc) * Q.fall;
-    return p;
-}
-
 void integrate_pair(Pair& P, const Topology& topo, Shared& sh) {
     const Scene& scene = P.C.scene;
     const auto& tris = scene.triangles();
@@ -446,7 +446,8 @@ void integrate_pair(Pair& P, const Topology& topo, Shared& sh) {
     double qsum = 0, asum = 0;
     for (const Triangle& tri : tris) {
         if (!facing(P, scene, tri)) continue;
-        Pt c = eval_unshadowed(P, tri.p0 + (tri.e1 + tri.e2) * (1.0 / 3));
+        Pair::Legs L;
+        Pt c = P.unshadowed(tri.p0 + (tri.e1 + tri.e2) * (1.0 / 3), L);
         qsum += c.g0 * tri.area;
         asum += tri.area;
     }
