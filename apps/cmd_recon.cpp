@@ -70,7 +70,7 @@ int run_recon(ReconJob& job) {
     const nlos::recon::MethodInfo& m = job.check();
     const nlos::ThreadLimit limit(job.p.threads);
     const nlos::FftPolicy& fft = nlos::fft_policy();  // a bad NLOS_FFT_PLANNER fails here, before reading
-    const nlos::Capture c = job.read();
+    const nlos::Capture c = job.read(m);
     nlos::Volume v = job.run(m, c, fft);
     job.note_fft_planning(fft, v);
     job.write_volume_file(v);

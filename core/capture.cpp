@@ -151,6 +151,7 @@ bool Capture::is_confocal() const {
 
 void Capture::validate(const std::string& where) const {
     validate_layout(where);
+    if (stream) return;  // the values are checked as they are read (core/capture_stream.h)
     auto fail = [&](const std::string& field, const std::string& what) {
         throw InputError(where + (field.empty() ? "" : ": " + field), what);
     };

@@ -2,6 +2,7 @@
 // H is stored in C order with time (or frequency) on axis 0, exactly as tal / h5py see it.
 #pragma once
 #include <complex>
+#include <memory>
 #include <cstddef>
 #include <string>
 #include <utility>
@@ -12,6 +13,8 @@
 #include "core/vec.h"
 
 namespace nlos {
+
+class CaptureStream;  // core/capture_stream.h
 
 // tal's HFormat; 10-13 are the Fourier-domain (frequency on axis 0, complex64) versions.
 enum class HFormat : int {
@@ -89,6 +92,10 @@ struct Capture {
     nlohmann::json scene_info = nlohmann::json::object();  // YAML/JSON dictionary
     // scene_info as read, when it was block YAML (not JSON); written back with scene_info's keys appended
     std::string scene_info_text;
+    // Set when H stays in its file and is read in pieces (core/capture_stream.h; the RSD engine
+    // streams it): H and Hf are then empty. Null: H (or Hf) holds the data.
+    std::shared_ptr<const CaptureStream> stream;
+    bool resident() const { return !stream; }
 
     std::size_t nt() const { return shape.empty() ? 0 : shape[0]; }
     // Number of spatial samples per time bin (product of shape[1..]).
@@ -103,7 +110,7 @@ struct Capture {
     ScanKind scan_kind() const;
 
     // Throws InputError (naming `where` and the field) when shapes, grids or values are inconsistent,
-    // H holds NaN/Inf, or there are no bins.
+    // H holds NaN/Inf, or there are no bins. A streamed capture's values are checked as they are read.
     void validate(const std::string& where) const;
     // The part of validate() that needs no data: the format, H's shape against it and against the
     // grids, the grids, delta_t and t_start. Loaders call it with `shape` set and H still unread, so

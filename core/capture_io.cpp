@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "core/atomic_file.h"
+#include "core/capture_stream.h"
 #include "core/error.h"
 #include "core/hdf5_file.h"
 #include "core/mat_v5.h"
@@ -80,7 +81,8 @@ WallGrid read_grid(const H5File& f, const std::string& xyz_name, const std::stri
     return g;
 }
 
-Capture read_tal(const H5File& f) {
+// Everything of a tal file; H too unless `read_h` is false (the caller streams it).
+Capture read_tal(const H5File& f, bool read_h = true) {
     const std::string& p = f.path();
     Capture c;
     for (auto& k : f.keys()) {
@@ -140,6 +142,7 @@ Capture read_tal(const H5File& f) {
     }
     // Everything H's shape must agree with is known: check it before reading (or allocating) H.
     c.validate_layout(p);
+    if (!read_h) return c;
     double bytes = is_fourier(c.h_format) ? 8.0 : 4.0;
     for (auto d : c.shape) bytes *= static_cast<double>(d);
     check_fits_in_memory(bytes, p + ": H", "H");
@@ -410,6 +413,17 @@ Capture read_capture(const std::string& path, const MatReadOptions& mat) {
         else
             c = kind == CaptureFileKind::TalHdf5 ? read_tal(f) : read_zaragoza(f);
     }
+    c.validate(path);
+    return c;
+}
+
+Capture read_capture_streamed(const std::string& path, std::size_t zero_bins) {
+    if (has_mat_magic(path) || has_zip_magic(path) || detect_capture_kind(path) != CaptureFileKind::TalHdf5)
+        return {};
+    auto f = std::make_shared<const H5File>(path, H5File::Mode::Read);
+    Capture c = read_tal(*f, false);
+    f->check_readable("H", is_fourier(c.h_format));
+    c.stream = std::make_shared<const CaptureStream>(f, c.shape, is_fourier(c.h_format), zero_bins);
     c.validate(path);
     return c;
 }

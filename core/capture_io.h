@@ -27,6 +27,11 @@ enum class CaptureFileKind { TalHdf5, ZaragozaHdf5, LctMat, FkMat };
 // Throws InputError naming the file and the field at fault.
 Capture read_capture(const std::string& path, const MatReadOptions& mat = {});
 CaptureFileKind detect_capture_kind(const std::string& path);
+// A tal HDF5 capture whose H stays in the file (Capture::stream, core/capture_stream.h): everything
+// but H is read and checked as read_capture checks it, and H's values are checked as they are read
+// (NaN or Inf: InputError "<path>: H"). Bins [0, zero_bins) read as zero (--skip-bins). An empty
+// Capture (shape empty) for any other kind of file, which read_capture reads whole.
+Capture read_capture_streamed(const std::string& path, std::size_t zero_bins = 0);
 
 // Writes tal's HDF5 schema atomically (temporary name, then rename). Validates first.
 void write_capture(const std::string& path, const Capture& c);

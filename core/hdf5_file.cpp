@@ -322,6 +322,77 @@ std::vector<std::complex<float>> H5File::read_complex(const std::string& name,
     return out;
 }
 
+namespace {
+// The memory and file dataspaces of a box; InputError when it leaves the dataset.
+void select_box(hid_t space, const std::vector<std::size_t>& lo, const std::vector<std::size_t>& count,
+                const std::string& where) {
+    const auto dims = space_dims(space);
+    if (dims.size() != lo.size() || lo.size() != count.size()) throw InputError(where, "box of the wrong rank");
+    for (std::size_t k = 0; k < dims.size(); ++k)
+        if (lo[k] + count[k] > dims[k]) throw InputError(where, "box outside the dataset");
+    std::vector<hsize_t> l(lo.begin(), lo.end()), c(count.begin(), count.end());
+    if (H5Sselect_hyperslab(space, H5S_SELECT_SET, l.data(), nullptr, c.data(), nullptr) < 0)
+        throw InputError(where, "cannot select a box");
+}
+
+void read_box(hid_t file, const std::string& name, const std::string& where, hid_t memtype,
+              const std::vector<std::size_t>& lo, const std::vector<std::size_t>& count, void* out) {
+    std::size_t n = 1;
+    for (auto x : count) n *= x;
+    if (n == 0) return;
+    Handle d(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
+    if (d < 0) throw InputError(where, "is not a dataset");
+    Handle fs(H5Dget_space(d), H5Sclose);
+    select_box(fs, lo, count, where);
+    const hsize_t m = n;
+    Handle ms(H5Screate_simple(1, &m, nullptr), H5Sclose);
+    if (H5Dread(d, memtype, ms, fs, H5P_DEFAULT, out) < 0) throw InputError(where, "cannot read");
+}
+}  // namespace
+
+void H5File::read_float_box(const std::string& name, const std::vector<std::size_t>& lo,
+                            const std::vector<std::size_t>& count, float* out) const {
+    read_box(id_, name, where(name), H5T_NATIVE_FLOAT, lo, count, out);
+}
+
+void H5File::read_complex_box(const std::string& name, const std::vector<std::size_t>& lo,
+                              const std::vector<std::size_t>& count, std::complex<float>* out) const {
+    Handle ct(complex_type(), H5Tclose);
+    read_box(id_, name, where(name), ct, lo, count, out);
+}
+
+std::vector<std::size_t> H5File::chunk_dims(const std::string& name) const {
+    Handle d(open_dataset(name), H5Dclose);
+    Handle plist(H5Dget_create_plist(d), H5Pclose);
+    if (H5Pget_layout(plist) != H5D_CHUNKED) return {};
+    const int rank = H5Pget_chunk(plist, 0, nullptr);
+    std::vector<hsize_t> c(rank > 0 ? rank : 0);
+    if (rank <= 0 || H5Pget_chunk(plist, rank, c.data()) != rank) throw InputError(where(name), "has a damaged chunk layout");
+    return std::vector<std::size_t>(c.begin(), c.end());
+}
+
+void H5File::check_readable(const std::string& name, bool complex) const {
+    Handle d(open_dataset(name), H5Dclose);
+    Handle s(H5Dget_space(d), H5Sclose);
+    Handle t(H5Dget_type(d), H5Tclose);
+    const std::string w = where(name);
+    if (complex) {
+        if (H5Tget_class(t) != H5T_COMPOUND || H5Tget_nmembers(t) != 2)
+            throw InputError(w, "expected a complex (compound r, i) dataset");
+        for (unsigned k = 0; k < 2; ++k) {
+            Handle m(H5Tget_member_type(t, k), H5Tclose);
+            if (m < 0 || H5Tget_class(m) != H5T_FLOAT) throw InputError(w, "expected a complex dataset of two floats");
+            check_ieee(m, w);
+        }
+    } else {
+        const H5T_class_t c = H5Tget_class(t);
+        if (c != H5T_FLOAT && c != H5T_INTEGER) throw InputError(w, "expected a numeric dataset");
+        check_ieee(t, w);
+    }
+    const auto dims = space_dims(s);
+    if (count_of(dims)) check_written(d, dims, w);
+}
+
 long long H5File::read_int(const std::string& name) const {
     Handle check(open_dataset(name), H5Dclose);
     auto v = read_numeric<double>(id_, name, where(name), H5T_NATIVE_DOUBLE, nullptr, 1);

@@ -30,6 +30,20 @@ public:
     std::vector<double> read_double(const std::string& name, std::vector<std::size_t>* dims = nullptr) const;
     std::vector<std::complex<float>> read_complex(const std::string& name,
                                                   std::vector<std::size_t>* dims = nullptr) const;
+    // A box of a float dataset (checked as read_float checks the whole): values [lo, lo + count) along
+    // each axis, converted to float, into out in the box's C order. For reading a large array in
+    // pieces (core/capture_stream.h); a chunked dataset is read chunk by chunk, so a box that covers
+    // whole chunks decompresses each once.
+    void read_float_box(const std::string& name, const std::vector<std::size_t>& lo,
+                        const std::vector<std::size_t>& count, float* out) const;
+    // The same for a complex (compound r, i) dataset.
+    void read_complex_box(const std::string& name, const std::vector<std::size_t>& lo,
+                          const std::vector<std::size_t>& count, std::complex<float>* out) const;
+    // The chunk shape of a chunked dataset; empty for a contiguous or compact one.
+    std::vector<std::size_t> chunk_dims(const std::string& name) const;
+    // Checks what read_float / read_complex check before reading a dataset (numeric or complex
+    // type, IEEE floats, storage written, filters decodable) without reading it.
+    void check_readable(const std::string& name, bool complex) const;
     // Integer, enum or boolean (h5py's bool enum) or float scalar / one-element dataset.
     long long read_int(const std::string& name) const;
     double read_scalar(const std::string& name) const;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "core/capture_stream.h"
 #include "core/error.h"
 #include "recon/scan_pairs.h"
 
@@ -45,25 +46,54 @@ namespace {
 
 Background estimate_floor(const Capture& c, const std::string& spec);
 
+// Every capture pass below reads H a slab of bins at a time (core/capture_stream.h), so a capture
+// streamed from its file is never resident; a resident one is one slab.
+
+// Counts data: every value an integer, judged on every step-th value of H (about a million).
+bool sampled_counts(const Capture& c) {
+    const std::size_t n = c.element_count(), P = c.spatial_size(), step = std::max<std::size_t>(1, n / 1000000);
+    bool counts = true;
+    for_each_time_slab(c, 0, c.nt(), [&](std::size_t t0, std::size_t t1, const float* rows) {
+        for (std::size_t i = (t0 * P + step - 1) / step * step; i < t1 * P && counts; i += step)
+            counts = rows[i - t0 * P] == std::floor(rows[i - t0 * P]);
+        return counts;
+    });
+    return counts;
+}
+
+// live[t]: bin t is nonzero at some scan point.
+std::vector<char> live_bins(const Capture& c) {
+    const std::size_t T = c.nt(), P = c.spatial_size();
+    std::vector<char> live(T, 0);
+    for_each_time_slab(c, 0, T, [&](std::size_t t0, std::size_t t1, const float* rows) {
+        tbb::parallel_for(t0, t1, [&](std::size_t t) {
+            const float* row = rows + (t - t0) * P;
+            live[t] = std::any_of(row, row + P, [](float v) { return v != 0.0f; });
+        });
+        return true;
+    });
+    return live;
+}
+
 // Background::gain for counts data (every value an integer, some bin holding more than one count).
 void falloff_gain(const Capture& c, Background& b) {
     const std::size_t T = c.nt(), P = c.spatial_size();
     if (P < 16 || T < 16) return;
-    const std::size_t n = c.H.size(), step = std::max<std::size_t>(1, n / 1000000);
-    bool counts = true;
-    for (std::size_t i = 0; i < n && counts; i += step) counts = c.H[i] == std::floor(c.H[i]);
-    if (!counts) return;
+    if (!sampled_counts(c)) return;
     std::vector<double> S(T, 0.0), N(T, 0.0);
-    tbb::parallel_for(std::size_t(0), T, [&](std::size_t t) {
-        const float* row = &c.H[t * P];
-        double m = 0, m2 = 0, raw = 0;
-        for (std::size_t p = 0; p < P; ++p) {
-            const double y = row[p], v = t >= b.floor_from ? y - b.at(p) : y;
-            m += v, m2 += v * v, raw += y;
-        }
-        m /= P;
-        S[t] = m2 / P - m * m;  // variance across the points
-        N[t] = raw / P;         // Poisson: the variance of a count is its mean
+    for_each_time_slab(c, 0, T, [&](std::size_t t0, std::size_t t1, const float* rows) {
+        tbb::parallel_for(t0, t1, [&](std::size_t t) {
+            const float* row = rows + (t - t0) * P;
+            double m = 0, m2 = 0, raw = 0;
+            for (std::size_t p = 0; p < P; ++p) {
+                const double y = row[p], v = t >= b.floor_from ? y - b.at(p) : y;
+                m += v, m2 += v * v, raw += y;
+            }
+            m /= P;
+            S[t] = m2 / P - m * m;  // variance across the points
+            N[t] = raw / P;         // Poisson: the variance of a count is its mean
+        });
+        return true;
     });
     const long w = 4;
     std::vector<float>& g = b.gain.v;
@@ -113,9 +143,8 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
         b.mean = v;
         if (v > 0) b.floor.assign(P, static_cast<float>(v));
         // Leading bins zero at every point (the window before light, bins zeroed) keep their zeros.
-        while (b.floor_from < T &&
-               std::all_of(&c.H[b.floor_from * P], &c.H[b.floor_from * P] + P, [](float h) { return h == 0.0f; }))
-            ++b.floor_from;
+        const std::vector<char> live = live_bins(c);
+        while (b.floor_from < T && !live[b.floor_from]) ++b.floor_from;
         return b;
     }
     b.mode = "auto";
@@ -123,11 +152,7 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
     // count of mean b: all zero with probability exp(-b P)); a leading run of dead bins is the
     // window before light, or bins zeroed by --skip-bins. A run of 8 dead bins after the first live
     // one means the data have no floor (a noiseless render, or a floor already removed).
-    std::vector<char> live(T, 0);
-    tbb::parallel_for(std::size_t(0), T, [&](std::size_t t) {
-        const float* row = &c.H[t * P];
-        live[t] = std::any_of(row, row + P, [](float v) { return v != 0.0f; });
-    });
+    const std::vector<char> live = live_bins(c);
     std::size_t t0 = 0;
     while (t0 < T && !live[t0]) ++t0;
     b.floor_from = t0;
@@ -143,19 +168,22 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
         return b;
     }
     // Counts (every value an integer) have Poisson errors; other data are held to 1e-3.
-    bool counts = true;
-    const std::size_t n = c.H.size(), step = std::max<std::size_t>(1, n / 1000000);
-    for (std::size_t i = 0; i < n && counts; i += step) counts = c.H[i] == std::floor(c.H[i]);
+    const bool counts = sampled_counts(c);
     const std::size_t K = 16, seg = (T - t0) / K;
-    std::vector<double> mean(K, 0.0);
-    tbb::parallel_for(std::size_t(0), K, [&](std::size_t k) {
-        double s = 0;
-        for (std::size_t t = t0 + k * seg; t < t0 + (k + 1) * seg; ++t) {
-            const float* row = &c.H[t * P];
-            for (std::size_t p = 0; p < P; ++p) s += row[p];
-        }
-        mean[k] = s / (static_cast<double>(seg) * P);
+    std::vector<double> mean(K, 0.0);  // each segment's sum, in bin then point order, then its mean
+    for_each_time_slab(c, t0, t0 + K * seg, [&](std::size_t a, std::size_t z, const float* rows) {
+        const std::size_t k_lo = (a - t0) / seg, k_hi = (z - 1 - t0) / seg;
+        tbb::parallel_for(k_lo, k_hi + 1, [&](std::size_t k) {
+            double s = mean[k];
+            for (std::size_t t = std::max(a, t0 + k * seg); t < std::min(z, t0 + (k + 1) * seg); ++t) {
+                const float* row = rows + (t - a) * P;
+                for (std::size_t p = 0; p < P; ++p) s += row[p];
+            }
+            mean[k] = s;
+        });
+        return true;
     });
+    for (double& m : mean) m /= static_cast<double>(seg) * P;
     const double lowest = *std::min_element(mean.begin(), mean.end());
     if (!(lowest > 0)) {
         b.reason = "a time segment sums to zero over the wall";
@@ -178,17 +206,26 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
     auto point_means = [&](const std::vector<std::size_t>& segs) {
         const std::size_t ns = segs.size();
         std::vector<double> out(P, 0.0);
-        const std::size_t block = 4096;
-        tbb::parallel_for(std::size_t(0), (P + block - 1) / block, [&](std::size_t blk) {
+        const std::size_t block = 4096, nblk = (P + block - 1) / block;
+        // sums[p * ns + i]: point p over segment segs[i], in bin order.
+        std::vector<double> sums(P * ns, 0.0);
+        for (std::size_t i = 0; i < ns; ++i)
+            for_each_time_slab(c, t0 + segs[i] * seg, t0 + (segs[i] + 1) * seg,
+                               [&](std::size_t a, std::size_t z, const float* rows) {
+                                   tbb::parallel_for(std::size_t(0), nblk, [&](std::size_t blk) {
+                                       const std::size_t p0 = blk * block, p1 = std::min(P, p0 + block);
+                                       for (std::size_t t = a; t < z; ++t) {
+                                           const float* row = rows + (t - a) * P;
+                                           for (std::size_t p = p0; p < p1; ++p) sums[p * ns + i] += row[p];
+                                       }
+                                   });
+                                   return true;
+                               });
+        tbb::parallel_for(std::size_t(0), nblk, [&](std::size_t blk) {
             const std::size_t p0 = blk * block, p1 = std::min(P, p0 + block), np = p1 - p0;
-            std::vector<double> sums(np * ns, 0.0), v(ns);
-            for (std::size_t i = 0; i < ns; ++i)
-                for (std::size_t t = t0 + segs[i] * seg; t < t0 + (segs[i] + 1) * seg; ++t) {
-                    const float* row = &c.H[t * P];
-                    for (std::size_t p = p0; p < p1; ++p) sums[(p - p0) * ns + i] += row[p];
-                }
+            std::vector<double> v(ns);
             for (std::size_t q = 0; q < np; ++q) {
-                for (std::size_t i = 0; i < ns; ++i) v[i] = sums[q * ns + i] / static_cast<double>(seg);
+                for (std::size_t i = 0; i < ns; ++i) v[i] = sums[(p0 + q) * ns + i] / static_cast<double>(seg);
                 std::vector<double> sorted = v;
                 std::nth_element(sorted.begin(), sorted.begin() + ns / 2, sorted.end());
                 const double med = sorted[ns / 2];

@@ -83,6 +83,9 @@ struct MethodInfo {
     std::string name;
     std::string description;
     std::function<Volume(const Capture&, const Params&)> run;
+    // run() takes a capture whose H stays in its file (Capture::stream): the RSD engine reads it in
+    // pieces and never holds it whole. Other methods are given resident captures.
+    bool streams = false;
 };
 
 // The method table, sorted by name: the entries of rsd_methods() and baseline_methods().

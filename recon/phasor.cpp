@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/capture_stream.h"
 #include "core/error.h"
 #include "core/units.h"
 #include "recon/scan_pairs.h"
@@ -92,6 +93,9 @@ Vec3 source_position(const Capture& c, std::size_t laser) {
 
 namespace {
 
+// A streamed capture is read in tiles of about this many bytes (core/capture_stream.h).
+constexpr double kTileBytes = 16.0 * (1 << 20);
+
 struct BinRange {
     std::size_t k0 = 0, k1 = 0, n_fft = 0;
 };
@@ -173,7 +177,6 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
                            const std::vector<float>* floor, std::size_t floor_from) {
     const bool subtract = floor && !floor->empty();
     Wavefronts w;
-    const std::size_t S = c.spatial_size();
     const std::size_t ns = c.sensor_grid.size();
     const std::size_t offset = c.is_exhaustive() ? laser * ns : 0;
     w.npoints = ns;
@@ -193,8 +196,9 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
         trim_band(w.band, f_begin, f_end);
         nf = w.band.size();
         w.data = big_buffer(nf * ns, false);
+        std::vector<cfloat> row(ns);
         for (std::size_t f = 0; f < nf; ++f) {
-            const cfloat* row = &c.Hf[w.band.rows[f] * S + offset];
+            read_fourier_row(c, laser, w.band.rows[f], row.data());
             double om = w.band.omega[f];
             for (std::size_t s = 0; s < ns; ++s) {
                 std::complex<double> ph = std::polar(1.0, om * legs[s]);
@@ -242,20 +246,35 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
     std::vector<std::complex<double>> base(nf);
     for (std::size_t f = 0; f < nf; ++f)
         base[f] = std::polar(double(w.band.weight[f]) * w.quadrature, -w.band.omega[f] * t0);
-    std::size_t nblocks = (ns + B - 1) / B;
     const bool any_legs = std::any_of(legs.begin(), legs.end(), [](double d) { return d != 0; });
+    // The sensor points tile by tile (one tile when H is resident; a streamed H is read a tile at a
+    // time, core/capture_stream.h), each tile's points in blocks of B.
+    std::vector<float> tile_buf;
+    for (const PointTile& tile : point_tiles(c, nk, kTileBytes)) {
+        const TileView view = read_tile(c, laser, r.k0, r.k1, tile, tile_buf);
+        const std::size_t nt_pts = tile.size(), nblocks = (nt_pts + B - 1) / B;
+        const bool run = tile.y0 == 0 && tile.y1 == tile.ny;  // the tile's points are one run of indices
     tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t blk) {
         Buf& buf = bufs.local();
         float* in = buf.in();
-        const std::size_t s0 = blk * B, s1 = std::min(ns, s0 + B), nb = s1 - s0;
+        const std::size_t j0 = blk * B, nb = std::min(nt_pts, j0 + B) - j0;
+        const std::size_t s0 = tile.point(j0);  // with `run`, points j0.. are s0..
+        auto sensor = [&](std::size_t i) { return run ? s0 + i : tile.point(j0 + i); };
         if (nb < B) std::fill(in, in + N * B, 0.0f);  // the last block's unused rows
         for (std::size_t k0 = 0; k0 < nk; k0 += T)
             for (std::size_t i0 = 0; i0 < nb; i0 += T) {
                 const std::size_t k1 = std::min(nk, k0 + T), i1 = std::min(nb, i0 + T);
                 for (std::size_t k = k0; k < k1; ++k) {
-                    const float* row = &c.H[(r.k0 + k) * S + offset + s0];
-                    const float* b = subtract && r.k0 + k >= floor_from ? floor->data() + offset + s0 : nullptr;
-                    for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = b ? row[i] - b[i] : row[i];
+                    const float* row = view.data + k * view.stride + j0;
+                    const bool sub = subtract && r.k0 + k >= floor_from;
+                    if (sub && run) {
+                        const float* b = floor->data() + offset + s0;
+                        for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i] - b[i];
+                    } else if (sub) {
+                        for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i] - (*floor)[offset + sensor(i)];
+                    } else {
+                        for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i];
+                    }
                 }
             }
         // Bins nk..N-1 of every row stay zero (the padding), as made.
@@ -267,19 +286,21 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
                 for (std::size_t f = f0; f < f1; ++f) {
                     const std::size_t m = w.band.rows[f];
                     const cfloat bf = static_cast<cfloat>(base[f]);
-                    cfloat* dst = &w.data[f * ns + s0];
+                    cfloat* dst = &w.data[f * ns];
                     if (!any_legs) {
-                        for (std::size_t i = i0; i < i1; ++i) dst[i] = out[i * H1 + m] * bf;
+                        for (std::size_t i = i0; i < i1; ++i) dst[sensor(i)] = out[i * H1 + m] * bf;
                         continue;
                     }
                     for (std::size_t i = i0; i < i1; ++i) {
+                        const std::size_t si = sensor(i);
                         std::complex<double> v = std::complex<double>(out[i * H1 + m]) * base[f];
-                        if (legs[s0 + i] != 0) v *= std::polar(1.0, w.band.omega[f] * legs[s0 + i]);
-                        dst[i] = static_cast<cfloat>(v);
+                        if (legs[si] != 0) v *= std::polar(1.0, w.band.omega[f] * legs[si]);
+                        dst[si] = static_cast<cfloat>(v);
                     }
                 }
             }
     });
+    }
     return w;
 }
 

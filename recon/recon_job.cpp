@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/capture_stream.h"
 #include "core/error.h"
 #include "core/memory.h"
 #include "core/progress.h"
@@ -49,6 +50,17 @@ Capture ReconJob::read() const {
     return c;
 }
 
+Capture ReconJob::read(const MethodInfo& m) const {
+    if (m.streams && !input.empty()) {
+        Capture c = read_capture_streamed(input, skip_bins);
+        if (!c.shape.empty()) {
+            check_capture(c);
+            return c;
+        }
+    }
+    return read();
+}
+
 Volume ReconJob::run(const MethodInfo& m, const Capture& c, const FftPolicy& fft) const {
     const double planning0 = fft_planning_seconds();
     Volume v = m.run(c, p);
@@ -56,6 +68,8 @@ Volume ReconJob::run(const MethodInfo& m, const Capture& c, const FftPolicy& fft
     v.info["fft_planner"] = fft.planner;
     v.info["fft_wisdom_file"] = fft.wisdom_file;
     v.info["fft_planning_seconds"] = fft_planning_seconds() - planning0;  // this run's planning
+    v.info["input_streamed"] = !c.resident();
+    if (!c.resident()) v.info["input_bytes_read"] = c.stream->bytes_read();
     v.info["input_preparation"] = {{"skip_bins", skip_bins},
                                    {"mat_bin_width_ps", mat.bin_width_ps},
                                    {"mat_downsample_t", mat.downsample_t},

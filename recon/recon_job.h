@@ -36,6 +36,10 @@ struct ReconJob {
     void skip(Capture& c) const;
     // The capture as the methods see it: read_capture(input, mat), checked and skipped.
     Capture read() const;
+    // The capture as method m sees it: for a method that streams (MethodInfo::streams) a tal HDF5
+    // file's H stays in the file (read_capture_streamed, its first skip_bins bins read as zero);
+    // otherwise read().
+    Capture read(const MethodInfo& m) const;
     // The method on c (already skipped), its Volume.info completed with the run's records: the
     // input, the FFT policy and this call's planning time, the input preparation.
     Volume run(const MethodInfo& m, const Capture& c, const FftPolicy& fft) const;

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/capture_stream.h"
 #include "core/error.h"
 #include "core/memory.h"
 #include "core/progress.h"
@@ -568,6 +569,10 @@ Volume run_rsd(const Capture& c, const Params& p, const RsdOptions& o) {
             throw InputError("--method", "method '" + p.method +
                                              "' off the lattice needs a time-domain or "
                                              "confocal / single-laser / paired Fourier-domain capture");
+        if (!c.resident()) {
+            const Capture whole = resident_capture(c);
+            return limit.run([&] { return phasor_backproject(whole, p, off); });
+        }
         return limit.run([&] { return phasor_backproject(c, p, off); });
     }
     return limit.run([&] { return run_rsd_impl(c, p, o); });

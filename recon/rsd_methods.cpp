@@ -8,7 +8,7 @@ namespace nlos::recon {
 namespace {
 
 MethodInfo rsd_entry(const char* name, const char* description, RsdOptions o) {
-    return {name, description, [o](const Capture& c, const Params& p) { return run_rsd(c, p, o); }};
+    return {name, description, [o](const Capture& c, const Params& p) { return run_rsd(c, p, o); }, true};
 }
 
 }  // namespace
