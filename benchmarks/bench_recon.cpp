@@ -24,7 +24,9 @@
 #include "core/memory.h"
 #include "core/progress.h"
 #include "core/threads.h"
+#include "core/capture_io.h"
 #include "recon/method.h"
+#include "recon/recon_job.h"
 #include "recon/synthetic.h"
 
 using namespace nlos;
@@ -109,6 +111,13 @@ static int run(int argc, char** argv) {
     app.add_option("--frames", frames, "rsd-transient: output frames (0: every bin)");
     app.add_option("--repeat", repeat, "Runs of the method in this process; the time printed is their median")
         ->check(CLI::PositiveNumber);
+    std::string write_to, read_from;
+    app.add_option("--write-capture", write_to,
+                   "Write the synthetic capture to this tal HDF5 file (contiguous H) and exit");
+    app.add_option("--capture", read_from,
+                   "Reconstruct this file (written by --write-capture with the same --n, --bins, --scan, "
+                   "--wall-size, or rechunked) instead of the capture made in memory: as nlos recon reads it, "
+                   "streamed for the methods that stream");
     CLI11_PARSE(app, argc, argv);
     const ThreadLimit limit(threads);
 
@@ -123,9 +132,22 @@ static int run(int argc, char** argv) {
                                            {{-0.3 * s, 0.25 * s, 0.6 * depth_max}, 1.0},
                                            {{0.0, 0.0, 0.75 * depth_max}, 1.0}};
     // Single laser: one laser point at the wall's centre (paths laser -> point -> sensor).
-    Capture c = scan == "single" ? recon::synth_single_laser(pts, Vec3(0, 0, 0), n, n, wall, so)
-                                 : recon::synth_confocal(pts, n, n, wall, so);
-    double capture_bytes = sizeof(float) * static_cast<double>(c.H.size());
+    const auto& m = recon::find_method(method);
+    Capture c;
+    if (read_from.empty()) {
+        c = scan == "single" ? recon::synth_single_laser(pts, Vec3(0, 0, 0), n, n, wall, so)
+                             : recon::synth_confocal(pts, n, n, wall, so);
+    } else {
+        recon::ReconJob job;
+        job.input = read_from;
+        c = job.read(m);
+        if (c.nt() != bins || c.sensor_grid.nx() != n) throw InputError(read_from, "not a capture of --n x --n x --bins");
+    }
+    if (!write_to.empty()) {
+        write_capture(write_to, c);
+        return 0;
+    }
+    double capture_bytes = sizeof(float) * static_cast<double>(c.element_count());
 
     recon::Params p;
     p.method = method;
@@ -136,8 +158,7 @@ static int run(int argc, char** argv) {
     p.frames = frames;
     p.direct = direct;
     p.quiet = true;
-    p.input_path = "synthetic";
-    const auto& m = recon::find_method(method);
+    p.input_path = read_from.empty() ? "synthetic" : read_from;
     Volume v;
     std::vector<double> times;
     for (int r = 0; r < repeat; ++r) {
@@ -213,6 +234,7 @@ static int run(int argc, char** argv) {
     if (frames > 0) method += "(frames=" + std::to_string(frames) + ")";
     if (scan != "confocal") method += "(" + scan + ")";
     if (direct) method += "(direct)";
+    if (!read_from.empty()) method += c.resident() ? "(file)" : "(streamed)";
     std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f,%zu,%.4f\n", method.c_str(), n, n, bins, secs, peak,
                 capture_bytes, floor_s, floor_desc.c_str(), err, v.voxels(), plan_s);
     return 0;

@@ -40,7 +40,7 @@ double peak_memory_bytes() {
 
 void check_fits_in_memory(double bytes, const std::string& where, const std::string& what) {
     double avail = available_memory_bytes();
-    if (!(bytes <= 0.9 * avail)) {
+    if (!(bytes <= kMemorySafety * avail)) {
         char buf[256];
         std::snprintf(buf, sizeof buf, "%s needs %.2f GiB but only %.2f GiB of memory is available", what.c_str(),
                       bytes / (1024.0 * 1024 * 1024), avail / (1024.0 * 1024 * 1024));

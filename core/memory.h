@@ -9,7 +9,9 @@ namespace nlos {
 double available_memory_bytes();
 // Peak resident set size of this process so far, bytes (VmHWM; 0 if unknown).
 double peak_memory_bytes();
-// Throws InputError naming `where` unless `bytes` fit in 90% of the available memory; the message
+// The share of the available memory a plan may use (the rest for what estimates do not see).
+constexpr double kMemorySafety = 0.9;
+// Throws InputError naming `where` unless `bytes` fit in kMemorySafety of the available memory; the message
 // says "<what> needs X GiB but only Y GiB of memory is available".
 void check_fits_in_memory(double bytes, const std::string& where, const std::string& what);
 

@@ -93,9 +93,6 @@ Vec3 source_position(const Capture& c, std::size_t laser) {
 
 namespace {
 
-// A streamed capture is read in tiles of about this many bytes (core/capture_stream.h).
-constexpr double kTileBytes = 16.0 * (1 << 20);
-
 struct BinRange {
     std::size_t k0 = 0, k1 = 0, n_fft = 0;
 };
@@ -250,7 +247,7 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
     // The sensor points tile by tile (one tile when H is resident; a streamed H is read a tile at a
     // time, core/capture_stream.h), each tile's points in blocks of B.
     std::vector<float> tile_buf;
-    for (const PointTile& tile : point_tiles(c, nk, kTileBytes)) {
+    for (const PointTile& tile : point_tiles(c, nk, kStreamTileBytes)) {
         const TileView view = read_tile(c, laser, r.k0, r.k1, tile, tile_buf);
         const std::size_t nt_pts = tile.size(), nblocks = (nt_pts + B - 1) / B;
         const bool run = tile.y0 == 0 && tile.y1 == tile.ny;  // the tile's points are one run of indices

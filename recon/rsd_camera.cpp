@@ -26,6 +26,7 @@
 #include "recon/phasor_bp.h"
 #include "recon/rsd_cameras.h"
 #include "recon/rsd_fields.h"
+#include "recon/rsd_plan.h"
 #include "recon/rsd_spectral.h"
 #include "recon/rsd_synthesis.h"
 
@@ -266,14 +267,60 @@ Setup make_setup(const Capture& c, const Params& p, const RsdOptions& o) {
     return s;
 }
 
-// The memory plan: frequencies per block and planes per run, from the volume and the budget
-// (--max-memory, else the machine's available memory). Blocks shrink the kept spectra at the cost
-// of one more inverse transform per plane and block; shorter runs shrink the per-run buffers.
-struct MemoryPlan {
-    std::size_t fblock = 0, nblocks = 1, run = 1, nf_max = 0;
-    double bytes = 0;
-    bool accumulate = false;
-};
+// The memory plan (recon/rsd_plan.h) of a setup and its bands; refuses when nothing fits.
+MemoryPlan make_plan(const Capture& c, const Params& p, const RsdOptions& o, const Setup& s,
+                     const std::vector<SpectralBand>& bands) {
+    std::size_t nf_max = 0, sec_max = 0;
+    for (std::size_t i = 0; i < bands.size(); ++i)
+        if (bands[i].size() > nf_max) nf_max = bands[i].size(), sec_max = i;
+    RsdPlanShape shape;
+    shape.summed = s.summed;
+    shape.camera = o.camera;
+    shape.needs_accumulator_anyway = s.nsrc > 1;
+    shape.threads = s.threads;
+    shape.frames = s.frames;
+    shape.nout = s.nout();
+    shape.nz = s.nz;
+    shape.nyo = s.nyo;
+    shape.n_tr = s.n_tr;
+    shape.plane_pixels = s.plane->plane();
+    shape.wall_points = c.sensor_grid.size();
+    shape.nf_max = nf_max;
+    for (std::size_t sec = 0; sec < s.nsec; ++sec) shape.sec_planes = std::max(shape.sec_planes, s.zb(sec) - s.za(sec));
+    shape.tile_bytes = c.resident() ? 0.0 : kStreamTileBytes;
+    // The spectra kept for a block: the engine's layout for the largest section's first block
+    // (cheap: no data).
+    shape.engine = [&](std::size_t fblock, std::size_t run, double& kept, double& per_thread) {
+        const SpectralBand& b = bands[sec_max];
+        std::vector<double> omega(b.omega.begin(), b.omega.begin() + std::min(fblock, b.size()));
+        if (s.summed) {
+            GatedSynthesis syn(*s.plane, omega, s.kfactor);
+            kept = syn.store_bytes();
+            per_thread = s.out->work_bytes() + 8.0 * s.nout() + 4.0 * 2 * GatedSynthesis::kLanes * run;
+        } else {
+            FieldPropagator fp(*s.plane, *s.out, omega, s.kfactor, s.grid.z[0], 1.0, s.nz);
+            kept = fp.state_bytes();
+            per_thread = fp.work_bytes();
+        }
+    };
+    const double available = available_memory_bytes();
+    const double budget = p.max_memory_bytes > 0 ? std::min(p.max_memory_bytes, available) : available;
+    MemoryPlan mp = plan_memory(shape, budget, p.frequency_block);
+    if (mp.fits) return mp;
+    const std::string shape_text =
+        std::to_string(s.nxo) + " x " + std::to_string(s.nyo) + " x " + std::to_string(s.nz);
+    if (p.max_memory_bytes > 0 && mp.bytes > p.max_memory_bytes)
+        throw InputError("--max-memory", "method '" + s.method + "' needs " + format_bytes(mp.bytes) + " for a " +
+                                             shape_text + " volume, above the limit of " +
+                                             format_bytes(p.max_memory_bytes));
+    if (o.camera == RsdCamera::Transient)
+        check_fits_in_memory(mp.bytes, "--frames",
+                             "method '" + s.method + "' writing " + std::to_string(s.frames) + " frames of a " +
+                                 shape_text + " volume (ask for fewer --frames)");
+    else
+        check_fits_in_memory(mp.bytes, "--volume", "method '" + s.method + "' on a " + shape_text + " volume");
+    return mp;
+}
 
 Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     Setup s = make_setup(c, p, o);
@@ -282,114 +329,19 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
 
     // Bands per section (and source): the largest sets the estimates.
     std::vector<SpectralBand> bands(nsec * nsrc);
-    std::size_t nf_max = 0, sec_max = 0;
-    for (std::size_t i = 0; i < bands.size(); ++i) {
+    for (std::size_t i = 0; i < bands.size(); ++i)
         bands[i] = capture_band(c, s.pulse, p.spectrum_threshold, s.windows[i]);
-        if (bands[i].size() > nf_max) {
-            nf_max = bands[i].size();
-            sec_max = i;
-        }
-    }
-    std::size_t sec_planes = 0;
-    for (std::size_t sec = 0; sec < nsec; ++sec) sec_planes = std::max(sec_planes, s.zb(sec) - s.za(sec));
-
-    // Memory plan. The spectra kept for a block are measured by building the engine's layout for
-    // the largest section's first block (cheap: no data).
-    const double budget =
-        p.max_memory_bytes > 0 ? std::min(p.max_memory_bytes, available_memory_bytes()) : available_memory_bytes();
-    const double plane_bytes = 8.0 * s.plane->plane();
-    auto estimate = [&](std::size_t fblock, std::size_t run, bool accumulate) {
-        const SpectralBand& b = bands[sec_max];
-        std::vector<double> omega(b.omega.begin(), b.omega.begin() + std::min(fblock, b.size()));
-        double kept, per_thread;
-        if (s.summed) {
-            GatedSynthesis syn(*s.plane, omega, s.kfactor);
-            kept = syn.store_bytes();
-            per_thread = s.out->work_bytes() + 8.0 * nout + 4.0 * 2 * GatedSynthesis::kLanes * run;
-        } else {
-            FieldPropagator fp(*s.plane, *s.out, omega, s.kfactor, s.grid.z[0], 1.0, nz);
-            kept = fp.state_bytes();
-            per_thread = fp.work_bytes();
-        }
-        double camera = 0;
-        if (!s.summed) {
-            if (o.camera == RsdCamera::Transient)
-                camera = 8.0 * run * omega.size() * nout + 8.0 * s.threads * s.nyo * s.n_tr;
-            else
-                camera = (o.camera == RsdCamera::Photo ? 4.0 : 8.0) * (s.threads + 1) * run * nout;
-        }
-        const double wave = 8.0 * omega.size() * c.sensor_grid.size();
-        const double volume = 4.0 * s.frames * nout * nz, acc = accumulate ? 8.0 * nout * nz : 0.0;
-        const double runbuf = s.summed ? plane_bytes * run : 0.0;
-        // Peak: loading (wavefronts + kept spectra + the spectra's batches), running (kept spectra +
-        // run buffers + output), or, with a complex accumulator, its magnitudes into the output.
-        const double batches = 8.0 * s.threads * 8 * s.plane->plane();
-        const double load = wave + kept + batches, running = kept + runbuf + camera + s.threads * per_thread;
-        return std::max({load + acc, running + acc + (accumulate ? 0.0 : volume), acc + volume});
-    };
-    MemoryPlan mp;
-    mp.nf_max = nf_max;
-    const std::size_t nf1 = std::max<std::size_t>(nf_max, 1);
-    std::vector<std::size_t> blocks;
-    if (o.camera == RsdCamera::Transient)
-        blocks = {nf1};
-    else if (p.frequency_block > 0)
-        blocks = {std::min(nf1, static_cast<std::size_t>(p.frequency_block))};
-    else
-        for (std::size_t b = nf1;; b = (b + 1) / 2) {
-            blocks.push_back(b);
-            if (b <= 8) break;
-        }
-    // Planes per run: the summed camera inverts a run of planes at once (up to 64, as many as fit
-    // 128 MiB: each run repeats the terms' band-limit decisions and phasors, about 40% of a run at
-    // 16 planes, 10% at 64); the field cameras hold per-thread sums of a run (8 planes; the transient camera the
-    // fields of every frequency of its run, so as many planes as fit a quarter of the budget).
-    auto runs_for = [&](std::size_t fb) {
-        std::size_t r;
-        if (s.summed)
-            r = std::clamp<std::size_t>(static_cast<std::size_t>((128.0 * (1 << 20)) / plane_bytes), 8, 64);
-        else if (o.camera == RsdCamera::Transient)
-            r = std::clamp<std::size_t>(static_cast<std::size_t>(0.25 * budget / (8.0 * fb * nout)), 1, 8);
-        else
-            r = 8;
-        return std::min(r, sec_planes);
-    };
-    bool fits = false;
-    for (std::size_t fb : blocks) {
-        const std::size_t nb = (nf1 + fb - 1) / fb;
-        const bool acc = o.camera == RsdCamera::Gated && (nsrc > 1 || nb > 1);
-        mp.fblock = fb;
-        mp.nblocks = nb;
-        mp.run = runs_for(fb);
-        mp.accumulate = acc;
-        mp.bytes = estimate(fb, mp.run, acc);
-        if (mp.bytes <= budget * 0.9) {
-            fits = true;
-            break;
-        }
-    }
-    const std::string shape = std::to_string(s.nxo) + " x " + std::to_string(s.nyo) + " x " + std::to_string(nz);
-    if (!fits) {
-        if (p.max_memory_bytes > 0 && mp.bytes > p.max_memory_bytes)
-            throw InputError("--max-memory", "method '" + s.method + "' needs " + format_bytes(mp.bytes) + " for a " +
-                                                 shape + " volume, above the limit of " +
-                                                 format_bytes(p.max_memory_bytes));
-        if (o.camera == RsdCamera::Transient)
-            check_fits_in_memory(mp.bytes, "--frames",
-                                 "method '" + s.method + "' writing " + std::to_string(s.frames) + " frames of a " +
-                                     shape + " volume (ask for fewer --frames)");
-        else
-            check_fits_in_memory(mp.bytes, "--volume", "method '" + s.method + "' on a " + shape + " volume");
-    }
+    const MemoryPlan mp = make_plan(c, p, o, s, bands);
+    const std::size_t nf_max = mp.nf_max;
 
     Volume v = make_volume(s.grid, p);
     double tau0 = c.t_start + 0.5 * c.delta_t;
     if (o.camera == RsdCamera::Transient)
         for (std::size_t i = 0; i < s.frames; ++i) v.t.push_back(tau0 + s.frame_bins[i] * c.delta_t);
-    // The float volume is allocated once the first spectra are kept and their wavefronts freed, or,
-    // with a complex accumulator, only at the end, after the propagation's buffers are gone.
-    std::vector<cfloat> cvol;
-    if (mp.accumulate && s.summed) cvol.assign(nout * nz, cfloat(0));
+    // The float volume is allocated once the first spectra are kept and their wavefronts freed; a
+    // complex accumulator (the volume and its imaginary parts) from the start.
+    std::unique_ptr<ComplexAccumulator> acc;
+    if (mp.accumulate && s.summed) acc = std::make_unique<ComplexAccumulator>(v, nout, nz);
     auto allocate_volume = [&] {
         if (!mp.accumulate && v.data.empty()) v.allocate();
     };
@@ -447,8 +399,8 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                             std::vector<cfloat>& u = fields.local();
                             s.out->apply(iz, C.data() + (iz - ja) * s.plane->plane(), s.plane->mx(), u.data(),
                                          *outs.local());
-                            if (mp.accumulate)
-                                for (std::size_t q = 0; q < nout; ++q) cvol[iz * nout + q] += u[q];
+                            if (acc)
+                                acc->add(iz, u.data());
                             else
                                 for (std::size_t q = 0; q < nout; ++q)
                                     v.data[q * nz + iz] =
@@ -479,12 +431,9 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     }
     progress.finish();
     if (camera) camera->complete();
-    if (s.summed && mp.accumulate) {
+    if (acc) {
         outs.clear();
-        v.allocate();
-        tbb::parallel_for(std::size_t(0), nz, [&](std::size_t iz) {
-            for (std::size_t q = 0; q < nout; ++q) v.data[q * nz + iz] = std::abs(cvol[iz * nout + q]);
-        });
+        acc->finish();
     }
 
     // Record everything used.
@@ -546,6 +495,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     v.info["background"] = s.background.info();
     v.info["threads"] = s.threads;
     v.info["peak_memory_estimate_bytes"] = mp.bytes;
+    v.info["memory_plan"] = mp.info();
     return v;  // run_time_s: recorded by the method table (recon/registry.cpp)
 }
 

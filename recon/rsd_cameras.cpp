@@ -32,6 +32,30 @@ NLOS_CLONES void norm_add(float* __restrict acc, const cfloat* __restrict field,
     for (std::size_t q = 0; q < n; ++q) acc[q] += u[2 * q] * u[2 * q] + u[2 * q + 1] * u[2 * q + 1];
 }
 
+}  // namespace
+
+ComplexAccumulator::ComplexAccumulator(Volume& v, std::size_t nout, std::size_t nz) : v_(v), nout_(nout), nz_(nz) {
+    if (v_.data.empty()) v_.allocate();
+    im_.assign(nout * nz, 0.0f);
+}
+
+void ComplexAccumulator::add(std::size_t iz, const cfloat* u) {
+    for (std::size_t q = 0; q < nout_; ++q) add(iz, q, u[q]);
+}
+
+void ComplexAccumulator::finish() {
+    const std::size_t n = v_.data.size();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+            const double re = v_.data[i], im = im_[i];
+            v_.data[i] = static_cast<float>(std::sqrt(re * re + im * im));
+        }
+    });
+    im_ = {};
+}
+
+namespace {
+
 class GatedCamera final : public FieldCamera {
 public:
     GatedCamera(const CameraGrid& g, Volume& v, bool accumulate) : g_(g), v_(v), accumulate_(accumulate) {}
@@ -50,7 +74,7 @@ public:
                     t_[(iz - za) * n + i * g_.ny + j] = length(Vec3(g_.px(i, iz), g_.py(j, iz), g_.z[iz]) - src_);
         });
         za_ = za;
-        if (accumulate_ && acc_.empty()) acc_.assign(g_.nz * n, cfloat(0));
+        if (accumulate_ && !acc_) acc_ = std::make_unique<ComplexAccumulator>(v_, n, g_.nz);
     }
     void add(std::size_t f, std::size_t iz, const cfloat* field, std::size_t slot) override {
         const std::size_t n = g_.nout(), r = iz - za_;
@@ -64,7 +88,7 @@ public:
                 cfloat s = 0;
                 for (const auto& sl : sums_) s += sl[r * n + q];
                 if (accumulate_)
-                    acc_[iz * n + q] += s;
+                    acc_->add(iz, q, s);
                 else
                     v_.data[q * nz + iz] = std::abs(s);
             }
@@ -74,12 +98,8 @@ public:
         if (!accumulate_) return;
         sums_.clear();
         t_ = {};
-        if (v_.data.empty()) v_.allocate();
-        const std::size_t n = g_.nout(), nz = g_.nz;
-        tbb::parallel_for(std::size_t(0), nz, [&](std::size_t iz) {
-            for (std::size_t q = 0; q < n; ++q) v_.data[q * nz + iz] = std::abs(acc_[iz * n + q]);
-        });
-        acc_ = {};
+        if (acc_) acc_->finish();
+        acc_.reset();
     }
     double run_bytes(std::size_t planes, std::size_t slots, std::size_t) const override {
         return (8.0 * slots + 8.0) * planes * g_.nout();
@@ -95,7 +115,7 @@ private:
     std::size_t za_ = 0;
     std::vector<std::vector<cfloat>> sums_;  // per thread, [plane of the run][q]
     std::vector<double> t_;                  // gate times, [plane of the run][q]
-    std::vector<cfloat> acc_;                // [iz][q] over laser points and frequency blocks
+    std::unique_ptr<ComplexAccumulator> acc_;  // over laser points and frequency blocks
 };
 
 class PhotoCamera final : public FieldCamera {

@@ -52,6 +52,29 @@ public:
     virtual double held_bytes() const { return 0; }
 };
 
+// A complex volume summed over laser points and frequency blocks, held as the output volume's own
+// data (the real parts, in the volume's [q][iz] order) and one float array of the imaginary parts:
+// 8 bytes a voxel in all, and the magnitudes are taken in place at the end, so the volume and a
+// complex copy of it are never held together.
+class ComplexAccumulator {
+public:
+    ComplexAccumulator(Volume& v, std::size_t nout, std::size_t nz);
+    // Plane iz's nout complex values added (planes may be added from several threads at once).
+    void add(std::size_t iz, const cfloat* u);
+    void add(std::size_t iz, std::size_t q, cfloat u) {
+        v_.data[q * nz_ + iz] += u.real();
+        im_[q * nz_ + iz] += u.imag();
+    }
+    // The magnitudes into the volume; the imaginary parts freed.
+    void finish();
+    static double bytes(std::size_t nout, std::size_t nz) { return 8.0 * nout * nz; }
+
+private:
+    Volume& v_;
+    std::size_t nout_, nz_;
+    std::vector<float> im_;
+};
+
 // `accumulate`: sum the complex field over runs of the same planes (several laser points or
 // frequency blocks) and take the magnitude in complete(); otherwise each run's planes are final.
 std::unique_ptr<FieldCamera> make_gated_camera(const CameraGrid& g, Volume& v, bool accumulate);
