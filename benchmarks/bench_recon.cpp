@@ -112,6 +112,8 @@ static int run(int argc, char** argv) {
     app.add_option("--repeat", repeat, "Runs of the method in this process; the time printed is their median")
         ->check(CLI::PositiveNumber);
     std::string write_to, read_from;
+    double max_memory_gib = 0;
+    app.add_option("--max-memory", max_memory_gib, "rsd*: memory budget of the plan (GiB; 0: the available memory)");
     app.add_option("--write-capture", write_to,
                    "Write the synthetic capture to this tal HDF5 file (contiguous H) and exit");
     app.add_option("--capture", read_from,
@@ -154,6 +156,7 @@ static int run(int argc, char** argv) {
     p.threads = threads;
     p.sections = sections;
     p.frequency_block = fblock;
+    p.max_memory_bytes = max_memory_gib * 1024.0 * 1024.0 * 1024.0;
     p.filter = filter;
     p.frames = frames;
     p.direct = direct;
@@ -235,6 +238,7 @@ static int run(int argc, char** argv) {
     if (scan != "confocal") method += "(" + scan + ")";
     if (direct) method += "(direct)";
     if (!read_from.empty()) method += c.resident() ? "(file)" : "(streamed)";
+    if (max_memory_gib > 0) method += "(max_memory=" + std::to_string(max_memory_gib).substr(0, 5) + ")";
     std::printf("%s,%zu,%zu,%zu,%.4f,%.0f,%.0f,%.4f,%s,%.2f,%zu,%.4f\n", method.c_str(), n, n, bins, secs, peak,
                 capture_bytes, floor_s, floor_desc.c_str(), err, v.voxels(), plan_s);
     return 0;

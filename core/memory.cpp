@@ -1,5 +1,7 @@
 #include "core/memory.h"
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -26,7 +28,16 @@ double read_proc_kb(const char* file, const char* key) {
     return -1;
 }
 
+// Large buffers (wavefronts, spectra, tiles, run buffers: megabytes each, made and freed block by
+// block) are mapped apart and returned to the system when freed. glibc's default raises its mmap
+// threshold to the size of each mapped block freed (up to 32 MiB), after which such buffers come
+// from the heap, whose freed pieces stay resident: a 4-block RSD run at 256^2 then held 414 MiB
+// where its buffers need 230. A fixed threshold keeps that from happening.
+const int kLargeAllocationsMapped = mallopt(M_MMAP_THRESHOLD, 4 << 20);
+
 }  // namespace
+
+int large_allocations_mapped() { return kLargeAllocationsMapped; }
 
 double available_memory_bytes() {
     double v = read_proc_kb("/proc/meminfo", "MemAvailable:");

@@ -7,6 +7,9 @@ namespace nlos {
 
 // MemAvailable from /proc/meminfo, bytes (1e15 if unknown).
 double available_memory_bytes();
+// 1 when the allocator maps blocks of 4 MiB and more apart (set as the library loads: freed large
+// buffers return to the system rather than staying in the heap).
+int large_allocations_mapped();
 // Peak resident set size of this process so far, bytes (VmHWM; 0 if unknown).
 double peak_memory_bytes();
 // The share of the available memory a plan may use (the rest for what estimates do not see).

@@ -288,11 +288,12 @@ MemoryPlan make_plan(const Capture& c, const Params& p, const RsdOptions& o, con
     shape.nf_max = nf_max;
     for (std::size_t sec = 0; sec < s.nsec; ++sec) shape.sec_planes = std::max(shape.sec_planes, s.zb(sec) - s.za(sec));
     shape.tile_bytes = c.resident() ? 0.0 : kStreamTileBytes;
-    // The spectra kept for a block: the engine's layout for the largest section's first block
-    // (cheap: no data).
+    // The spectra kept for a block: the engine's layout for the largest section's last block, whose
+    // higher frequencies keep the most pixels (the propagating disk |kappa| < k grows with k; cheap:
+    // no data).
     shape.engine = [&](std::size_t fblock, std::size_t run, double& kept, double& per_thread) {
         const SpectralBand& b = bands[sec_max];
-        std::vector<double> omega(b.omega.begin(), b.omega.begin() + std::min(fblock, b.size()));
+        std::vector<double> omega(b.omega.end() - std::min(fblock, b.size()), b.omega.end());
         if (s.summed) {
             GatedSynthesis syn(*s.plane, omega, s.kfactor);
             kept = syn.store_bytes();
