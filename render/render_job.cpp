@@ -14,6 +14,17 @@
 
 namespace nlos::render {
 
+void RenderJob::prepare() {
+    check_arguments();
+    if (!config.empty())
+        load(config, scene);
+    else
+        parse(config_text, config_name, scene);
+    apply_seed();
+    if (config_output) output_from_config();
+    check_outputs();
+}
+
 void RenderJob::check_arguments() const {
     check_thread_count(run.threads);
     if (seed < -1) throw InputError("--seed", "must be >= 0");
@@ -88,6 +99,53 @@ std::string RenderJob::summary(const RenderOutput& r, double seconds) const {
     }
     line.resize(std::char_traits<char>::length(line.c_str()));
     return line;
+}
+
+// --- The declarations -----------------------------------------------------------------------------
+
+namespace {
+
+// One declaration: flags, type, the field (a captureless lambda), help, the CLI's check, then the
+// Python docstring's paragraph.
+RenderOption opt(std::string flags, OptionType type, JobFieldRef<RenderJob> field, std::string help,
+                 OptionCheck check, std::string doc) {
+    return {std::move(flags), "", type, field, std::move(help), OptionPlace::Optional, check, std::move(doc), false};
+}
+
+// clang-format off
+#define NLOS_FIELD(expr) (+[](RenderJob& j) -> auto& { return j.expr; })
+// clang-format on
+
+std::vector<RenderOption> declare() {
+    using T = OptionType;
+    const OptionCheck none = OptionCheck::None, non_negative = OptionCheck::NonNegative;
+    std::vector<RenderOption> t;
+    // Python's first argument takes a dict too: nlos.render() documents it.
+    t.push_back(opt("config", T::Path, NLOS_FIELD(config), "Capture config (JSON)", none, ""));
+    t.back().place = OptionPlace::Positional;
+    t.push_back(opt("-o,--output", T::Path, NLOS_FIELD(output),
+                    "Output capture (.h5); default: the config's \"output\"", none,
+                    "also write the capture there (and the per-bounce files with render.per_bounce), as the CLI "
+                    "writes its output: atomically, so an error or Ctrl-C leaves no file."));
+    t.push_back(opt("--threads", T::Integer, NLOS_FIELD(run.threads),
+                    "Worker threads (0: all cores); the output does not depend on it", non_negative,
+                    "worker threads (0: all cores); the result does not depend on it."));
+    t.back().python_positional = true;
+    t.push_back(opt("--seed", T::Seed, NLOS_FIELD(seed), "Random seed (overrides render.seed)", non_negative,
+                    "overrides render.seed (``--seed``)."));
+    t.back().python_positional = true;
+    t.push_back(opt("-q,--quiet", T::Flag, NLOS_FIELD(run.quiet), "No progress output", none,
+                    "False prints the CLI's progress line on stderr."));
+    return t;
+}
+
+#undef NLOS_FIELD
+
+}  // namespace
+
+const std::vector<RenderOption>& render_options() {
+    static const std::vector<RenderOption> t = declare();
+    return t;
 }
 
 }  // namespace nlos::render

@@ -1,23 +1,37 @@
 // One render as both front ends make it: `nlos render` (apps/cmd_render.cpp) and nlos.render()
-// (python/src/bind_render.cpp): the config read (from a file, or JSON text), --seed applied, the
-// output files checked, the capture rendered, written and summarised. The front ends only parse
-// their arguments into it and map its errors to exit codes or Python exceptions.
+// (python/src/bind_render.cpp): the arguments checked, the config read (from a file, or JSON text),
+// --seed applied, the output files checked (prepare()), the capture rendered, written and
+// summarised. A RenderJob holds every parameter of the run (its fields are filled from
+// render_options(), the one declaration of the parameters); the front ends only parse their
+// arguments into it and map its errors to exit codes or Python exceptions.
 #pragma once
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "render/config.h"
+#include "render/options.h"
 #include "render/render.h"
 
 namespace nlos::render {
 
 struct RenderJob {
-    RenderConfig cfg;
-    std::string output;       // the capture file ("": none; the CLI takes the config's "output")
+    std::string config;       // the config file ("": the JSON text below)
+    std::string output;       // the capture file ("": the config's "output" when config_output)
     long long seed = -1;      // -1: the config's render.seed
     RenderRun run{0, false};  // threads (0: all cores), quiet (progress shown unless set)
+    // What the front end adds beside the declared options: the config as JSON text (named
+    // `config_name` in errors; relative paths from the working folder) when `config` is empty, a
+    // scene replacing the config's "scene", and whether the config's "output" is written when
+    // `output` is empty (the CLI's way; nlos.render() writes only what it is given).
+    std::string config_text, config_name = "config";
+    std::optional<std::string> scene;
+    bool config_output = true;
+    RenderConfig cfg;  // the config read (by prepare(), or load / parse)
 
+    // Every step before the render, in this order: check_arguments, the config read (load or
+    // parse), apply_seed, output_from_config (when config_output), check_outputs.
+    void prepare();
     // --threads and --seed (InputError naming the flag for a negative count).
     void check_arguments() const;
     // The config from a JSON file (relative paths from its folder), its "scene" replaced by
@@ -39,5 +53,12 @@ struct RenderJob {
     // The one-line summary `nlos render` prints on stderr.
     std::string summary(const RenderOutput& r, double seconds) const;
 };
+
+// --- The parameters: one declaration each ------------------------------------------------------
+
+using RenderOption = JobOption<RenderJob>;
+
+// Every parameter of a render, in the order of `nlos render --help`.
+const std::vector<RenderOption>& render_options();
 
 }  // namespace nlos::render

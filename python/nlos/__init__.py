@@ -37,32 +37,8 @@ def _json_default(x):
     raise TypeError(f"config: a {type(x).__name__} cannot be stored in a capture config")
 
 
-def render(config, scene=None, threads=0, seed=None, progress=None, *, output=None, quiet=True):
-    """Render a transient capture, as ``nlos render config.json`` does, and return it as a Capture.
-
-    config: the capture config, a JSON file path (relative paths in it are relative to the file, as
-        for the CLI) or a dict of the same schema (relative paths relative to the working directory).
-        Every key is checked exactly as the CLI checks it: an unknown or mistyped key raises
-        ValueError naming the file (``config`` for a dict) and the key path.
-    scene: overrides the config's "scene": a glTF path, or the glTF document as bytes (what
-        ``nlos.scene(kind)`` returns).
-    threads: worker threads (0: all cores); the result does not depend on it.
-    seed: overrides render.seed (``--seed``).
-    progress: a callable ``progress(done, total, label)`` called from the calling thread a few
-        times a second, or a tqdm-like object (with ``update``); None for none.
-    output: also write the capture there (and the per-bounce files with render.per_bounce), as the
-        CLI writes its output: atomically, so an error or Ctrl-C leaves no file.
-    quiet: False prints the CLI's progress line on stderr.
-
-    The GIL is released while rendering: other Python threads run meanwhile. Ctrl-C stops the render
-    and raises KeyboardInterrupt.
-    """
-    if isinstance(threads, bool) or not isinstance(threads, int):
-        raise TypeError(f"render(): threads must be an integer, got {type(threads).__name__}")
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)):
-        raise TypeError(f"render(): seed must be an integer or None, got {type(seed).__name__}")
-    if seed is not None and seed < 0:
-        raise ValueError(f"--seed: must be >= 0, got {seed}")
+def _render_call(config, scene, progress, params):
+    """nlos.render() with its keywords collected (params: keyword -> value, as the caller gave them)."""
     cfg_json = cfg_path = None
     if isinstance(config, dict):
         cfg_json = _json.dumps(config, default=_json_default, allow_nan=False)
@@ -70,7 +46,6 @@ def render(config, scene=None, threads=0, seed=None, progress=None, *, output=No
         cfg_path = _os.fspath(config)
     else:
         raise TypeError(f"render(): config must be a dict or a path to a JSON file, got {type(config).__name__}")
-    out = None if output is None else _os.fspath(output)
     cb = _progress_callback(progress)
     tmpdir = None
     try:
@@ -82,11 +57,60 @@ def render(config, scene=None, threads=0, seed=None, progress=None, *, output=No
                 f.write(scene)
         elif scene is not None:
             scene_path = _os.path.abspath(_os.fspath(scene))
-        return _nlos._render(cfg_json, cfg_path, "config", scene_path, threads,
-                             -1 if seed is None else seed, out, quiet, cb)
+        return _nlos._render(cfg_json, cfg_path, "config", scene_path, params, cb)
     finally:
         if tmpdir is not None:
             tmpdir.cleanup()
+
+
+# nlos.render()'s own parameters beside the declared ones (render/render_job.cpp, render_options()):
+# their place in the signature and their docstring paragraphs.
+_RENDER_DOC_HEAD = """Render a transient capture, as ``nlos render config.json`` does, and return it as a Capture.
+
+    config: the capture config, a JSON file path (relative paths in it are relative to the file, as
+        for the CLI) or a dict of the same schema (relative paths relative to the working directory).
+        Every key is checked exactly as the CLI checks it: an unknown or mistyped key raises
+        ValueError naming the file (``config`` for a dict) and the key path.
+    scene: overrides the config's "scene": a glTF path, or the glTF document as bytes (what
+        ``nlos.scene(kind)`` returns).
+"""
+_RENDER_DOC_PROGRESS = """    progress: a callable ``progress(done, total, label)`` called from the calling thread a few
+        times a second, or a tqdm-like object (with ``update``); None for none.
+"""
+_RENDER_DOC_TAIL = """
+    The GIL is released while rendering: other Python threads run meanwhile. Ctrl-C stops the render
+    and raises KeyboardInterrupt.
+    """
+
+
+def _make_render():
+    """nlos.render, generated from the declarations (as dataclasses generates its methods): the
+    signature config, scene, the declarations Python takes by position, progress, then the others
+    keyword-only, each with its declared default; the docstring from their paragraphs."""
+    import textwrap
+    declared = [o for o in _nlos._render_options() if o["keyword"] is not None]
+    by_position = [o for o in declared if o["python_positional"]]
+    by_keyword = [o for o in declared if not o["python_positional"]]
+
+    def params(opts):
+        return [f"{o['keyword']}=_defaults[{o['keyword']!r}]" for o in opts]
+
+    def docs(opts):
+        return "".join(textwrap.fill(f"{o['keyword']}: {o['doc']}", width=100, initial_indent="    ",
+                                     subsequent_indent="        ") + "\n" for o in opts)
+
+    signature = ", ".join(["config", "scene=None", *params(by_position), "progress=None", "*", *params(by_keyword)])
+    collected = ", ".join(f"{o['keyword']!r}: {o['keyword']}" for o in declared)
+    source = f"def render({signature}):\n    return _call(config, scene, progress, {{{collected}}})\n"
+    namespace = {"_defaults": {o["keyword"]: o["python_value"] for o in declared}, "_call": _render_call}
+    exec(source, namespace)
+    f = namespace["render"]
+    f.__module__ = __name__
+    f.__doc__ = _RENDER_DOC_HEAD + docs(by_position) + _RENDER_DOC_PROGRESS + docs(by_keyword) + _RENDER_DOC_TAIL
+    return f
+
+
+render = _make_render()
 
 
 def recon(capture, method="rsd", *, progress=None, **params):

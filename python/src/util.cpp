@@ -158,6 +158,13 @@ long long Kwargs::integer(const std::string& name, long long def, long long min)
     return x;
 }
 
+long long Kwargs::integer_or_none(const std::string& name, long long def, long long min) {
+    py::object v = get(name);
+    if (!v.is_none() && !is_integer(v))
+        throw py::type_error(fn_ + ": " + name + " must be an integer or None, got " + type_name(v));
+    return integer(name, def, min);
+}
+
 bool Kwargs::boolean(const std::string& name, bool def) {
     py::object v = get(name);
     if (v.is_none()) return def;
