@@ -107,8 +107,8 @@ std::vector<DatasetOption> declare() {
                     "Under MPI: split each item's scan points over the ranks (large captures)"));
     t.push_back(opt("--mpi", T::Flag, NLOS_FIELD(mpi), "Initialise MPI even if no MPI launcher is detected"));
     t.push_back(opt("--force", T::Flag, NLOS_FIELD(force), "Redo items that are already complete"));
-    t.push_back(opt("--check", T::Flag, NLOS_FIELD(check),
-                    "Validate the config and draw every item's scene; render nothing"));
+    t.push_back(
+        opt("--check", T::Flag, NLOS_FIELD(check), "Validate the config and draw every item's scene; render nothing"));
     t.push_back(opt("--manifest-only", T::Flag, NLOS_FIELD(manifest),
                     "Only rebuild manifest.jsonl and summary.json (after a job array)"));
     t.push_back(opt("-q,--quiet", T::Flag, NLOS_FIELD(quiet), "No per-item progress lines"));

@@ -35,9 +35,9 @@ enum class OptionPlace {
 template <class Job, class T>
 using JobField = T& (*)(Job&);
 template <class Job>
-using JobFieldRef = std::variant<JobField<Job, std::string>, JobField<Job, bool>, JobField<Job, int>,
-                                 JobField<Job, long long>, JobField<Job, std::size_t>,
-                                 JobField<Job, std::vector<std::size_t>>>;
+using JobFieldRef =
+    std::variant<JobField<Job, std::string>, JobField<Job, bool>, JobField<Job, int>, JobField<Job, long long>,
+                 JobField<Job, std::size_t>, JobField<Job, std::vector<std::size_t>>>;
 
 template <class Job>
 struct JobOption {
@@ -48,7 +48,7 @@ struct JobOption {
     std::string help;  // the help text of `--help`
     OptionPlace place = OptionPlace::Optional;
     OptionCheck check = OptionCheck::None;
-    std::string doc;              // the Python docstring's paragraph ("": no Python keyword)
+    std::string doc;                 // the Python docstring's paragraph ("": no Python keyword)
     bool python_positional = false;  // Python: also taken by position (after the Python-only ones)
 
     // The long flag: "--output", "--seed" (a positional's name as it is).

@@ -107,8 +107,8 @@ namespace {
 
 // One declaration: flags, type, the field (a captureless lambda), help, the CLI's check, then the
 // Python docstring's paragraph.
-RenderOption opt(std::string flags, OptionType type, JobFieldRef<RenderJob> field, std::string help,
-                 OptionCheck check, std::string doc) {
+RenderOption opt(std::string flags, OptionType type, JobFieldRef<RenderJob> field, std::string help, OptionCheck check,
+                 std::string doc) {
     return {std::move(flags), "", type, field, std::move(help), OptionPlace::Optional, check, std::move(doc), false};
 }
 

@@ -56,6 +56,71 @@ void require_identical(const std::string& a, const std::string& b, int items = 4
 
 nlohmann::json read_json(const std::string& p) { return nlohmann::json::parse(slurp(p)); }
 
+// A run of `cfg` killed by SIGTERM or SIGINT (once its first item is complete) leaves no
+// temporaries and resumes to the bytes of the complete run in A.
+void check_killed_runs_resume(const std::string& cfg, const std::string& dir, const std::string& A) {
+    for (int sig : {SIGTERM, SIGINT}) {
+        const std::string K = dir + "/K" + std::to_string(sig);
+        pid_t pid = fork();
+        REQUIRE(pid >= 0);
+        if (pid == 0) {
+            std::string exe = NLOS_EXE, a1 = "dataset", a3 = "-o", a5 = "-q", a6 = "--threads", a7 = "1";
+            std::string c = cfg, o = K;
+            char* argv[] = {exe.data(), a1.data(), c.data(),  a3.data(), o.data(),
+                            a5.data(),  a6.data(), a7.data(), nullptr};
+            ::execv(exe.c_str(), argv);
+            ::_exit(127);
+        }
+        // Interrupt once the first item is complete (its sidecar exists), in the middle of the rest.
+        auto t0 = std::chrono::steady_clock::now();
+        while (!fs::exists(item(K, 0, ".json")) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        ::kill(pid, sig);
+        int st = 0;
+        REQUIRE(waitpid(pid, &st, 0) == pid);
+        INFO("signal " << sig);
+        if (WIFSIGNALED(st)) {
+            CHECK(WTERMSIG(st) == sig);
+        } else {
+            CHECK(WEXITSTATUS(st) == 0);  // it finished before the signal came: nothing to resume
+        }
+        for (auto& e : fs::recursive_directory_iterator(K))
+            CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+        REQUIRE(run_cli("dataset " + cfg + " -o " + K + " -q", dir).code == 0);
+        CHECK(read_json(K + "/summary.json")["complete"] == 4);
+        require_identical(A, K);
+    }
+}
+
+#ifdef NLOS_MPIEXEC
+// 2 MPI ranks, items over ranks and scan points over ranks, give the bytes of the run in A.
+void check_mpi_runs(const std::string& cfg, const std::string& dir, const std::string& A) {
+    const std::string mpi =
+        std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") + NLOS_MPIEXEC + " -np 2 " + NLOS_EXE;
+    const std::string E = dir + "/E", F = dir + "/F";
+    auto sh = [&](const std::string& args) {
+        std::string cmd = mpi + " " + args + " > " + dir + "/mpi_out.txt 2> " + dir + "/mpi_err.txt";
+        int st = std::system(cmd.c_str());
+        int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+        if (code != 0) UNSCOPED_INFO(args << ": exit " << code << ", stderr: " << slurp(dir + "/mpi_err.txt"));
+        return code;
+    };
+    REQUIRE(sh("dataset " + cfg + " -o " + E + " --threads 1 -q") == 0);
+    nlohmann::json se = read_json(E + "/summary.json");
+    CHECK(se["complete"] == 4);
+    CHECK(se["last_run"]["processes"] == "2 MPI ranks");
+    CHECK(se["last_run"]["rendered"] == 4);
+    require_identical(A, E);
+    // Split over scan points, interrupted by --limit (all ranks stop together) and resumed.
+    REQUIRE(sh("dataset " + cfg + " -o " + F + " --threads 1 --split-points --limit 2 -q") == 0);
+    CHECK(read_json(F + "/summary.json")["last_run"]["left"] == 2);
+    REQUIRE(sh("dataset " + cfg + " -o " + F + " --threads 1 --split-points -q") == 0);
+    CHECK(read_json(F + "/summary.json")["complete"] == 4);
+    CHECK(read_json(F + "/summary.json")["last_run"]["skipped"] == 2);
+    require_identical(A, F);
+}
+#endif
+
 }  // namespace
 
 TEST_CASE("bad dataset configs fail with exit 2 before anything is rendered", "[cli][dataset]") {
@@ -198,63 +263,11 @@ TEST_CASE("dataset runs are deterministic: shards, regeneration, resume, MPI", "
         require_identical(A, D);
     }
     SECTION("a run killed by SIGTERM or SIGINT leaves no temporaries and resumes to the same bytes") {
-        for (int sig : {SIGTERM, SIGINT}) {
-            const std::string K = dir + "/K" + std::to_string(sig);
-            pid_t pid = fork();
-            REQUIRE(pid >= 0);
-            if (pid == 0) {
-                std::string exe = NLOS_EXE, a1 = "dataset", a3 = "-o", a5 = "-q", a6 = "--threads", a7 = "1";
-                std::string c = cfg, o = K;
-                char* argv[] = {exe.data(), a1.data(), c.data(),  a3.data(), o.data(),
-                                a5.data(),  a6.data(), a7.data(), nullptr};
-                ::execv(exe.c_str(), argv);
-                ::_exit(127);
-            }
-            // Interrupt once the first item is complete (its sidecar exists), in the middle of the rest.
-            auto t0 = std::chrono::steady_clock::now();
-            while (!fs::exists(item(K, 0, ".json")) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-                std::this_thread::sleep_for(std::chrono::milliseconds(5));
-            ::kill(pid, sig);
-            int st = 0;
-            REQUIRE(waitpid(pid, &st, 0) == pid);
-            INFO("signal " << sig);
-            if (WIFSIGNALED(st)) {
-                CHECK(WTERMSIG(st) == sig);
-            } else {
-                CHECK(WEXITSTATUS(st) == 0);  // it finished before the signal came: nothing to resume
-            }
-            for (auto& e : fs::recursive_directory_iterator(K))
-                CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
-            REQUIRE(run_cli("dataset " + cfg + " -o " + K + " -q", dir).code == 0);
-            CHECK(read_json(K + "/summary.json")["complete"] == 4);
-            require_identical(A, K);
-        }
+        check_killed_runs_resume(cfg, dir, A);
     }
 #ifdef NLOS_MPIEXEC
     SECTION("2 MPI ranks, items over ranks and scan points over ranks, give the same bytes") {
-        const std::string mpi = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ") +
-                                NLOS_MPIEXEC + " -np 2 " + NLOS_EXE;
-        const std::string E = dir + "/E", F = dir + "/F";
-        auto sh = [&](const std::string& args) {
-            std::string cmd = mpi + " " + args + " > " + dir + "/mpi_out.txt 2> " + dir + "/mpi_err.txt";
-            int st = std::system(cmd.c_str());
-            int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-            if (code != 0) UNSCOPED_INFO(args << ": exit " << code << ", stderr: " << slurp(dir + "/mpi_err.txt"));
-            return code;
-        };
-        REQUIRE(sh("dataset " + cfg + " -o " + E + " --threads 1 -q") == 0);
-        nlohmann::json se = read_json(E + "/summary.json");
-        CHECK(se["complete"] == 4);
-        CHECK(se["last_run"]["processes"] == "2 MPI ranks");
-        CHECK(se["last_run"]["rendered"] == 4);
-        require_identical(A, E);
-        // Split over scan points, interrupted by --limit (all ranks stop together) and resumed.
-        REQUIRE(sh("dataset " + cfg + " -o " + F + " --threads 1 --split-points --limit 2 -q") == 0);
-        CHECK(read_json(F + "/summary.json")["last_run"]["left"] == 2);
-        REQUIRE(sh("dataset " + cfg + " -o " + F + " --threads 1 --split-points -q") == 0);
-        CHECK(read_json(F + "/summary.json")["complete"] == 4);
-        CHECK(read_json(F + "/summary.json")["last_run"]["skipped"] == 2);
-        require_identical(A, F);
+        check_mpi_runs(cfg, dir, A);
     }
 #endif
 }

@@ -46,8 +46,7 @@ void check_help(const std::string& command, const std::vector<nlos::render::JobO
     }
     // Nothing else: the declared options and CLI11's --help.
     std::size_t options_listed = 0;
-    for (std::size_t p = r.out.find("\n  -"); p != std::string::npos; p = r.out.find("\n  -", p + 1))
-        ++options_listed;
+    for (std::size_t p = r.out.find("\n  -"); p != std::string::npos; p = r.out.find("\n  -", p + 1)) ++options_listed;
     CHECK(options_listed == listed + 1);
 }
 

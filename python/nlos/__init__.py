@@ -103,7 +103,7 @@ def _make_render():
     collected = ", ".join(f"{o['keyword']!r}: {o['keyword']}" for o in declared)
     source = f"def render({signature}):\n    return _call(config, scene, progress, {{{collected}}})\n"
     namespace = {"_defaults": {o["keyword"]: o["python_value"] for o in declared}, "_call": _render_call}
-    exec(source, namespace)
+    exec(compile(source, "<nlos.render, generated from _nlos._render_options()>", "exec"), namespace)
     f = namespace["render"]
     f.__module__ = __name__
     f.__doc__ = _RENDER_DOC_HEAD + docs(by_position) + _RENDER_DOC_PROGRESS + docs(by_keyword) + _RENDER_DOC_TAIL

@@ -75,7 +75,8 @@ public:
     double number(const std::string& name, double def, bool allow_auto = false);
     long long integer(const std::string& name, long long def, long long min = std::numeric_limits<long long>::min());
     // integer(), its TypeError saying "an integer or None" (for a keyword whose None means unset).
-    long long integer_or_none(const std::string& name, long long def, long long min = std::numeric_limits<long long>::min());
+    long long integer_or_none(const std::string& name, long long def,
+                              long long min = std::numeric_limits<long long>::min());
     bool boolean(const std::string& name, bool def);
     std::string string(const std::string& name, const std::string& def);
     std::vector<double> numbers(const std::string& name, const std::vector<double>& def, std::size_t len = 0);
