@@ -287,7 +287,8 @@ MemoryPlan make_plan(const Capture& c, const Params& p, const RsdOptions& o, con
     shape.wall_points = c.sensor_grid.size();
     shape.nf_max = nf_max;
     for (std::size_t sec = 0; sec < s.nsec; ++sec) shape.sec_planes = std::max(shape.sec_planes, s.zb(sec) - s.za(sec));
-    shape.tile_bytes = c.resident() ? 0.0 : kStreamTileBytes;
+    // A streamed capture's tile: the window's bins of about kStreamTileBytes of points, or all of them.
+    shape.tile_bytes = c.resident() ? 0.0 : std::min(kStreamTileBytes, 4.0 * c.nt() * c.sensor_grid.size());
     // The spectra kept for a block: the engine's layout for the largest section's last block, whose
     // higher frequencies keep the most pixels (the propagating disk |kappa| < k grows with k; cheap:
     // no data).
@@ -365,6 +366,7 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
             camera = make_transient_camera(cg, v, s.frame_bins, s.n_tr, tau0, s.confocal);
     }
 
+    FftBuffer C;  // the summed camera's run of spectral planes
     const double dz = nz > 1 ? s.grid.z[1] - s.grid.z[0] : 1.0;
     Progress progress(s.method, nz * nsrc * mp.nblocks, p.quiet);
     nlohmann::json sec_info = nlohmann::json::array();
@@ -392,7 +394,9 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                     syn.load(W);
                     W = Wavefronts();
                     allocate_volume();
-                    FftBuffer C = big_buffer(std::min(mp.run, zb - za) * s.plane->plane(), false);
+                    // The run's spectral planes: made once and reused by every block (a fresh buffer
+                    // a block cost its page faults, 6 % of a 4-block run at 256^2).
+                    if (C.size() == 0) C = big_buffer(mp.run * s.plane->plane(), false);
                     for (std::size_t ja = za; ja < zb; ja += mp.run) {
                         const std::size_t jb = std::min(zb, ja + mp.run);
                         syn.synthesize(zs, dz, ja - za, jb - za, C.data());
