@@ -49,6 +49,18 @@ double peak_memory_bytes() {
     return v > 0 ? v : 0;
 }
 
+double resident_memory_bytes() {
+    double v = read_proc_kb("/proc/self/status", "VmRSS:");
+    return v > 0 ? v : 0;
+}
+
+bool reset_peak_memory() {
+    std::ofstream f("/proc/self/clear_refs");
+    f << "5";
+    f.flush();
+    return static_cast<bool>(f);
+}
+
 void check_fits_in_memory(double bytes, const std::string& where, const std::string& what) {
     double avail = available_memory_bytes();
     if (!(bytes <= kMemorySafety * avail)) {

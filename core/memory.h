@@ -12,6 +12,10 @@ double available_memory_bytes();
 int large_allocations_mapped();
 // Peak resident set size of this process so far, bytes (VmHWM; 0 if unknown).
 double peak_memory_bytes();
+// This process's resident set now, bytes (VmRSS; 0 if unknown).
+double resident_memory_bytes();
+// Sets the peak back to the resident set now (/proc/self/clear_refs); false where unsupported.
+bool reset_peak_memory();
 // The share of the available memory a plan may use (the rest for what estimates do not see).
 constexpr double kMemorySafety = 0.9;
 // Throws InputError naming `where` unless `bytes` fit in kMemorySafety of the available memory; the message

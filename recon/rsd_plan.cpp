@@ -28,7 +28,9 @@ double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run,
     const std::size_t nblocks = (std::max<std::size_t>(s.nf_max, 1) + nf - 1) / nf;
     // Loading a block: its wavefronts (and the streamed tile they are made from) and kept spectra;
     // the output is already held from the second block on, or from the first with an accumulator.
-    const double load = wave + s.tile_bytes + kept + batches + (accumulate || nblocks > 1 ? out : 0.0);
+    // From the second block on, the summed camera's run buffer is held too (made once, reused).
+    const double held = (accumulate || nblocks > 1 ? out : 0.0) + (nblocks > 1 ? runbuf : 0.0);
+    const double load = wave + s.tile_bytes + kept + batches + held;
     const double running = kept + runbuf + camera + s.threads * per_thread + out;
     return std::max(load, running);
 }
