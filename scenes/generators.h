@@ -10,12 +10,20 @@
 
 namespace nlos::scenes {
 
-// A flat rectangle `width` (local x) by `height` (local y), two-sided.
-struct PatchParams {
-    double width = 0.2, height = 0.2;
+// Where a flat kind's object sits: its centre, its rotation from facing the wall, its albedo (the
+// placement parameters of `nlos scene patch|text|bars`, whose defaults these are).
+struct PlacementParams {
     Vec3 center{0, 0, 0.8};
     Rotation rotation;
     double albedo = 0.8;
+};
+
+// The defaults of every generator's parameters are these structs' (scenes/scene_kinds.cpp quotes
+// them in `nlos scene --help` and fills the parameters not given from them).
+
+// A flat rectangle `width` (local x) by `height` (local y), two-sided.
+struct PatchParams : PlacementParams {
+    double width = 0.2, height = 0.2;
     std::string name = "patch";
 };
 Mesh make_patch(const PatchParams& p, const std::string& kind = "patch");
@@ -27,12 +35,9 @@ SceneModel patch_scene(const PatchParams& p);
 // so it is upright and unmirrored in the front views, drawn as seen from the wall (core/image.h).
 // `height` is the cap height
 // including the stroke, `spacing` the gap between character boxes.
-struct TextParams {
+struct TextParams : PlacementParams {
     std::string text = "4";
     double height = 0.5, stroke_width = 0.06, spacing = 0.1;
-    Vec3 center{0, 0, 0.8};
-    Rotation rotation;
-    double albedo = 0.8;
 };
 SceneModel text_scene(const TextParams& p);
 // Width of the laid-out text box (metres) for these parameters.
@@ -41,13 +46,10 @@ double text_width(const TextParams& p);
 // A resolution chart: groups of `bars` vertical bars, bar width = gap width = widths[g], length
 // `length`, groups left to right in the given order separated by `group_gap`, one node per group
 // ("group_<i>_<width in mm>mm").
-struct BarsParams {
+struct BarsParams : PlacementParams {
     std::vector<double> widths{0.08, 0.06, 0.04, 0.03, 0.02};
     int bars = 3;
     double length = 0.3, group_gap = 0.06;
-    Vec3 center{0, 0, 0.8};
-    Rotation rotation;
-    double albedo = 0.8;
 };
 SceneModel bars_scene(const BarsParams& p);
 

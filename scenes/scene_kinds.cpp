@@ -1,6 +1,8 @@
 #include "scenes/scene_kinds.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <cstdlib>
 #include <initializer_list>
 #include <set>
@@ -16,27 +18,48 @@ namespace nlos::scenes {
 
 namespace {
 
-const std::vector<ParamSpec> kPlacement = {
-    {"center", "0,0,0.8", "centre x,y,z (m); the wall is z = 0, the hidden scene z > 0"},
-    {"yaw", "0", "rotation about +y (deg); positive turns the front normal toward -x"},
-    {"pitch", "0", "rotation about +x (deg); positive turns the front normal toward +y"},
-    {"roll", "0", "rotation about +z (deg), in the object's plane"},
-    {"albedo", "0.8", "diffuse albedo in [0, 1]"},
-};
+// The parameters' defaults as the parameter strings hold them: the generator structs' defaults
+// (scenes/generators.h), written in the shortest form of << (lists comma-separated).
+std::string text_of(const std::vector<double>& v) {
+    std::string s;
+    for (double x : v) s += (s.empty() ? "" : ",") + num(x);
+    return s;
+}
+std::string text_of(const Vec3& v) { return text_of(std::vector<double>{v.x, v.y, v.z}); }
+
+// The placement every flat kind shares (PlacementParams).
+std::vector<ParamSpec> placement_params() {
+    const PlacementParams d;
+    return {
+        {"center", text_of(d.center), "centre x,y,z (m); the wall is z = 0, the hidden scene z > 0"},
+        {"yaw", num(d.rotation.yaw_deg), "rotation about +y (deg); positive turns the front normal toward -x"},
+        {"pitch", num(d.rotation.pitch_deg), "rotation about +x (deg); positive turns the front normal toward +y"},
+        {"roll", num(d.rotation.roll_deg), "rotation about +z (deg), in the object's plane"},
+        {"albedo", num(d.albedo), "diffuse albedo in [0, 1]"},
+    };
+}
+
+// The names `--wall` takes, in WallShape's order.
+const char* const kWallShapes[] = {"none", "plane", "step", "cylinder"};
 
 // The relay wall a flat kind may emit as a `relay_wall` node (scenes/generators.h RelayWallParams).
-const std::vector<ParamSpec> kWall = {
-    {"wall", "none", "relay wall node: none (the capture config's plane), plane, step or cylinder"},
-    {"wall_size", "2,2", "relay wall width, height (m), centred at the origin, frame normal +z"},
-    {"wall_step", "0.15", "step: depth (m) of the wall at x > wall_step_x; positive toward the hidden scene"},
-    {"wall_step_x", "0", "step: x of the step's edge (m)"},
-    {"wall_radius", "2", "cylinder: section radius (m), axis along y; positive convex (a column), negative concave"},
-    {"wall_segments", "64", "cylinder: flat facets across the section", true},
-};
+std::vector<ParamSpec> wall_param_specs() {
+    const RelayWallParams d;
+    return {
+        {"wall", kWallShapes[static_cast<int>(d.shape)],
+         "relay wall node: none (the capture config's plane), plane, step or cylinder"},
+        {"wall_size", text_of(std::vector<double>{d.width, d.height}),
+         "relay wall width, height (m), centred at the origin, frame normal +z"},
+        {"wall_step", num(d.step), "step: depth (m) of the wall at x > wall_step_x; positive toward the hidden scene"},
+        {"wall_step_x", num(d.step_x), "step: x of the step's edge (m)"},
+        {"wall_radius", num(d.radius),
+         "cylinder: section radius (m), axis along y; positive convex (a column), negative concave"},
+        {"wall_segments", num(d.segments), "cylinder: flat facets across the section", true},
+    };
+}
 
 std::vector<ParamSpec> with_placement(std::vector<ParamSpec> own) {
-    own.insert(own.end(), kPlacement.begin(), kPlacement.end());
-    own.insert(own.end(), kWall.begin(), kWall.end());
+    for (auto& l : {placement_params(), wall_param_specs()}) own.insert(own.end(), l.begin(), l.end());
     return own;
 }
 
@@ -105,7 +128,7 @@ P& read_numbers(const SceneArgs& a, P& p, std::initializer_list<std::pair<const 
     return p;
 }
 
-// The placement every flat kind shares (kPlacement).
+// The placement every flat kind shares (placement_params()).
 template <class P>
 P placed(P p, const SceneArgs& a) {
     p.center = a.vec3("center");
@@ -114,20 +137,14 @@ P placed(P p, const SceneArgs& a) {
     return p;
 }
 
-// The relay wall of kWall; a parameter given for another shape than the one asked is refused.
+// The relay wall of wall_param_specs(); a parameter given for another shape than the one asked is refused.
 RelayWallParams wall_params(const SceneArgs& a, const std::string& kind) {
     RelayWallParams w;
     const std::string shape = a.text("wall");
-    if (shape == "none")
-        w.shape = WallShape::None;
-    else if (shape == "plane")
-        w.shape = WallShape::Plane;
-    else if (shape == "step")
-        w.shape = WallShape::Step;
-    else if (shape == "cylinder")
-        w.shape = WallShape::Cylinder;
-    else
+    const auto* named = std::find(std::begin(kWallShapes), std::end(kWallShapes), shape);
+    if (named == std::end(kWallShapes))
         throw InputError(param_where(kind, "wall"), "must be none, plane, step or cylinder, got '" + shape + "'");
+    w.shape = static_cast<WallShape>(named - std::begin(kWallShapes));
     auto only = [&](const char* name, bool used, const char* what) {
         if (a.given(name) && !used) throw InputError(param_where(kind, name), std::string("only ") + what);
     };
@@ -153,13 +170,16 @@ SceneModel with_wall(SceneModel s, const SceneArgs& a, const std::string& kind) 
     return s;
 }
 
-}  // namespace
-
-const Registry<SceneKind>& scene_kinds() {
-    static const Registry<SceneKind> kinds({
+// The flat kinds: an object placed by center, yaw, pitch, roll and albedo, with an optional relay
+// wall. Each parameter's default is its generator struct's (read off a default-constructed one).
+std::vector<SceneKind> flat_kinds() {
+    const PatchParams patch;
+    const TextParams text;
+    const BarsParams bars;
+    return {
         {"patch", "a flat two-sided rectangle; rotation 0 faces the wall (normal -z)",
-         with_placement({{"width", "0.2", "width along the local x axis (m)"},
-                         {"height", "0.2", "height along the local y axis (m)"}}),
+         with_placement({{"width", num(patch.width), "width along the local x axis (m)"},
+                         {"height", num(patch.height), "height along the local y axis (m)"}}),
          [](const SceneArgs& a) {
              using P = PatchParams;
              P p;
@@ -168,10 +188,10 @@ const Registry<SceneKind>& scene_kinds() {
                  "patch");
          }},
         {"text", "letters and digits as thin two-sided plates (stroke font: A-Z, 0-9, i, space)",
-         with_placement({{"text", "4", "the characters, e.g. 4, 44i, NLOS, S"},
-                         {"height", "0.5", "character height including the stroke (m)"},
-                         {"stroke_width", "0.06", "stroke width (m), at most height/4"},
-                         {"spacing", "0.1", "gap between characters (m)"}}),
+         with_placement({{"text", text.text, "the characters, e.g. 4, 44i, NLOS, S"},
+                         {"height", num(text.height), "character height including the stroke (m)"},
+                         {"stroke_width", num(text.stroke_width), "stroke width (m), at most height/4"},
+                         {"spacing", num(text.spacing), "gap between characters (m)"}}),
          [](const SceneArgs& a) {
              using P = TextParams;
              P p;
@@ -180,10 +200,10 @@ const Registry<SceneKind>& scene_kinds() {
              return with_wall(text_scene(placed(p, a)), a, "text");
          }},
         {"bars", "a resolution bar chart: groups of equal bars and gaps, widths decreasing",
-         with_placement({{"widths", "0.08,0.06,0.04,0.03,0.02", "bar (= gap) width of each group (m)"},
-                         {"bars", "3", "bars per group", true},
-                         {"length", "0.3", "bar length (m)"},
-                         {"group_gap", "0.06", "gap between groups (m)"}}),
+         with_placement({{"widths", text_of(bars.widths), "bar (= gap) width of each group (m)"},
+                         {"bars", num(bars.bars), "bars per group", true},
+                         {"length", num(bars.length), "bar length (m)"},
+                         {"group_gap", num(bars.group_gap), "gap between groups (m)"}}),
          [](const SceneArgs& a) {
              using P = BarsParams;
              P p;
@@ -192,15 +212,24 @@ const Registry<SceneKind>& scene_kinds() {
              read_numbers(a, p, {{"length", &P::length}, {"group_gap", &P::group_gap}});
              return with_wall(bars_scene(placed(p, a)), a, "bars");
          }},
+    };
+}
+
+// The kinds built in place (three patches, a room, a shelf), defaults as flat_kinds().
+std::vector<SceneKind> solid_kinds() {
+    const ThreePatchesParams three;
+    const RoomParams room;
+    const ShelfParams shelf;
+    return {
         {"three_patches",
          "the three patches of the thesis's Fig. 1.2: a and c parallel, c's normals miss the aperture",
-         {{"size", "0.3", "side of each square patch (m)"},
-          {"tilt_deg", "30", "yaw of patches a and c (deg)"},
-          {"offset", "0.35", "a at x = +offset, c at x = -offset (m)"},
-          {"depth", "0.7", "z of patches a and c (m)"},
-          {"depth_b", "1", "z of patch b, facing the wall at x = 0 (m)"},
-          {"aperture", "1", "side of the scanned square aperture centred on the wall (m)"},
-          {"albedo", "0.8", "diffuse albedo in [0, 1]"}},
+         {{"size", num(three.size), "side of each square patch (m)"},
+          {"tilt_deg", num(three.tilt_deg), "yaw of patches a and c (deg)"},
+          {"offset", num(three.offset), "a at x = +offset, c at x = -offset (m)"},
+          {"depth", num(three.depth), "z of patches a and c (m)"},
+          {"depth_b", num(three.depth_b), "z of patch b, facing the wall at x = 0 (m)"},
+          {"aperture", num(three.aperture), "side of the scanned square aperture centred on the wall (m)"},
+          {"albedo", num(three.albedo), "diffuse albedo in [0, 1]"}},
          [](const SceneArgs& a) {
              using P = ThreePatchesParams;
              P p;
@@ -215,12 +244,13 @@ const Registry<SceneKind>& scene_kinds() {
          }},
         {"room",
          "floor, back and side walls, an occluder, diffuse and glossy objects from near to far",
-         {{"width", "2.5", "room width along x (m)"},
-          {"height", "2.2", "wall height above the floor (m)"},
-          {"floor_y", "-1", "floor height (m)"},
-          {"near", "0.5", "depth where floor and side walls start; the near target's depth (m)"},
-          {"far", "2.5", "depth of the back wall (m)"},
-          {"occluder", "1", "1: the dark board hiding the box's lower part; 0: the same room without it", true}},
+         {{"width", num(room.width), "room width along x (m)"},
+          {"height", num(room.height), "wall height above the floor (m)"},
+          {"floor_y", num(room.floor_y), "floor height (m)"},
+          {"near", num(room.near), "depth where floor and side walls start; the near target's depth (m)"},
+          {"far", num(room.far), "depth of the back wall (m)"},
+          {"occluder", num(room.occluder ? 1 : 0),
+           "1: the dark board hiding the box's lower part; 0: the same room without it", true}},
          [](const SceneArgs& a) {
              using P = RoomParams;
              P p;
@@ -237,12 +267,12 @@ const Registry<SceneKind>& scene_kinds() {
          }},
         {"shelf",
          "a shelf unit with boards holding boxes and plates at several depths",
-         {{"width", "1.2", "shelf width (m)"},
-          {"depth", "0.4", "board depth (m)"},
-          {"front", "0.8", "depth of the front edge (m)"},
-          {"floor_y", "-1", "height of the lowest board (m)"},
-          {"level_gap", "0.45", "vertical distance between boards (m)"},
-          {"levels", "4", "number of boards", true}},
+         {{"width", num(shelf.width), "shelf width (m)"},
+          {"depth", num(shelf.depth), "board depth (m)"},
+          {"front", num(shelf.front), "depth of the front edge (m)"},
+          {"floor_y", num(shelf.floor_y), "height of the lowest board (m)"},
+          {"level_gap", num(shelf.level_gap), "vertical distance between boards (m)"},
+          {"levels", num(shelf.levels), "number of boards", true}},
          [](const SceneArgs& a) {
              using P = ShelfParams;
              P p;
@@ -255,7 +285,17 @@ const Registry<SceneKind>& scene_kinds() {
              p.levels = a.integer("levels");
              return shelf_scene(p);
          }},
-    });
+    };
+}
+
+}  // namespace
+
+const Registry<SceneKind>& scene_kinds() {
+    static const Registry<SceneKind> kinds([] {
+        std::vector<SceneKind> k = flat_kinds(), solid = solid_kinds();
+        k.insert(k.end(), solid.begin(), solid.end());
+        return k;
+    }());
     return kinds;
 }
 
