@@ -22,10 +22,10 @@ double wave_number(double lambda, Illumination il) { return (il == Illumination:
 void check_aperture(const Aperture& a, double lambda, Illumination il, const double t[3]) {
     if (!(a.half_x > 0) || !(a.half_y >= 0) || !(a.spacing > 0))
         throw InputError("--aperture", "aperture and spacing must be positive");
-    if (!(lambda > 0)) throw InputError("--lambda", "wavelength must be positive");
+    if (!(lambda > 0)) throw InputError("--wavelength", "wavelength must be positive");
     double eff = il == Illumination::Confocal ? 0.5 * lambda : lambda;
     if (eff < 2 * a.spacing)
-        throw InputError("--lambda", "wall spacing " + std::to_string(a.spacing) +
+        throw InputError("--wavelength", "wall spacing " + std::to_string(a.spacing) +
                                          " m aliases an effective wavelength of " + std::to_string(eff) +
                                          " m (need >= 2x the spacing)");
     if (!(t[2] > 0)) throw InputError("--target", "target must be in the hidden scene (z > 0)");

@@ -68,7 +68,7 @@ Field1 convolve(const Field1& f, const Grid1& g, const std::function<cd(double)>
 
 void check_prop(const Grid1& g, double z, double lambda) {
     if (!(z > 0)) throw InputError("--z", "propagation distance must be positive");
-    if (!(lambda > 0)) throw InputError("--lambda", "wavelength must be positive");
+    if (!(lambda > 0)) throw InputError("--wavelength", "wavelength must be positive");
     if (g.dx > 0.25 * lambda) throw InputError("--dx", "sample the field at a quarter wavelength or finer for its WDF");
 }
 

@@ -99,9 +99,9 @@ rm -f $P/three_patches.h5
 # Fig. 4.3 / 4.5: the RSD PSF of a 2 m x 2 m aperture at lambda = 4 cm, five lateral positions at
 # 0.5 m and the centre at 1 and 2 m; the Fresnel focusing error with confocal illumination.
 log "Fig. 4.3/4.5: PSF and Fresnel error"
-$NLOS analyze psf --lambda 0.04 --aperture 1,1 --depths 0.5 1 2 --offsets 0 0.25 0.5 0.75 1 \
+$NLOS analyze psf --wavelength 0.04 --aperture 1,1 --depths 0.5 1 2 --offsets 0 0.25 0.5 0.75 1 \
   --image-n $PSF_N --image-step 0.005 --map-depths 4 --map-offsets 4 --out $OUT/psf/psf >/dev/null
-$NLOS analyze psf --lambda 0.04 --aperture 1,1 --depths 0.5 2 --offsets 0 --illumination confocal \
+$NLOS analyze psf --wavelength 0.04 --aperture 1,1 --depths 0.5 2 --offsets 0 --illumination confocal \
   --image-n 32 --map-depths $MAP --map-offsets $MAP --out $OUT/psf/fresnel >/dev/null
 
 # Fig. 4.2 / 4.4: WDFs of 1D wavefronts, RSD vs Fresnel; confocal vs single-point illumination.

@@ -1,12 +1,14 @@
 """nlos.analyze: the missing-cone analyses of ``nlos analyze``, returning their figures.
 
-Each function takes the subcommand's options as keywords (dashes as underscores; ``lambda_`` for
-``--lambda``; ``analytic_only`` and ``no_falloff`` for the negated flags; vectors such as
-``point=(0, 0, 1)`` as sequences) and returns the JSON figure the CLI writes to ``<out>.json`` as a
-dict, with every numeric list turned into a numpy array. With ``out=None`` (the default) the
-report's files are written to a temporary folder and removed, and the dict has no "files" entry
-nor any other entry naming those files; with ``out="prefix"`` they are kept, as the CLI keeps
-them, and the dict is exactly the CLI's JSON.
+Each function takes the subcommand's options as keywords (dashes as underscores; ``analytic_only``
+and ``no_falloff`` for the negated flags; vectors such as ``point=(0, 0, 1)`` as sequences) and
+returns the JSON figure the CLI writes to ``<out>.json`` as a dict, with every numeric list turned
+into a numpy array. ``wavelength`` is ``--wavelength`` (``lambda_`` and ``lambda``, for the former
+``--lambda``, are still accepted). With ``out=None`` (the default) the report's files are written
+to a temporary folder and removed, and the dict has no "files" entry nor any other entry naming
+those files; with ``out="prefix"`` they are kept, as the CLI keeps them, and the dict is exactly
+the CLI's JSON. The keywords, their defaults and the docstrings' lists come from the library's one
+declaration per option (analysis/analyze_options.h), as ``nlos analyze <what> --help`` does.
 Bad options raise ValueError with the CLI's message (naming the flag); unknown keywords TypeError.
 """
 import json as _json
@@ -59,59 +61,26 @@ def _run(what, out, params):
 
 
 def cone(out=None, **params):
-    """Local Fourier cone at a point: analytic half-angles and the numerical MTF (``nlos analyze cone``).
-
-    Keywords: layout (confocal | laser | exhaustive | capture), aperture (w, h), grid (nx, ny),
-    laser (x, y, ...), laser_grid, laser_aperture, capture (a capture file for layout="capture"),
-    point (x, y, z), azimuths, analytic_only, model (planar | spherical | elliptical), window, n,
-    nu, bandwidth, falloff, threads.
-    """
     return _run("cone", out, params)
 
 
 def visibility(out=None, **params):
-    """Feature visibility under rotation: the cone's prediction, optionally reconstructions (``nlos analyze visibility``).
-
-    Keywords: the layout ones of cone(), feature (patch | edge | corner | gap | curved), point,
-    normal, size, corner_angle, gap, radius, psi (angles, deg), band (nu_lo, nu_hi), window, n,
-    method, voxel, box, recon_band, pulse_fwhm, delta_t, volumes (volume files, one per psi),
-    spectra (angles whose k_y = 0 spectrum slice and cone mask go into the result's "spectra").
-    """
     return _run("visibility", out, params)
 
 
 def walls(out=None, **params):
-    """Invisible walls: 2D confocal data of walls at angle theta (``nlos analyze walls``).
-
-    Keywords: theta (deg), x0_max, sensors, bins, delta_t, length, ds, no_falloff.
-    """
     return _run("walls", out, params)
 
 
 def psf(out=None, **params):
-    """RSD PSF of a finite aperture, resolution closed forms, Fresnel error map (``nlos analyze psf``).
-
-    Keywords: lambda_ (--lambda), aperture (wx, wy), spacing, depths, offsets, illumination
-    (oneway | confocal), gamma, image_n, image_step, map_depths, map_offsets.
-    """
     return _run("psf", out, params)
 
 
 def wdf(out=None, **params):
-    """Wigner distributions of 1D wavefronts: RSD against Fresnel (``nlos analyze wdf``).
-
-    Keywords: lambda_ (--lambda), n, dx, z (distances), sigma, aperture, laser_x.
-    """
     return _run("wdf", out, params)
 
 
 def metrics(volume, ground_truth, out=None, **params):
-    """Score a reconstruction against the renderer's ground truth (``nlos analyze metrics``).
-
-    volume: a Volume or a volume file; ground_truth: a Capture whose scene_info holds the ground
-    truth, a capture file, or a JSON file. Keywords: threshold, bar_widths, bars, bar_length,
-    bar_gap, bar_center.
-    """
     from . import Volume, Capture
     with _tempfile.TemporaryDirectory(prefix="nlos-metrics-") as d:
         vol_path = volume
@@ -134,3 +103,40 @@ def metrics(volume, ground_truth, out=None, **params):
     if isinstance(ground_truth, Capture):
         j["ground_truth"] = ground_truth.path
     return j
+
+
+def _keyword_docs(spec, skip=()):
+    """The keyword list of a docstring, from the analysis's declarations (help and default)."""
+    lines = []
+    for o in spec["options"]:
+        if o["keyword"] in skip:
+            continue
+        names = ", ".join([o["keyword"], *o["aliases"]])
+        default = f" [default: {o['default']}]" if o["show_default"] else ""
+        lines.append(f"    {names} ({o['flag']}): {o['help']}{default}")
+    return "\n".join(lines)
+
+
+_SPECS = _nlos._analyze_options()
+
+
+def _document(fn, what, intro="", skip=("out",)):
+    spec = _SPECS[what]
+    doc = f"{spec['description']} (``nlos analyze {what}``).\n\n"
+    if intro:
+        doc += intro + "\n\n"
+    doc += "out: the output prefix (None: a temporary folder, removed). Keywords:\n\n" + _keyword_docs(spec, skip)
+    if spec["footer"]:
+        doc += "\n\n" + spec["footer"]
+    fn.__doc__ = doc
+
+
+_document(cone, "cone")
+_document(visibility, "visibility")
+_document(walls, "walls")
+_document(psf, "psf")
+_document(wdf, "wdf")
+_document(metrics, "metrics",
+          intro="volume: a Volume or a volume file; ground_truth: a Capture whose scene_info holds the ground "
+                "truth, a capture file, or a JSON file.",
+          skip=("out", "volume", "ground_truth"))

@@ -86,9 +86,13 @@ ANALYSES = [
      dict(feature="edge", psi=[0, 20, 40], n=24, band=(10, 20))),
     ("walls", ["--theta", "30,120", "--bins", "100", "--sensors", "9", "--no-falloff"],
      dict(theta=[30, 120], bins=100, sensors=9, no_falloff=True)),
-    ("psf", ["--lambda", "0.05", "--depths", "1", "--offsets", "0", "--image-n", "8", "--map-depths", "4",
+    ("psf", ["--wavelength", "0.05", "--depths", "1", "--offsets", "0", "--image-n", "8", "--map-depths", "4",
              "--map-offsets", "4", "--illumination", "confocal"],
-     dict(lambda_=0.05, depths=[1], offsets=[0], image_n=8, map_depths=4, map_offsets=4, illumination="confocal")),
+     dict(wavelength=0.05, depths=[1], offsets=[0], image_n=8, map_depths=4, map_offsets=4,
+          illumination="confocal")),
+    # --lambda and lambda_, the wavelength's former names, still work
+    ("wdf", ["--lambda", "0.02", "--n", "64", "--dx", "0.005", "--z", "0.5"],
+     dict(lambda_=0.02, n=64, dx=0.005, z=0.5)),
     ("wdf", ["--n", "64", "--z", "0.3,0.6"], dict(n=64, z=(0.3, 0.6))),
 ]
 
@@ -150,7 +154,8 @@ def test_analyze_unknown_keyword():
 
 def test_every_analyze_option_is_a_keyword():
     """Each subcommand's options of `nlos analyze <what> --help` are exactly its function's keywords
-    (dashes as underscores; --lambda also as lambda_, since lambda is a Python keyword)."""
+    (dashes as underscores), with lambda and lambda_ for --wavelength's former name --lambda (lambda
+    is a Python keyword)."""
     from concurrent.futures import ThreadPoolExecutor
     kinds = ["cone", "visibility", "walls", "psf", "wdf", "metrics"]
     with ThreadPoolExecutor(3) as pool:
@@ -158,8 +163,8 @@ def test_every_analyze_option_is_a_keyword():
     for what in kinds:
         flags = set(re.findall(r"^\s+(?:-\w,)?--([a-z][a-z0-9-]*)", helps[what], re.M)) - {"help"}
         expected = {f.replace("-", "_") for f in flags}
-        if "lambda" in expected:
-            expected.add("lambda_")
+        if "wavelength" in expected:
+            expected |= {"lambda", "lambda_"}
         args = ("v.h5", "gt.h5") if what == "metrics" else ()
         with pytest.raises(TypeError, match="unexpected keyword argument 'not_an_option'") as e:
             getattr(nlos.analyze, what)(*args, not_an_option=1)
