@@ -171,6 +171,35 @@ const char* const kEnergyNormalisation =
     "Parseval: energy = sum over the band of |DFT|^2 / N (N voxels in the box), total_energy the same over every "
     "frequency (= the Hann-tapered box's sum of squares), both in (voxel value)^2 summed over voxels, so energy / "
     "total_energy is the fraction in the band; untapered_energy: the box's sum of squares without the taper";
+// The feature's k_y = 0 spectrum slice and the cone's mask there at each of o.spectra_psi.
+nlohmann::json spectra_json(const VisibilityReportOptions& o, const Layout& l) {
+    nlohmann::json spectra = nlohmann::json::array();
+    for (double a : o.spectra_psi) {
+        if (!std::isfinite(a)) throw InputError("--spectra", "angles must be finite");
+        Feature f = o.feature;
+        f.n = rotate_normal(o.feature.n, a);
+        SpectrumSlice sl;
+        SpectralVisibility sv = spectral_visibility(f, l, o.spectral, &sl);
+        std::vector<double> k(sl.n);
+        for (std::size_t i = 0; i < sl.n; ++i) k[i] = (double(i) - double(sl.n / 2)) * sl.df;
+        nlohmann::json power = nlohmann::json::array(), mask = nlohmann::json::array();
+        for (std::size_t iz = 0; iz < sl.n; ++iz) {
+            power.push_back(std::vector<float>(sl.power.begin() + iz * sl.n, sl.power.begin() + (iz + 1) * sl.n));
+            mask.push_back(std::vector<int>(sl.cone.begin() + iz * sl.n, sl.cone.begin() + (iz + 1) * sl.n));
+        }
+        spectra.push_back({{"psi_deg", a},
+                           {"k_cycles_per_m", k},
+                           {"power", power},
+                           {"in_cone", mask},
+                           {"band_cycles_per_m", {sv.band_f_lo, sv.band_f_hi}},
+                           {"fraction", sv.fraction}});
+    }
+    return nlohmann::json{{"plane",
+                           "k_y = 0 (the rotation's plane): power[iz][ix] = |F(k_x, 0, k_z)|^2 of the "
+                           "rasterised, tapered feature, k = (i - n/2) df; in_cone: the analytic cone's mask"},
+                          {"slices", spectra}};
+}
+
 }  // namespace
 
 nlohmann::json run_visibility_report(const VisibilityReportOptions& o) {
@@ -209,33 +238,7 @@ nlohmann::json run_visibility_report(const VisibilityReportOptions& o) {
                       {"normal_visible", normal_ok},
                       {"normal_margin_deg", margin}};
     j["cone_half_angle_x_deg"] = cone.half_angle_at(0);
-    if (!o.spectra_psi.empty()) {
-        nlohmann::json spectra = nlohmann::json::array();
-        for (double a : o.spectra_psi) {
-            if (!std::isfinite(a)) throw InputError("--spectra", "angles must be finite");
-            Feature f = o.feature;
-            f.n = rotate_normal(o.feature.n, a);
-            SpectrumSlice sl;
-            SpectralVisibility sv = spectral_visibility(f, l, o.spectral, &sl);
-            std::vector<double> k(sl.n);
-            for (std::size_t i = 0; i < sl.n; ++i) k[i] = (double(i) - double(sl.n / 2)) * sl.df;
-            nlohmann::json power = nlohmann::json::array(), mask = nlohmann::json::array();
-            for (std::size_t iz = 0; iz < sl.n; ++iz) {
-                power.push_back(std::vector<float>(sl.power.begin() + iz * sl.n, sl.power.begin() + (iz + 1) * sl.n));
-                mask.push_back(std::vector<int>(sl.cone.begin() + iz * sl.n, sl.cone.begin() + (iz + 1) * sl.n));
-            }
-            spectra.push_back({{"psi_deg", a},
-                               {"k_cycles_per_m", k},
-                               {"power", power},
-                               {"in_cone", mask},
-                               {"band_cycles_per_m", {sv.band_f_lo, sv.band_f_hi}},
-                               {"fraction", sv.fraction}});
-        }
-        j["spectra"] = {{"plane",
-                         "k_y = 0 (the rotation's plane): power[iz][ix] = |F(k_x, 0, k_z)|^2 of the "
-                         "rasterised, tapered feature, k = (i - n/2) df; in_cone: the analytic cone's mask"},
-                        {"slices", spectra}};
-    }
+    if (!o.spectra_psi.empty()) j["spectra"] = spectra_json(o, l);
     std::vector<PlotSeries> plot = {{psi, pred.relative, 0, 0, 0}};
     if (!o.method.empty()) {
         if (o.feature.kind != FeatureKind::Patch)
