@@ -111,6 +111,8 @@ nlohmann::json run_psf_report(const PsfReportOptions& o) {
     if (o.depths.empty()) throw InputError("--depths", "need at least one depth");
     if (o.illumination != "oneway" && o.illumination != "confocal")
         throw InputError("--illumination", "oneway or confocal");
+    // Before the profile's range (a multiple of the resolution) is derived from it.
+    if (!(o.lambda > 0)) throw InputError("--wavelength", "wavelength must be positive");
     Illumination il = o.illumination == "confocal" ? Illumination::Confocal : Illumination::OneWay;
     Aperture a{o.aperture[0], o.aperture[1], o.spacing};
     for (double z : o.depths)

@@ -146,14 +146,17 @@ def test_bad_values_name_the_option(tmp_path):
     out = ["--out", tmp_path / "bad"]
     assert cli_error("analyze", "psf", "--wavelength", "abc", *out) == ("Could not convert: --wavelength = abc (see --help)", 2)
     assert cli_error("analyze", "psf", "--lambda", "abc", *out) == ("Could not convert: --lambda = abc (see --help)", 2)
-    assert cli_error("analyze", "wdf", "--wavelength", "-1", *out) == ("--wavelength: wavelength must be positive", 2)
+    for what in ("psf", "wdf"):
+        for v in ("0", "-1", "nan"):
+            assert cli_error("analyze", what, "--wavelength", v, *out) == ("--wavelength: wavelength must be positive", 2)
     assert cli_error("analyze", "cone", "--point", "1,2", *out)[1] == 2
     with pytest.raises(TypeError, match=r"analyze.psf\(\): wavelength must be a number, got str"):
         nlos.analyze.psf(wavelength="abc")
     with pytest.raises(TypeError, match=r"analyze.psf\(\): lambda_ must be a number, got str"):
         nlos.analyze.psf(lambda_="abc")
-    with pytest.raises(ValueError, match="--wavelength: wavelength must be positive"):
-        nlos.analyze.wdf(wavelength=-1.0)
+    for f in (nlos.analyze.psf, nlos.analyze.wdf):
+        with pytest.raises(ValueError, match="--wavelength: wavelength must be positive"):
+            f(wavelength=float("nan"))
     with pytest.raises(ValueError, match="--point: expects 3 values, got 2"):
         nlos.analyze.cone(point=(1, 2))
     with pytest.raises(ValueError, match="--n: must be >= 0"):
