@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "scenes/generators.h"
+#include "scenes/gltf_writer.h"
 #include "scenes/scene_kinds.h"
 #include "scenes/stroke_font.h"
 
@@ -367,6 +368,23 @@ TEST_CASE("build_scene applies defaults and the given values", "[scenes][kinds]"
         CHECK(!d.meshes.empty());
         CHECK(d.area() > 0);
     }
+}
+
+TEST_CASE("each kind's defaults are its generator struct's", "[scenes][kinds]") {
+    // The ParamSpecs quote the structs' defaults: a kind built from no parameters is the scene of a
+    // default-constructed struct, byte for byte.
+    auto same = [](const std::string& kind, SceneModel direct) {
+        INFO(kind);
+        SceneModel built = build_scene(kind, {});
+        direct.generator = built.generator;
+        CHECK(gltf_json(built) == gltf_json(direct));
+    };
+    same("patch", patch_scene(PatchParams{}));
+    same("text", text_scene(TextParams{}));
+    same("bars", bars_scene(BarsParams{}));
+    same("three_patches", three_patches_scene(ThreePatchesParams{}));
+    same("room", room_scene(RoomParams{}));
+    same("shelf", shelf_scene(ShelfParams{}));
 }
 
 TEST_CASE("relay walls: steps and cylinder sections where the generator says", "[scenes][wall]") {
