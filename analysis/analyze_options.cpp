@@ -128,7 +128,7 @@ std::string no_summary(const AnalyzeArgs&, const nlohmann::json&) { return ""; }
 // --- The scan layout of cone and visibility -------------------------------------------------------
 
 void add_layout(std::vector<AnalyzeOption>& t, const std::function<LayoutSpec&(AnalyzeArgs&)>& L) {
-    auto of = [L](auto member) { return field([L, member](AnalyzeArgs& a) -> auto& { return L(a).*member; }); };
+    auto of = [L](auto member) { return field([ L, member ](AnalyzeArgs & a) -> auto& { return L(a).*member; }); };
     t.push_back(opt("--layout", "", T::Text, of(&LayoutSpec::type),
                     "Measurement layout: confocal | laser | exhaustive | capture"));
     t.push_back(opt("--aperture", "m", T::Numbers, of(&LayoutSpec::aperture),
@@ -149,17 +149,17 @@ void add_layout(std::vector<AnalyzeOption>& t, const std::function<LayoutSpec&(A
 std::vector<AnalyzeOption> cone_options() {
     std::vector<AnalyzeOption> t;
     add_layout(t, [](AnalyzeArgs& a) -> LayoutSpec& { return a.cone.o.layout; });
-    t.push_back(opt("--point", "m", T::Numbers, NLOS_ARG(cone.o.point), "Point p = x,y,z in the wall frame (z > 0)", 3));
+    t.push_back(
+        opt("--point", "m", T::Numbers, NLOS_ARG(cone.o.point), "Point p = x,y,z in the wall frame (z > 0)", 3));
     t.push_back(opt("--azimuths", "", T::Integer, NLOS_ARG(cone.o.azimuths), "Azimuth samples of the cone boundary"));
     t.push_back(opt("--analytic-only", "", T::NegatedFlag, NLOS_ARG(cone.o.numerical), "Skip the numerical MTF"));
-    t.push_back(
-        opt("--model", "", T::Text, NLOS_ARG(cone.model), "Numerical model: planar | spherical | elliptical"));
+    t.push_back(opt("--model", "", T::Text, NLOS_ARG(cone.model), "Numerical model: planar | spherical | elliptical"));
     t.push_back(opt("--window", "m", T::Number, NLOS_ARG(cone.o.mtf.window), "Window side around p (metres)"));
     t.push_back(opt("--n", "", T::Count, NLOS_ARG(cone.o.mtf.n), "Voxels per window side (even)"));
     t.push_back(opt("--nu", "cycles/m", T::Number, NLOS_ARG(cone.o.mtf.nu_c),
                     "Pulse centre path frequency (cycles per metre of path)"));
-    t.push_back(opt("--bandwidth", "", T::Number, NLOS_ARG(cone.o.mtf.rel_bandwidth),
-                    "Pulse spectrum FWHM relative to --nu"));
+    t.push_back(
+        opt("--bandwidth", "", T::Number, NLOS_ARG(cone.o.mtf.rel_bandwidth), "Pulse spectrum FWHM relative to --nu"));
     t.push_back(opt("--falloff", "", T::Flag, NLOS_ARG(cone.o.mtf.falloff), "Include the 1/r^2 falloff per leg"));
     t.push_back(opt("--threads", "", T::Integer, NLOS_ARG(cone.o.mtf.threads), "FFT threads (0: all)"));
     t.push_back(opt("--out", "", T::Prefix, NLOS_ARG(cone.o.out), "Output prefix"));
@@ -214,14 +214,14 @@ void add_reconstruction_options(std::vector<AnalyzeOption>& t) {
     t.push_back(opt_nodefault("--method", "", T::Text, NLOS_ARG(visibility.o.method),
                               "Also reconstruct synthetic captures of the rotated patch with this method"));
     t.push_back(opt("--voxel", "m", T::Number, NLOS_ARG(visibility.o.recon.voxel), "Reconstruction voxel (metres)"));
-    t.push_back(opt("--box", "m", T::Number, NLOS_ARG(visibility.o.recon.box),
-                    "Half-side of the scored box (0: 0.75 x size)"));
+    t.push_back(
+        opt("--box", "m", T::Number, NLOS_ARG(visibility.o.recon.box), "Half-side of the scored box (0: 0.75 x size)"));
     t.push_back(opt("--recon-band", "cycles/m", T::Numbers, NLOS_ARG(visibility.recon_band),
                     "Spatial band f_lo,f_hi (cycles/m) scored in reconstructions", 2));
     t.push_back(opt("--pulse-fwhm", "m", T::Number, NLOS_ARG(visibility.o.recon.pulse_fwhm),
                     "Synthetic pulse FWHM (metres of path)"));
-    t.push_back(opt("--delta-t", "m", T::Number, NLOS_ARG(visibility.o.recon.delta_t),
-                    "Synthetic bin width (metres of path)"));
+    t.push_back(
+        opt("--delta-t", "m", T::Number, NLOS_ARG(visibility.o.recon.delta_t), "Synthetic bin width (metres of path)"));
     t.push_back(opt_nodefault("--volumes", "", T::Paths, NLOS_ARG(visibility.o.volumes),
                               "Reconstructions of the rotated patch, one per --psi (e.g. rendered); energies as the "
                               "footer says"));
@@ -271,8 +271,7 @@ std::vector<AnalyzeOption> walls_options() {
     t.push_back(opt("--x0-max", "m", T::Number, NLOS_ARG(walls.x0_max), "Sensors span [0, x0-max] (metres)"));
     t.push_back(opt("--sensors", "", T::Integer, NLOS_ARG(walls.sensors), "Number of sensors"));
     t.push_back(opt("--bins", "", T::Integer, NLOS_ARG(walls.bins), "Time bins"));
-    t.push_back(
-        opt("--delta-t", "m", T::Number, NLOS_ARG(walls.delta_t), "Bin width (metres of round-trip path)"));
+    t.push_back(opt("--delta-t", "m", T::Number, NLOS_ARG(walls.delta_t), "Bin width (metres of round-trip path)"));
     t.push_back(opt("--length", "m", T::Number, NLOS_ARG(walls.length), "Simulated wall length (metres)"));
     t.push_back(opt("--ds", "m", T::Number, NLOS_ARG(walls.ds), "Simulated arc-length step (metres)"));
     t.push_back(opt("--no-falloff", "", T::NegatedFlag, NLOS_ARG(walls.falloff),
@@ -291,12 +290,10 @@ AnalyzeOption wavelength(ArgsFieldRef f, std::string help) {
 std::vector<AnalyzeOption> psf_options() {
     std::vector<AnalyzeOption> t;
     t.push_back(wavelength(NLOS_ARG(psf.lambda), "Phasor-field wavelength (metres)"));
-    t.push_back(
-        opt("--aperture", "m", T::Numbers, NLOS_ARG(psf.aperture), "Aperture half-widths wx,wy (metres)", 2));
+    t.push_back(opt("--aperture", "m", T::Numbers, NLOS_ARG(psf.aperture), "Aperture half-widths wx,wy (metres)", 2));
     t.push_back(opt("--spacing", "m", T::Number, NLOS_ARG(psf.spacing), "Wall sampling (metres)"));
     t.push_back(opt("--depths", "m", T::Numbers, NLOS_ARG(psf.depths), "Target depths (metres)"));
-    t.push_back(
-        opt("--offsets", "m", T::Numbers, NLOS_ARG(psf.offsets), "Target lateral offsets along x (metres)"));
+    t.push_back(opt("--offsets", "m", T::Numbers, NLOS_ARG(psf.offsets), "Target lateral offsets along x (metres)"));
     t.push_back(
         opt("--illumination", "", T::Text, NLOS_ARG(psf.illumination), "oneway | confocal (wave number doubled)"));
     t.push_back(opt("--gamma", "m", T::Number, NLOS_ARG(psf.gamma),
@@ -304,8 +301,7 @@ std::vector<AnalyzeOption> psf_options() {
     t.push_back(opt("--image-n", "", T::Integer, NLOS_ARG(psf.image_n), "PSF image size (even)"));
     t.push_back(opt("--image-step", "m", T::Number, NLOS_ARG(psf.image_step), "PSF image pixel (metres)"));
     t.push_back(opt("--map-depths", "", T::Integer, NLOS_ARG(psf.map_depths), "Fresnel error map: depth samples"));
-    t.push_back(
-        opt("--map-offsets", "", T::Integer, NLOS_ARG(psf.map_offsets), "Fresnel error map: offset samples"));
+    t.push_back(opt("--map-offsets", "", T::Integer, NLOS_ARG(psf.map_offsets), "Fresnel error map: offset samples"));
     t.push_back(opt("--out", "", T::Prefix, NLOS_ARG(psf.out), "Output prefix"));
     return t;
 }

@@ -26,8 +26,8 @@ void check_aperture(const Aperture& a, double lambda, Illumination il, const dou
     double eff = il == Illumination::Confocal ? 0.5 * lambda : lambda;
     if (eff < 2 * a.spacing)
         throw InputError("--wavelength", "wall spacing " + std::to_string(a.spacing) +
-                                         " m aliases an effective wavelength of " + std::to_string(eff) +
-                                         " m (need >= 2x the spacing)");
+                                             " m aliases an effective wavelength of " + std::to_string(eff) +
+                                             " m (need >= 2x the spacing)");
     if (!(t[2] > 0)) throw InputError("--target", "target must be in the hidden scene (z > 0)");
     double pts = (2 * a.half_x / a.spacing + 1) * (2 * a.half_y / a.spacing + 1);
     if (pts > 4e6) throw InputError("--spacing", "more than 4 million wall samples");

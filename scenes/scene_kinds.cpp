@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <cstdlib>
 #include <initializer_list>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <utility>

@@ -98,8 +98,8 @@ nlohmann::json analyze(const std::string& what, py::dict kw, std::vector<std::st
 // The declarations as Python sees them (for the tests and the docstrings), per analysis: keyword,
 // aliases, flag, type, unit, default (as --help quotes it), help, whether --help quotes the default.
 py::dict option_table() {
-    static const char* const types[] = {"text",         "path",    "prefix", "paths",  "flag",    "negated_flag",
-                                        "integer",      "count",   "number", "numbers", "integers"};
+    static const char* const types[] = {"text",    "path",  "prefix", "paths",   "flag",    "negated_flag",
+                                        "integer", "count", "number", "numbers", "integers"};
     py::dict out;
     for (const analysis::Analysis& a : analysis::analyses()) {
         AnalyzeArgs defaults;
