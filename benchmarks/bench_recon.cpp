@@ -106,8 +106,10 @@ static int run(int argc, char** argv) {
     std::string scan = "confocal";
     bool direct = false;
     app.add_flag("--direct", direct, "bp, fbp: direct ellipsoidal integration (default: through the light cone)");
-    app.add_option("--scan", scan, "Synthetic scan: confocal | single (one laser point at the wall centre)")
-        ->check(CLI::IsMember({"confocal", "single"}));
+    app.add_option("--scan", scan,
+                   "Synthetic scan: confocal | single (one laser point at the wall centre) | exhaustive (4 x 4 "
+                   "laser points over the wall)")
+        ->check(CLI::IsMember({"confocal", "single", "exhaustive"}));
     app.add_option("--frames", frames, "rsd-transient: output frames (0: every bin)");
     app.add_option("--repeat", repeat, "Runs of the method in this process; the time printed is their median")
         ->check(CLI::PositiveNumber);
@@ -137,8 +139,9 @@ static int run(int argc, char** argv) {
     const auto& m = recon::find_method(method);
     Capture c;
     if (read_from.empty()) {
-        c = scan == "single" ? recon::synth_single_laser(pts, Vec3(0, 0, 0), n, n, wall, so)
-                             : recon::synth_confocal(pts, n, n, wall, so);
+        c = scan == "single"       ? recon::synth_single_laser(pts, Vec3(0, 0, 0), n, n, wall, so)
+            : scan == "exhaustive" ? recon::synth_exhaustive(pts, 4, 4, n, n, wall, so)
+                                   : recon::synth_confocal(pts, n, n, wall, so);
     } else {
         recon::ReconJob job;
         job.input = read_from;
