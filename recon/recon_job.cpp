@@ -237,7 +237,9 @@ void add_baseline_options(std::vector<ReconOption>& t, const Params& d) {
     t.push_back(opt("--compensate-falloff", "", T::Boolean, NLOS_FIELD(p.compensate_falloff),
                     "LCT / f-k radiometric r^2 / r^4 correction (true|false) [default: true]"));
     t.push_back(opt("--max-memory", "GiB", T::Number, NLOS_FIELD(max_memory_gib),
-                    "Refuse volumes needing more than this many GiB (0: the available memory) [default: 0]"));
+                    "Memory budget, GiB (0: the available memory): the rsd cameras plan within it (frequency blocks, "
+                    "shorter runs) and refuse only below their floor; the other methods refuse volumes needing "
+                    "more [default: 0]"));
 }
 
 // How the capture is read and prepared before any method sees it.

@@ -129,3 +129,16 @@ def test_values_are_checked_as_they_are_read(small_capture_file, tmp_path):
     # The methods that read H whole say the same.
     msg2, _ = cli_error("recon", path, "-o", out, "--method", "lct")
     assert msg2 == msg
+
+
+def test_fourier_domain_rows_stream_alike(tmp_path):
+    cfg = copy.deepcopy(SMALL_CONFIG)
+    cfg["sensor"] = {"fourier_frequencies": [0.5 + 0.125 * i for i in range(64)]}  # cycles per metre
+    cfg["render"]["samples_per_point"] = 16
+    src = tmp_path / "src.h5"
+    nlos.render(cfg, output=str(src))
+    path = _variant(src, tmp_path / "c.h5", chunks=(8, 4, 4), compression="gzip")
+    v, info = _cli_volume(path, tmp_path / "v.h5")
+    assert info["input_streamed"] is True and info["scan"] == "confocal"
+    ref = np.asarray(nlos.recon(nlos.read_capture(path), "rsd", quiet=True).data)
+    assert np.array_equal(v, ref)
