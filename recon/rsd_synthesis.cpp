@@ -137,15 +137,16 @@ GatedSynthesis::GatedSynthesis(const SpectralPlane& p, std::vector<double> omega
     stored_floats_ = off;
 }
 
-void GatedSynthesis::load(const Wavefronts& w) {
+void GatedSynthesis::load(const Wavefronts& w, std::size_t first) {
     const SpectralPlane& p = *p_;
-    const std::size_t nf = omega_.size(), plane = p.plane(), my = p.my();
-    if (w.band.size() != nf) throw Error("GatedSynthesis::load: band size mismatch");
-    store_ = big_buffer((stored_floats_ + 1) / 2, false);  // every entry is written below
+    const std::size_t nf = w.band.size(), plane = p.plane(), my = p.my();
+    if (first + nf > omega_.size()) throw Error("GatedSynthesis::load: band size mismatch");
+    // Every entry is written once the whole band is loaded.
+    if (store_.size() == 0) store_ = big_buffer((stored_floats_ + 1) / 2, false);
     float* const store = reinterpret_cast<float*>(store_.data());
     p.spectra(w.data.data(), nf, w.npoints, [&](std::size_t f0, std::size_t nb, const cfloat* planes) {
         for (std::size_t b = 0; b < nb; ++b) {
-            const std::size_t f = f0 + b;
+            const std::size_t f = first + f0 + b;
             const cfloat* S = planes + b * plane;
             for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
                 const Group& g = groups_[gi];

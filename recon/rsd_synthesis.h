@@ -31,7 +31,10 @@ public:
     double store_bytes() const { return 4.0 * stored_floats_; }
     // Transforms the wavefronts (one per frequency of the band, w.npoints wall points each) and keeps
     // the coefficients c_f of the propagating pairs. The wavefronts may be freed afterwards.
-    void load(const Wavefronts& w);
+    void load(const Wavefronts& w) { load(w, 0); }
+    // The same for frequencies [first, first + w.band.size()) of the band: the band loaded in parts
+    // (each part's wavefronts made and freed in turn) keeps the same coefficients.
+    void load(const Wavefronts& w, std::size_t first);
     // Planes [ja, jb) of the depths z_j = z0 + j dz into out[(j - ja) * plane() + q] (FFT order).
     void synthesize(double z0, double dz, std::size_t ja, std::size_t jb, cfloat* out) const;
 
