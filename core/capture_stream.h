@@ -3,7 +3,7 @@
 //  - time slabs (every spatial point over a range of bins), for passes along the time axis (the
 //    background estimate, recon/background.h);
 //  - point tiles (a box of one sub-capture's sensor points over a range of bins), for per-point
-//    transforms (the RSD wavefronts, recon/phasor.h);
+//    transforms (the RSD wavefronts, recon/rsd/phasor.h);
 //  - rows of a Fourier-domain capture (one frequency, one sub-capture).
 // A file's pieces follow its chunks, so a chunked or compressed H is decompressed once a pass, and
 // every value read is checked finite (InputError "<path>: H", as Capture::validate words it).

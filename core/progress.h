@@ -51,8 +51,4 @@ private:
     bool printed_ = false;
 };
 
-// "12.3 s" / "850 ms"; "1.25 GiB" / "512 MiB"
-std::string format_seconds(double s);
-std::string format_bytes(double b);
-
 }  // namespace nlos

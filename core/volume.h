@@ -30,7 +30,7 @@ struct Volume {
 std::vector<double> linspace(double lo, double hi, std::size_t n);
 
 // Per-plane lateral scale of a perspective volume (info.perspective.scale, written by
-// rsd-perspective, recon/rsd_camera.cpp): plane iz's sample i lies at x[nx/2] + (x[i] - x[nx/2]) *
+// rsd-perspective, recon/rsd/rsd_driver.cpp): plane iz's sample i lies at x[nx/2] + (x[i] - x[nx/2]) *
 // scale[iz], likewise y. Empty for a volume whose planes share the axes x, y. InputError when the
 // entry is not nz positive finite numbers.
 std::vector<double> lateral_scale(const Volume& v);

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/progress.h"
 #include "dataset/item.h"
 #include "dataset/manifest.h"

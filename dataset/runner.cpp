@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/progress.h"
 #include "dataset/item.h"
 #include "dataset/manifest.h"

@@ -26,7 +26,7 @@
 // The floor is subtracted, so the data the methods see have zero mean where they hold no signal;
 // their noise remains (Poisson: variance b per bin). A method that compensates the 1/r^4 falloff
 // multiplies that noise by t^4; past `signal_end` there is nothing to compensate, so the weight is
-// held at its value there (recon/confocal_cube.h, ConfocalCube::falloff_cap).
+// held at its value there (recon/baselines/confocal_cube.h, ConfocalCube::falloff_cap).
 #pragma once
 #include <cstddef>
 #include <limits>

@@ -54,7 +54,7 @@ struct Params {
     int frames = 0;
     // LCT / f-k / FBP
     // LCT Wiener filter: signal-to-noise ratio (regulariser 1/snr, as in the LCT code); NaN: auto,
-    // from the data's noise (recon/lct.h choose_wiener_alpha).
+    // from the data's noise (recon/baselines/lct.h choose_wiener_alpha).
     double snr = std::numeric_limits<double>::quiet_NaN();
     // fbp: laplacian | log | auto (the Laplacian, or the Laplacian of Gaussian when the background
     // model finds a floor whose signal stands less than 2x above its counting noise: a bare second
@@ -63,7 +63,7 @@ struct Params {
     double log_sigma = kAuto;  // fbp LoG sigma (metres; auto: half a lateral voxel)
     bool midpoint = false;     // non-confocal data -> midpoint confocal approximation
     // bp / fbp: direct ellipsoidal integration even for confocal data on a regular planar grid; rsd:
-    // the phasor-field backprojection (recon/phasor_bp.h) even on a lattice. Off such a grid both are
+    // the phasor-field backprojection (recon/rsd/phasor_bp.h) even on a lattice. Off such a grid both are
     // chosen by themselves.
     bool direct = false;
     bool compensate_falloff = true;  // LCT / f-k radiometric (r^2 / r^4) correction

@@ -1,6 +1,7 @@
 #include "recon/method_memory.h"
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/memory.h"
 #include "core/progress.h"
 

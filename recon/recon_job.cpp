@@ -8,10 +8,11 @@
 #include "core/atomic_file.h"
 #include "core/capture_stream.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/memory.h"
 #include "core/progress.h"
 #include "core/threads.h"
-#include "recon/rsd_movie.h"
+#include "recon/recon_images.h"
 
 namespace nlos::recon {
 

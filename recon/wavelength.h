@@ -1,5 +1,5 @@
 // The phasor-field wavelength (--wavelength), resolved once for every phasor method (the RSD
-// cameras through make_pulse, recon/phasor.h; pf-lct through pf_wavelength, recon/pf_lct.h).
+// cameras through make_pulse, recon/rsd/phasor.h; pf-lct through pf_wavelength, recon/baselines/pf_lct.h).
 // The methods differ only in their automatic default and in how they word a refusal, which each
 // passes in; the checks of a given wavelength are these, in this order:
 //  - positive and finite (InputError "--wavelength: must be a positive number of metres");

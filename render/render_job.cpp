@@ -8,6 +8,7 @@
 #include "core/capture_io.h"
 #include "core/config.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/memory.h"
 #include "core/progress.h"
 #include "core/threads.h"

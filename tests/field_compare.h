@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "recon/rsd_kernel.h"
+#include "recon/rsd/rsd_kernel.h"
 
 namespace nlos::test {
 

@@ -257,7 +257,7 @@ TEST_CASE("NCC of the front view against the albedo resampled onto the volume's 
 
 namespace {
 
-// A perspective volume as rsd-perspective records it (recon/rsd_camera.cpp): plane iz's sample i at
+// A perspective volume as rsd-perspective records it (recon/rsd/rsd_driver.cpp): plane iz's sample i at
 // x[nx/2] + (x[i] - x[nx/2]) * scale[iz], scale growing linearly in depth from 1 to 1 / alpha.
 Volume perspective_volume(double alpha, const std::function<float(double, double, std::size_t)>& value) {
     Volume v;

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "recon/lct.h"
+#include "recon/baselines/lct.h"
 #include "recon/method.h"
 #include "recon/synthetic.h"
 #include "test_captures.h"

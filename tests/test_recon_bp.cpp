@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <random>
 
-#include "recon/fbp.h"
+#include "recon/baselines/fbp.h"
 #include "recon/method.h"
 #include "recon/synthetic.h"
 

@@ -1,4 +1,4 @@
-// The images `nlos recon --png / --exr` write (recon/rsd_movie.h, core/image.h): the EXR views and
+// The images `nlos recon --png / --exr` write (recon/recon_images.h, core/image.h): the EXR views and
 // frames read back equal the projections written out here from the volume, value for value (EXR
 // stores float32 losslessly), in the orientation of Python's Volume.views().
 #include <catch2/catch.hpp>
@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "core/image.h"
-#include "recon/rsd_movie.h"
+#include "recon/recon_images.h"
 #include "test_files.h"
 
 using namespace nlos;

@@ -1,6 +1,6 @@
 // Captures off a regular planar grid: point lists, random paired laser / sensor spots, a stepped
 // (non-planar) wall, one detection spot with many laser spots, a one-point scan. rsd (phasor-field
-// backprojection, recon/phasor_bp.h) and fbp (direct integration) reconstruct them by themselves;
+// backprojection, recon/rsd/phasor_bp.h) and fbp (direct integration) reconstruct them by themselves;
 // the light-cone methods refuse them naming the ones that work. Targets are synthesised from the
 // measurement equation (recon/synthetic.h) at known positions, and must be found within one voxel
 // (the grid's own quantisation; a sign, offset or gate error moves the peak by many), or within

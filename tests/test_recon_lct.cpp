@@ -5,8 +5,8 @@
 #include <random>
 
 #include "core/error.h"
-#include "recon/confocal_cube.h"
-#include "recon/square_resampler.h"
+#include "recon/baselines/confocal_cube.h"
+#include "recon/baselines/square_resampler.h"
 #include "recon/synthetic.h"
 #include "test_captures.h"
 

@@ -16,8 +16,8 @@
 #include <random>
 #include <vector>
 
-#include "recon/fk.h"
-#include "recon/lct.h"
+#include "recon/baselines/fk.h"
+#include "recon/baselines/lct.h"
 
 using namespace nlos;
 using namespace nlos::recon;

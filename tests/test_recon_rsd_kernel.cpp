@@ -16,7 +16,7 @@
 
 #include "core/units.h"
 #include "field_compare.h"
-#include "recon/rsd_kernel.h"
+#include "recon/rsd/rsd_kernel.h"
 
 using namespace nlos;
 using namespace nlos::recon;

@@ -1,4 +1,4 @@
-// The RSD memory plan (recon/rsd_plan.h): its estimate must bound what a reconstruction really
+// The RSD memory plan (recon/rsd/rsd_plan.h): its estimate must bound what a reconstruction really
 // holds (the process's peak resident set above what it held before, the capture being the caller's)
 // and not exceed it by more than 1.5x, for every camera and at sizes where the plan's buffers, not
 // the process's fixed costs, dominate; and a budget must be met by blocks and shorter runs.
@@ -10,8 +10,8 @@
 #include "core/error.h"
 #include "core/memory.h"
 #include "recon/method.h"
-#include "recon/rsd_camera.h"
-#include "recon/rsd_plan.h"
+#include "recon/rsd/rsd_driver.h"
+#include "recon/rsd/rsd_plan.h"
 #include "recon/synthetic.h"
 
 using namespace nlos;

@@ -1,4 +1,4 @@
-// LCT's automatic Wiener term (recon/lct.h choose_wiener_alpha) on spectra whose signal and noise
+// LCT's automatic Wiener term (recon/baselines/lct.h choose_wiener_alpha) on spectra whose signal and noise
 // are known: Y_f = P_f X_f + N_f with complex Gaussian X (power S) and N (power sigma^2), and a
 // light cone that passes almost nothing on a tenth of the frequencies.
 //
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "core/fft.h"
-#include "recon/lct.h"
+#include "recon/baselines/lct.h"
 
 using namespace nlos;
 using namespace nlos::recon;

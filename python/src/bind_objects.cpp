@@ -5,7 +5,7 @@
 #include "core/image.h"
 #include "python/src/bindings.h"
 #include "python/src/call.h"
-#include "recon/rsd_movie.h"
+#include "recon/recon_images.h"
 
 namespace nlos::pyglue {
 

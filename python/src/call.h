@@ -2,8 +2,8 @@
 // thread waits, watches for Ctrl-C (PyErr_CheckSignals) and feeds a progress callback.
 //
 // Cancellation and progress come from nlos::Progress, the one object every long loop of the
-// library advances (render/integrator.cpp, recon/rsd_camera.cpp, recon/bp.cpp, and the steps of
-// recon/lct.cpp, fk.cpp, pf_lct.cpp): the call is the observer (core/progress.h) of every Progress
+// library advances (render/integrator.cpp, recon/rsd/rsd_driver.cpp, recon/baselines/bp.cpp, and the steps of
+// recon/baselines/lct.cpp, fk.cpp, pf_lct.cpp): the call is the observer (core/progress.h) of every Progress
 // its worker thread constructs: each construction and advance is reported to it, and throws
 // CallCancelled once the call is cancelled. The library unwinds as from any other exception (its
 // buffers are RAII, TBB cancels the remaining tasks), so an interrupted call leaves no state and

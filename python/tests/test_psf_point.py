@@ -10,7 +10,7 @@ FWHM of |P|^2 through the peak, derived without the reconstruction code:
   - the capture's 1/r^4 (or 1/r^2 on the sensor leg) falloff tapers the aperture's edge and widens
     the PSF: Eq. 4.16 with those amplitudes, summed directly over the wall at the central
     wavelength, gives the upper bound;
-  - the gated camera sums a band of relative sigma s = 6 / (2 pi cycles) = 0.24 (recon/phasor.cpp:
+  - the gated camera sums a band of relative sigma s = 6 / (2 pi cycles) = 0.24 (recon/rsd/phasor.cpp:
     sigma = cycles lambda / 6 of path) around lambda: the PSF width, ~1/Omega, changes at second
     order, by up to s^2 ~ 6 %, each way;
   - the profile is interpolated band-limited from the lattice (|P|^2's band lies below its Nyquist

@@ -1,4 +1,4 @@
-"""The RSD methods stream a capture file's H (core/capture_stream.h, recon/rsd_plan.h): `nlos recon`
+"""The RSD methods stream a capture file's H (core/capture_stream.h, recon/rsd/rsd_plan.h): `nlos recon`
 on a tal HDF5 file reads H in chunk-aligned pieces and never holds it whole, for every storage
 layout h5py writes. What they compute must not depend on it: the streamed volume equals the
 resident capture's (nlos.recon on a Capture read whole) exactly, frequency blocks agree with the
