@@ -325,124 +325,96 @@ MemoryPlan make_plan(const Capture& c, const Params& p, const RsdOptions& o, con
     return mp;
 }
 
-Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
-    Setup s = make_setup(c, p, o);
-    make_planes(o, s);
-    const std::size_t nout = s.nout(), nz = s.nz, nsrc = s.nsrc, nsec = s.nsec;
-
-    // Bands per section (and source): the largest sets the estimates.
-    std::vector<SpectralBand> bands(nsec * nsrc);
-    for (std::size_t i = 0; i < bands.size(); ++i)
-        bands[i] = capture_band(c, s.pulse, p.spectrum_threshold, s.windows[i]);
-    const MemoryPlan mp = make_plan(c, p, o, s, bands);
-    const std::size_t nf_max = mp.nf_max;
-
-    Volume v = make_volume(s.grid, p);
-    double tau0 = c.t_start + 0.5 * c.delta_t;
-    if (o.camera == RsdCamera::Transient)
-        for (std::size_t i = 0; i < s.frames; ++i) v.t.push_back(tau0 + s.frame_bins[i] * c.delta_t);
-    // The float volume is allocated once the first spectra are kept and their wavefronts freed; a
-    // complex accumulator (the volume and its imaginary parts) from the start.
-    std::unique_ptr<ComplexAccumulator> acc;
-    if (mp.accumulate && s.summed) acc = std::make_unique<ComplexAccumulator>(v, nout, nz);
-    auto allocate_volume = [&] {
+// What a block of frequencies of one section runs on: the plan, the volume or its accumulator, the
+// camera, and the buffers kept between blocks.
+struct RunState {
+    const Capture& c;
+    Setup& s;
+    const MemoryPlan& mp;
+    Volume& v;
+    ComplexAccumulator* acc;  // the summed camera's complex accumulator, or null
+    FieldCamera* camera;      // the field cameras' accumulation (null for the summed camera)
+    Progress& progress;
+    FftBuffer& C;  // the summed camera's run of spectral planes
+    tbb::enumerable_thread_specific<std::vector<cfloat>>& fields;
+    tbb::enumerable_thread_specific<std::unique_ptr<PlaneOutput::Work>>& outs;
+    std::size_t nout, nz;
+    double dz;
+    // The float volume is allocated once the first spectra are kept and their wavefronts freed.
+    void allocate_volume() {
         if (!mp.accumulate && v.data.empty()) v.allocate();
-    };
+    }
+};
 
+// The summed (gated) camera's block: the gated synthesis of planes za..zb-1 (the first at depth zs),
+// each plane's field's magnitude written or accumulated. Frees W once its spectra are kept.
+void run_summed_block(RunState& r, Wavefronts& W, std::size_t za, std::size_t zb, double zs) {
+    GatedSynthesis syn(*r.s.plane, W.band.omega, r.s.kfactor);
+    syn.load(W);
+    W = Wavefronts();
+    r.allocate_volume();
+    // The run's spectral planes: made once and reused by every block (a fresh buffer
+    // a block cost its page faults, 6 % of a 4-block run at 256^2).
+    if (r.C.size() == 0) r.C = big_buffer(r.mp.run * r.s.plane->plane(), false);
+    for (std::size_t ja = za; ja < zb; ja += r.mp.run) {
+        const std::size_t jb = std::min(zb, ja + r.mp.run);
+        syn.synthesize(zs, r.dz, ja - za, jb - za, r.C.data());
+        tbb::parallel_for(ja, jb, [&](std::size_t iz) {
+            std::vector<cfloat>& u = r.fields.local();
+            r.s.out->apply(iz, r.C.data() + (iz - ja) * r.s.plane->plane(), r.s.plane->mx(), u.data(),
+                         *r.outs.local());
+            if (r.acc)
+                r.acc->add(iz, u.data());
+            else
+                for (std::size_t q = 0; q < r.nout; ++q)
+                    r.v.data[q * r.nz + iz] =
+                        std::sqrt(std::norm(u[q]));  // |u|, without hypot's care for overflow
+            r.progress.advance();
+        });
+    }
+}
+
+// The field cameras' block: the fields of planes za..zb-1 (the first at depth zs) propagated one
+// frequency at a time and handed to the camera (source l). Frees W once its state is loaded.
+void run_field_block(RunState& r, Wavefronts& W, std::size_t l, std::size_t za, std::size_t zb, double zs) {
+    FieldPropagator prop(*r.s.plane, *r.s.out, W.band.omega, r.s.kfactor, zs, r.dz, zb - za);
+    prop.load(W);
+    r.camera->set_run(W.band, W.quadrature, r.s.frame.to_local(source_position(r.c, l)));
+    W = Wavefronts();
+    r.allocate_volume();
+    const std::size_t slots = FieldPropagator::slots();
+    for (std::size_t ja = za; ja < zb; ja += r.mp.run) {
+        const std::size_t jb = std::min(zb, ja + r.mp.run);
+        r.camera->begin(ja, jb, slots);
+        prop.run(ja - za, jb - za,
+                 [&](std::size_t f, std::size_t j, const cfloat* u, std::size_t slot) {
+                     r.camera->add(f, za + j, u, slot);
+                 });
+        r.camera->finish(ja, jb);
+        r.progress.advance(jb - ja);
+    }
+}
+
+// The camera that accumulates the fields (none for the summed camera).
+std::unique_ptr<FieldCamera> make_field_camera(const RsdOptions& o, const Setup& s, const MemoryPlan& mp, Volume& v,
+                                               double tau0) {
+    if (s.summed) return nullptr;
     CameraGrid cg;
     cg.nx = s.nxo;
     cg.ny = s.nyo;
-    cg.nz = nz;
+    cg.nz = s.nz;
     cg.x = s.grid.x;
     cg.y = s.grid.y;
     cg.z = s.grid.z;
     cg.scale = s.scale;
-    std::unique_ptr<FieldCamera> camera;
-    if (!s.summed) {
-        if (o.camera == RsdCamera::Gated)
-            camera = make_gated_camera(cg, v, mp.accumulate);
-        else if (o.camera == RsdCamera::Photo)
-            camera = make_photo_camera(cg, v);
-        else
-            camera = make_transient_camera(cg, v, s.frame_bins, s.n_tr, tau0, s.confocal);
-    }
+    if (o.camera == RsdCamera::Gated) return make_gated_camera(cg, v, mp.accumulate);
+    if (o.camera == RsdCamera::Photo) return make_photo_camera(cg, v);
+    return make_transient_camera(cg, v, s.frame_bins, s.n_tr, tau0, s.confocal);
+}
 
-    FftBuffer C;  // the summed camera's run of spectral planes
-    const double dz = nz > 1 ? s.grid.z[1] - s.grid.z[0] : 1.0;
-    Progress progress(s.method, nz * nsrc * mp.nblocks, p.quiet);
-    nlohmann::json sec_info = nlohmann::json::array();
-    tbb::enumerable_thread_specific<std::vector<cfloat>> fields([&] { return std::vector<cfloat>(nout); });
-    tbb::enumerable_thread_specific<std::unique_ptr<PlaneOutput::Work>> outs([&] { return s.out->make_work(); });
-    for (std::size_t sec = 0; sec < nsec; ++sec) {
-        const std::size_t za = s.za(sec), zb = s.zb(sec);
-        for (std::size_t l = 0; l < nsrc; ++l) {
-            const TimeWindow& win = s.windows[sec * nsrc + l];
-            const std::size_t nf_all = bands[sec * nsrc + l].size();
-            for (std::size_t fb0 = 0; fb0 < std::max<std::size_t>(nf_all, 1); fb0 += mp.fblock) {
-                Wavefronts W = make_wavefronts(c, l, s.pulse, p.spectrum_threshold, win, fb0, fb0 + mp.fblock,
-                                               &s.background.floor, s.background.floor_from);
-                flip_wavefronts(W, s.L);
-                if (l == 0 && fb0 == 0)
-                    sec_info.push_back({{"z", {s.grid.z[za], s.grid.z[zb - 1]}},
-                                        {"window",
-                                         {std::isfinite(win.lo) ? win.lo : c.t_start,
-                                          std::isfinite(win.hi) ? win.hi : c.t_start + c.nt() * c.delta_t}},
-                                        {"frequencies", nf_all},
-                                        {"bins", W.bins_used}});
-                const double zs = s.grid.z[za];
-                if (s.summed) {
-                    GatedSynthesis syn(*s.plane, W.band.omega, s.kfactor);
-                    syn.load(W);
-                    W = Wavefronts();
-                    allocate_volume();
-                    // The run's spectral planes: made once and reused by every block (a fresh buffer
-                    // a block cost its page faults, 6 % of a 4-block run at 256^2).
-                    if (C.size() == 0) C = big_buffer(mp.run * s.plane->plane(), false);
-                    for (std::size_t ja = za; ja < zb; ja += mp.run) {
-                        const std::size_t jb = std::min(zb, ja + mp.run);
-                        syn.synthesize(zs, dz, ja - za, jb - za, C.data());
-                        tbb::parallel_for(ja, jb, [&](std::size_t iz) {
-                            std::vector<cfloat>& u = fields.local();
-                            s.out->apply(iz, C.data() + (iz - ja) * s.plane->plane(), s.plane->mx(), u.data(),
-                                         *outs.local());
-                            if (acc)
-                                acc->add(iz, u.data());
-                            else
-                                for (std::size_t q = 0; q < nout; ++q)
-                                    v.data[q * nz + iz] =
-                                        std::sqrt(std::norm(u[q]));  // |u|, without hypot's care for overflow
-                            progress.advance();
-                        });
-                    }
-                } else {
-                    FieldPropagator prop(*s.plane, *s.out, W.band.omega, s.kfactor, zs, dz, zb - za);
-                    prop.load(W);
-                    camera->set_run(W.band, W.quadrature, s.frame.to_local(source_position(c, l)));
-                    W = Wavefronts();
-                    allocate_volume();
-                    const std::size_t slots = FieldPropagator::slots();
-                    for (std::size_t ja = za; ja < zb; ja += mp.run) {
-                        const std::size_t jb = std::min(zb, ja + mp.run);
-                        camera->begin(ja, jb, slots);
-                        prop.run(ja - za, jb - za,
-                                 [&](std::size_t f, std::size_t j, const cfloat* u, std::size_t slot) {
-                                     camera->add(f, za + j, u, slot);
-                                 });
-                        camera->finish(ja, jb);
-                        progress.advance(jb - ja);
-                    }
-                }
-            }
-        }
-    }
-    progress.finish();
-    if (camera) camera->complete();
-    if (acc) {
-        outs.clear();
-        acc->finish();
-    }
-
-    // Record everything used.
+// Records in v.info everything the run used (sec_info: each section's depths, window, frequencies, bins).
+void record_volume_info(Volume& v, const Capture& c, const Params& p, const RsdOptions& o, const Setup& s,
+                        const MemoryPlan& mp, const nlohmann::json& sec_info) {
     const char* cam = o.camera == RsdCamera::Gated   ? "time-gated (focused)"
                       : o.camera == RsdCamera::Photo ? "photography"
                                                      : "transient";
@@ -474,14 +446,14 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     v.info["cycles"] = s.pulse.cycles;
     v.info["sigma"] = s.pulse.sigma;
     v.info["spectrum_threshold"] = p.spectrum_threshold;
-    v.info["frequencies"] = nf_max;
+    v.info["frequencies"] = mp.nf_max;
     v.info["frequency_block"] = mp.fblock;
     v.info["frequency_blocks"] = mp.nblocks;
     v.info["planes_per_run"] = mp.run;
     v.info["padded_grid"] = {s.plane->mx(), s.plane->my()};
     v.info["sections"] = sec_info;
     v.info["depth_step_auto"] = s.auto_dz;
-    v.info["voxel"] = {s.vox, s.nyo > 1 ? s.grid.y[1] - s.grid.y[0] : s.L.dy, nz > 1 ? s.grid.z[1] - s.grid.z[0] : 0.0};
+    v.info["voxel"] = {s.vox, s.nyo > 1 ? s.grid.y[1] - s.grid.y[0] : s.L.dy, s.nz > 1 ? s.grid.z[1] - s.grid.z[0] : 0.0};
     v.info["time_convention"] = "H_F = sum H exp(-i Omega t); kernel exp(+i k r)/r";
     v.info["band_limit"] =
         "terms kept where the stationary offset z kappa / kz lies on the kernel's window (rsd_spectral.h)";
@@ -502,6 +474,69 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
     v.info["threads"] = s.threads;
     v.info["peak_memory_estimate_bytes"] = mp.bytes;
     v.info["memory_plan"] = mp.info();
+}
+
+Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
+    Setup s = make_setup(c, p, o);
+    make_planes(o, s);
+    const std::size_t nout = s.nout(), nz = s.nz, nsrc = s.nsrc, nsec = s.nsec;
+
+    // Bands per section (and source): the largest sets the estimates.
+    std::vector<SpectralBand> bands(nsec * nsrc);
+    for (std::size_t i = 0; i < bands.size(); ++i)
+        bands[i] = capture_band(c, s.pulse, p.spectrum_threshold, s.windows[i]);
+    const MemoryPlan mp = make_plan(c, p, o, s, bands);
+
+    Volume v = make_volume(s.grid, p);
+    double tau0 = c.t_start + 0.5 * c.delta_t;
+    if (o.camera == RsdCamera::Transient)
+        for (std::size_t i = 0; i < s.frames; ++i) v.t.push_back(tau0 + s.frame_bins[i] * c.delta_t);
+    // The float volume is allocated once the first spectra are kept and their wavefronts freed; a
+    // complex accumulator (the volume and its imaginary parts) from the start.
+    std::unique_ptr<ComplexAccumulator> acc;
+    if (mp.accumulate && s.summed) acc = std::make_unique<ComplexAccumulator>(v, nout, nz);
+
+    std::unique_ptr<FieldCamera> camera = make_field_camera(o, s, mp, v, tau0);
+
+    FftBuffer C;  // the summed camera's run of spectral planes
+    const double dz = nz > 1 ? s.grid.z[1] - s.grid.z[0] : 1.0;
+    Progress progress(s.method, nz * nsrc * mp.nblocks, p.quiet);
+    nlohmann::json sec_info = nlohmann::json::array();
+    tbb::enumerable_thread_specific<std::vector<cfloat>> fields([&] { return std::vector<cfloat>(nout); });
+    tbb::enumerable_thread_specific<std::unique_ptr<PlaneOutput::Work>> outs([&] { return s.out->make_work(); });
+    RunState r{c, s, mp, v, acc.get(), camera.get(), progress, C, fields, outs, nout, nz, dz};
+    for (std::size_t sec = 0; sec < nsec; ++sec) {
+        const std::size_t za = s.za(sec), zb = s.zb(sec);
+        for (std::size_t l = 0; l < nsrc; ++l) {
+            const TimeWindow& win = s.windows[sec * nsrc + l];
+            const std::size_t nf_all = bands[sec * nsrc + l].size();
+            for (std::size_t fb0 = 0; fb0 < std::max<std::size_t>(nf_all, 1); fb0 += mp.fblock) {
+                Wavefronts W = make_wavefronts(c, l, s.pulse, p.spectrum_threshold, win, fb0, fb0 + mp.fblock,
+                                               &s.background.floor, s.background.floor_from);
+                flip_wavefronts(W, s.L);
+                if (l == 0 && fb0 == 0)
+                    sec_info.push_back({{"z", {s.grid.z[za], s.grid.z[zb - 1]}},
+                                        {"window",
+                                         {std::isfinite(win.lo) ? win.lo : c.t_start,
+                                          std::isfinite(win.hi) ? win.hi : c.t_start + c.nt() * c.delta_t}},
+                                        {"frequencies", nf_all},
+                                        {"bins", W.bins_used}});
+                const double zs = s.grid.z[za];
+                if (s.summed)
+                    run_summed_block(r, W, za, zb, zs);
+                else
+                    run_field_block(r, W, l, za, zb, zs);
+            }
+        }
+    }
+    progress.finish();
+    if (camera) camera->complete();
+    if (acc) {
+        outs.clear();
+        acc->finish();
+    }
+
+    record_volume_info(v, c, p, o, s, mp, sec_info);
     return v;  // run_time_s: recorded by the method table (recon/registry.cpp)
 }
 
