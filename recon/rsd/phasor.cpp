@@ -169,6 +169,47 @@ static void trim_band(SpectralBand& b, std::size_t f_begin, std::size_t f_end) {
     b.rows = std::vector<std::size_t>(b.rows.begin() + f_begin, b.rows.begin() + f_end);
 }
 
+namespace {
+
+// Device legs per point, removed by a phase (zero unless t includes them).
+std::vector<double> device_legs(const Capture& c, std::size_t laser) {
+    const std::size_t ns = c.sensor_grid.size();
+    std::vector<double> legs(ns, 0.0);
+    if (c.t_accounts_first_and_last_bounces) {
+        for (std::size_t s = 0; s < ns; ++s) {
+            Vec3 xl = c.is_exhaustive() ? c.laser_grid.xyz[laser] : c.laser_grid.xyz[c.laser_grid.size() == ns ? s : 0];
+            legs[s] = length(xl - c.laser_xyz) + length(c.sensor_grid.xyz[s] - c.sensor_xyz);
+        }
+    }
+    return legs;
+}
+
+// make_wavefronts for a capture stored as frequencies: the band's rows read, the device legs'
+// phases removed, each weighted by its quadrature.
+void fourier_wavefronts(Wavefronts& w, const Capture& c, std::size_t laser, const PhasorPulse& pulse,
+                        double threshold, std::size_t f_begin, std::size_t f_end, const std::vector<double>& legs) {
+    const std::size_t ns = c.sensor_grid.size();
+    w.band = select_rows(c, pulse, threshold);
+    std::size_t nf = w.band.size();
+    // Mean spacing of the file's frequencies (one frequency: weight 1), over the whole band.
+    w.quadrature = nf > 1 ? (w.band.omega.back() - w.band.omega.front()) / (nf - 1) / (2 * kPi) : 1.0;
+    trim_band(w.band, f_begin, f_end);
+    nf = w.band.size();
+    w.data = big_buffer(nf * ns, false);
+    std::vector<cfloat> row(ns);
+    for (std::size_t f = 0; f < nf; ++f) {
+        read_fourier_row(c, laser, w.band.rows[f], row.data());
+        double om = w.band.omega[f];
+        for (std::size_t s = 0; s < ns; ++s) {
+            std::complex<double> ph = std::polar(1.0, om * legs[s]);
+            w.data[f * ns + s] =
+                static_cast<cfloat>(std::complex<double>(row[s]) * ph * (double(w.band.weight[f]) * w.quadrature));
+        }
+    }
+}
+
+}  // namespace
+
 Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPulse& pulse, double threshold,
                            const TimeWindow& window, std::size_t f_begin, std::size_t f_end,
                            const std::vector<float>* floor, std::size_t floor_from) {
@@ -177,32 +218,9 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
     const std::size_t ns = c.sensor_grid.size();
     const std::size_t offset = c.is_exhaustive() ? laser * ns : 0;
     w.npoints = ns;
-    // Device legs per point, removed by a phase (zero unless t includes them).
-    std::vector<double> legs(ns, 0.0);
-    if (c.t_accounts_first_and_last_bounces) {
-        for (std::size_t s = 0; s < ns; ++s) {
-            Vec3 xl = c.is_exhaustive() ? c.laser_grid.xyz[laser] : c.laser_grid.xyz[c.laser_grid.size() == ns ? s : 0];
-            legs[s] = length(xl - c.laser_xyz) + length(c.sensor_grid.xyz[s] - c.sensor_xyz);
-        }
-    }
+    const std::vector<double> legs = device_legs(c, laser);
     if (is_fourier(c.h_format)) {
-        w.band = select_rows(c, pulse, threshold);
-        std::size_t nf = w.band.size();
-        // Mean spacing of the file's frequencies (one frequency: weight 1), over the whole band.
-        w.quadrature = nf > 1 ? (w.band.omega.back() - w.band.omega.front()) / (nf - 1) / (2 * kPi) : 1.0;
-        trim_band(w.band, f_begin, f_end);
-        nf = w.band.size();
-        w.data = big_buffer(nf * ns, false);
-        std::vector<cfloat> row(ns);
-        for (std::size_t f = 0; f < nf; ++f) {
-            read_fourier_row(c, laser, w.band.rows[f], row.data());
-            double om = w.band.omega[f];
-            for (std::size_t s = 0; s < ns; ++s) {
-                std::complex<double> ph = std::polar(1.0, om * legs[s]);
-                w.data[f * ns + s] =
-                    static_cast<cfloat>(std::complex<double>(row[s]) * ph * (double(w.band.weight[f]) * w.quadrature));
-            }
-        }
+        fourier_wavefronts(w, c, laser, pulse, threshold, f_begin, f_end, legs);
         return w;
     }
     BinRange r = bins_in_window(c, pulse, window);
