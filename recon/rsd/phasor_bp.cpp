@@ -180,6 +180,62 @@ Series filtered_series(const Capture& c, std::size_t laser, const PhasorPulse& p
     return s;
 }
 
+// The paths the volume can produce, for the series' extent (plus the pulse's +-3 sigma): from 0
+// to the longest laser leg plus the longest sensor leg to the volume's corners.
+void path_extent(const Capture& c, const Grid3& g, const PhasorPulse& pulse, double& tau_lo, double& tau_hi) {
+    const Vec3 corners[8] = {g.frame.to_world({g.x.front(), g.y.front(), g.z.front()}),
+                             g.frame.to_world({g.x.back(), g.y.front(), g.z.front()}),
+                             g.frame.to_world({g.x.front(), g.y.back(), g.z.front()}),
+                             g.frame.to_world({g.x.back(), g.y.back(), g.z.front()}),
+                             g.frame.to_world({g.x.front(), g.y.front(), g.z.back()}),
+                             g.frame.to_world({g.x.back(), g.y.front(), g.z.back()}),
+                             g.frame.to_world({g.x.front(), g.y.back(), g.z.back()}),
+                             g.frame.to_world({g.x.back(), g.y.back(), g.z.back()})};
+    double lmax = 0, smax = 0;
+    for (const Vec3& q : corners) {
+        for (const Vec3& x : c.laser_grid.xyz) lmax = std::max(lmax, length(q - x));
+        for (const Vec3& x : c.sensor_grid.xyz) smax = std::max(smax, length(q - x));
+    }
+    tau_lo = -3 * pulse.sigma;
+    tau_hi = lmax + smax + 3 * pulse.sigma;
+}
+
+// Records in v.info everything the backprojection used (last_series: the last source's series).
+void record_backprojection_info(Volume& v, const Capture& c, const Params& p, const PhasorPulse& pulse,
+                                const Background& bg, const std::string& reason, double h, const Series& last_series,
+                                bool auto_dz) {
+    v.info["camera"] = "time-gated (focused)";
+    v.info["engine"] = "phasor-field backprojection: the RSD summed directly over the measured points";
+    v.info["engine_reason"] = reason.empty() ? "--direct" : reason;
+    v.info["model"] =
+        "P(x_v) = sum_p h^2 P_p(|x_v - x_l| + |x_v - x_s|) / |x_v - x_s|, P_p the histogram filtered by the "
+        "virtual pulse (Eq. 2.11-2.12, 2.16), h the wall spacing";
+    v.info["scan"] = to_string(c.scan_kind());
+    v.info["value"] = "|P| (magnitude, not squared)";
+    v.info["wavelength"] = pulse.wavelength;
+    v.info["wavelength_auto"] = std::isnan(p.wavelength);
+    v.info["wavelength_undersampled"] = pulse.undersampled;
+    if (pulse.noise_factor != 1)
+        v.info["wavelength_noise_factor"] = {{"factor", pulse.noise_factor},
+                                             {"gain_peak", bg.gain_peak},
+                                             {"rule", "x (1 + 0.5 clamp((0.2 - gain_peak) / 0.1, 0, 1))"}};
+    if (pulse.limited_by_bin_width)
+        v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
+    v.info["wall_spacing"] = h;
+    v.info["cycles"] = pulse.cycles;
+    v.info["sigma"] = pulse.sigma;
+    v.info["spectrum_threshold"] = p.spectrum_threshold;
+    v.info["frequencies"] = last_series.nf;
+    v.info["series_samples"] = last_series.J;
+    v.info["series_step"] = last_series.dtau;
+    v.info["interpolation"] = "linear, 32 samples per period of the band's highest frequency";
+    v.info["depth_step_auto"] = auto_dz;
+    v.info["pairs"] = pair_count(c);
+    v.info["time_convention"] = "H_F = sum H exp(-i Omega t); kernel exp(+i k r)/r";
+    v.info["background"] = bg.info();
+    v.info["threads"] = thread_slots();
+}
+
 }  // namespace
 
 Volume phasor_backproject(const Capture& c, const Params& p, const std::string& reason) {
@@ -194,26 +250,8 @@ Volume phasor_backproject(const Capture& c, const Params& p, const std::string& 
     const std::size_t nsrc = source_count(c);
     const std::size_t L = c.laser_grid.size(), S = c.sensor_grid.size();
 
-    // The paths the volume can produce, for the series' extent (plus the pulse's +-3 sigma): from 0
-    // to the longest laser leg plus the longest sensor leg to the volume's corners.
-    double tau_lo = 0, tau_hi = 0;
-    {
-        const Vec3 corners[8] = {g.frame.to_world({g.x.front(), g.y.front(), g.z.front()}),
-                                 g.frame.to_world({g.x.back(), g.y.front(), g.z.front()}),
-                                 g.frame.to_world({g.x.front(), g.y.back(), g.z.front()}),
-                                 g.frame.to_world({g.x.back(), g.y.back(), g.z.front()}),
-                                 g.frame.to_world({g.x.front(), g.y.front(), g.z.back()}),
-                                 g.frame.to_world({g.x.back(), g.y.front(), g.z.back()}),
-                                 g.frame.to_world({g.x.front(), g.y.back(), g.z.back()}),
-                                 g.frame.to_world({g.x.back(), g.y.back(), g.z.back()})};
-        double lmax = 0, smax = 0;
-        for (const Vec3& q : corners) {
-            for (const Vec3& x : c.laser_grid.xyz) lmax = std::max(lmax, length(q - x));
-            for (const Vec3& x : c.sensor_grid.xyz) smax = std::max(smax, length(q - x));
-        }
-        tau_lo = -3 * pulse.sigma;
-        tau_hi = lmax + smax + 3 * pulse.sigma;
-    }
+    double tau_lo = 0, tau_hi = 0;  // the paths the volume can produce
+    path_extent(c, g, pulse, tau_lo, tau_hi);
     // Memory: one source's series (8 bytes a sample) and wavefronts at once, and the volume with its
     // two accumulators.
     const double points = static_cast<double>(c.is_exhaustive() ? S : c.spatial_size());
@@ -282,36 +320,7 @@ Volume phasor_backproject(const Capture& c, const Params& p, const std::string& 
     prog.finish();
     for (std::size_t i = 0; i < v.data.size(); ++i) v.data[i] = std::hypot(acc_re[i], acc_im[i]);
 
-    v.info["camera"] = "time-gated (focused)";
-    v.info["engine"] = "phasor-field backprojection: the RSD summed directly over the measured points";
-    v.info["engine_reason"] = reason.empty() ? "--direct" : reason;
-    v.info["model"] =
-        "P(x_v) = sum_p h^2 P_p(|x_v - x_l| + |x_v - x_s|) / |x_v - x_s|, P_p the histogram filtered by the "
-        "virtual pulse (Eq. 2.11-2.12, 2.16), h the wall spacing";
-    v.info["scan"] = to_string(c.scan_kind());
-    v.info["value"] = "|P| (magnitude, not squared)";
-    v.info["wavelength"] = pulse.wavelength;
-    v.info["wavelength_auto"] = std::isnan(p.wavelength);
-    v.info["wavelength_undersampled"] = pulse.undersampled;
-    if (pulse.noise_factor != 1)
-        v.info["wavelength_noise_factor"] = {{"factor", pulse.noise_factor},
-                                             {"gain_peak", bg.gain_peak},
-                                             {"rule", "x (1 + 0.5 clamp((0.2 - gain_peak) / 0.1, 0, 1))"}};
-    if (pulse.limited_by_bin_width)
-        v.info["wavelength_limited_by"] = "bin width (4x the wall spacing is too short for it)";
-    v.info["wall_spacing"] = h;
-    v.info["cycles"] = pulse.cycles;
-    v.info["sigma"] = pulse.sigma;
-    v.info["spectrum_threshold"] = p.spectrum_threshold;
-    v.info["frequencies"] = last_series.nf;
-    v.info["series_samples"] = last_series.J;
-    v.info["series_step"] = last_series.dtau;
-    v.info["interpolation"] = "linear, 32 samples per period of the band's highest frequency";
-    v.info["depth_step_auto"] = auto_dz;
-    v.info["pairs"] = pair_count(c);
-    v.info["time_convention"] = "H_F = sum H exp(-i Omega t); kernel exp(+i k r)/r";
-    v.info["background"] = bg.info();
-    v.info["threads"] = thread_slots();
+    record_backprojection_info(v, c, p, pulse, bg, reason, h, last_series, auto_dz);
     return v;
 }
 
