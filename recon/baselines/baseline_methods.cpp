@@ -16,12 +16,12 @@
 #include "recon/baselines/fbp.h"
 #include "recon/baselines/fk.h"
 #include "recon/baselines/lct.h"
-#include "recon/method.h"
-#include "recon/method_memory.h"
 #include "recon/baselines/midpoint.h"
 #include "recon/baselines/pf_lct.h"
-#include "recon/rsd/phasor_bp.h"
 #include "recon/baselines/resample.h"
+#include "recon/method.h"
+#include "recon/method_memory.h"
+#include "recon/rsd/phasor_bp.h"
 #include "recon/scan_pairs.h"
 
 namespace nlos::recon {

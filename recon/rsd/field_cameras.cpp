@@ -113,8 +113,8 @@ private:
     std::vector<double> omega_;
     Vec3 src_;
     std::size_t za_ = 0;
-    std::vector<std::vector<cfloat>> sums_;  // per thread, [plane of the run][q]
-    std::vector<double> t_;                  // gate times, [plane of the run][q]
+    std::vector<std::vector<cfloat>> sums_;    // per thread, [plane of the run][q]
+    std::vector<double> t_;                    // gate times, [plane of the run][q]
     std::unique_ptr<ComplexAccumulator> acc_;  // over laser points and frequency blocks
 };
 

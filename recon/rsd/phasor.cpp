@@ -186,8 +186,8 @@ std::vector<double> device_legs(const Capture& c, std::size_t laser) {
 
 // make_wavefronts for a capture stored as frequencies: the band's rows read, the device legs'
 // phases removed, each weighted by its quadrature.
-void fourier_wavefronts(Wavefronts& w, const Capture& c, std::size_t laser, const PhasorPulse& pulse,
-                        double threshold, std::size_t f_begin, std::size_t f_end, const std::vector<double>& legs) {
+void fourier_wavefronts(Wavefronts& w, const Capture& c, std::size_t laser, const PhasorPulse& pulse, double threshold,
+                        std::size_t f_begin, std::size_t f_end, const std::vector<double>& legs) {
     const std::size_t ns = c.sensor_grid.size();
     w.band = select_rows(c, pulse, threshold);
     std::size_t nf = w.band.size();
@@ -269,52 +269,52 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
         const TileView view = read_tile(c, laser, r.k0, r.k1, tile, tile_buf);
         const std::size_t nt_pts = tile.size(), nblocks = (nt_pts + B - 1) / B;
         const bool run = tile.y0 == 0 && tile.y1 == tile.ny;  // the tile's points are one run of indices
-    tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t blk) {
-        Buf& buf = bufs.local();
-        float* in = buf.in();
-        const std::size_t j0 = blk * B, nb = std::min(nt_pts, j0 + B) - j0;
-        const std::size_t s0 = tile.point(j0);  // with `run`, points j0.. are s0..
-        auto sensor = [&](std::size_t i) { return run ? s0 + i : tile.point(j0 + i); };
-        if (nb < B) std::fill(in, in + N * B, 0.0f);  // the last block's unused rows
-        for (std::size_t k0 = 0; k0 < nk; k0 += T)
-            for (std::size_t i0 = 0; i0 < nb; i0 += T) {
-                const std::size_t k1 = std::min(nk, k0 + T), i1 = std::min(nb, i0 + T);
-                for (std::size_t k = k0; k < k1; ++k) {
-                    const float* row = view.data + k * view.stride + j0;
-                    const bool sub = subtract && r.k0 + k >= floor_from;
-                    if (sub && run) {
-                        const float* b = floor->data() + offset + s0;
-                        for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i] - b[i];
-                    } else if (sub) {
-                        for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i] - (*floor)[offset + sensor(i)];
-                    } else {
-                        for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i];
+        tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t blk) {
+            Buf& buf = bufs.local();
+            float* in = buf.in();
+            const std::size_t j0 = blk * B, nb = std::min(nt_pts, j0 + B) - j0;
+            const std::size_t s0 = tile.point(j0);  // with `run`, points j0.. are s0..
+            auto sensor = [&](std::size_t i) { return run ? s0 + i : tile.point(j0 + i); };
+            if (nb < B) std::fill(in, in + N * B, 0.0f);  // the last block's unused rows
+            for (std::size_t k0 = 0; k0 < nk; k0 += T)
+                for (std::size_t i0 = 0; i0 < nb; i0 += T) {
+                    const std::size_t k1 = std::min(nk, k0 + T), i1 = std::min(nb, i0 + T);
+                    for (std::size_t k = k0; k < k1; ++k) {
+                        const float* row = view.data + k * view.stride + j0;
+                        const bool sub = subtract && r.k0 + k >= floor_from;
+                        if (sub && run) {
+                            const float* b = floor->data() + offset + s0;
+                            for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i] - b[i];
+                        } else if (sub) {
+                            for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i] - (*floor)[offset + sensor(i)];
+                        } else {
+                            for (std::size_t i = i0; i < i1; ++i) in[i * N + k] = row[i];
+                        }
                     }
                 }
-            }
-        // Bins nk..N-1 of every row stay zero (the padding), as made.
-        plan.execute_r2c(in, buf.out.data());
-        const cfloat* out = buf.out.data();
-        for (std::size_t f0 = 0; f0 < nf; f0 += T)
-            for (std::size_t i0 = 0; i0 < nb; i0 += T) {
-                const std::size_t f1 = std::min(nf, f0 + T), i1 = std::min(nb, i0 + T);
-                for (std::size_t f = f0; f < f1; ++f) {
-                    const std::size_t m = w.band.rows[f];
-                    const cfloat bf = static_cast<cfloat>(base[f]);
-                    cfloat* dst = &w.data[f * ns];
-                    if (!any_legs) {
-                        for (std::size_t i = i0; i < i1; ++i) dst[sensor(i)] = out[i * H1 + m] * bf;
-                        continue;
-                    }
-                    for (std::size_t i = i0; i < i1; ++i) {
-                        const std::size_t si = sensor(i);
-                        std::complex<double> v = std::complex<double>(out[i * H1 + m]) * base[f];
-                        if (legs[si] != 0) v *= std::polar(1.0, w.band.omega[f] * legs[si]);
-                        dst[si] = static_cast<cfloat>(v);
+            // Bins nk..N-1 of every row stay zero (the padding), as made.
+            plan.execute_r2c(in, buf.out.data());
+            const cfloat* out = buf.out.data();
+            for (std::size_t f0 = 0; f0 < nf; f0 += T)
+                for (std::size_t i0 = 0; i0 < nb; i0 += T) {
+                    const std::size_t f1 = std::min(nf, f0 + T), i1 = std::min(nb, i0 + T);
+                    for (std::size_t f = f0; f < f1; ++f) {
+                        const std::size_t m = w.band.rows[f];
+                        const cfloat bf = static_cast<cfloat>(base[f]);
+                        cfloat* dst = &w.data[f * ns];
+                        if (!any_legs) {
+                            for (std::size_t i = i0; i < i1; ++i) dst[sensor(i)] = out[i * H1 + m] * bf;
+                            continue;
+                        }
+                        for (std::size_t i = i0; i < i1; ++i) {
+                            const std::size_t si = sensor(i);
+                            std::complex<double> v = std::complex<double>(out[i * H1 + m]) * base[f];
+                            if (legs[si] != 0) v *= std::polar(1.0, w.band.omega[f] * legs[si]);
+                            dst[si] = static_cast<cfloat>(v);
+                        }
                     }
                 }
-            }
-    });
+        });
     }
     return w;
 }

@@ -23,9 +23,9 @@
 #include "core/threads.h"
 #include "core/units.h"
 #include "recon/background.h"
+#include "recon/rsd/field_cameras.h"
 #include "recon/rsd/phasor.h"
 #include "recon/rsd/phasor_bp.h"
-#include "recon/rsd/field_cameras.h"
 #include "recon/rsd/rsd_fields.h"
 #include "recon/rsd/rsd_plan.h"
 #include "recon/rsd/rsd_spectral.h"
@@ -310,8 +310,7 @@ MemoryPlan make_plan(const Capture& c, const Params& p, const RsdOptions& o, con
     const double budget = p.max_memory_bytes > 0 ? std::min(p.max_memory_bytes, available) : available;
     MemoryPlan mp = plan_memory(shape, budget, p.frequency_block);
     if (mp.fits) return mp;
-    const std::string shape_text =
-        std::to_string(s.nxo) + " x " + std::to_string(s.nyo) + " x " + std::to_string(s.nz);
+    const std::string shape_text = std::to_string(s.nxo) + " x " + std::to_string(s.nyo) + " x " + std::to_string(s.nz);
     if (p.max_memory_bytes > 0 && mp.bytes > p.max_memory_bytes)
         throw InputError("--max-memory", "method '" + s.method + "' needs " + format_bytes(mp.bytes) + " for a " +
                                              shape_text + " volume, above the limit of " +
@@ -361,14 +360,12 @@ void run_summed_block(RunState& r, Wavefronts& W, std::size_t za, std::size_t zb
         syn.synthesize(zs, r.dz, ja - za, jb - za, r.C.data());
         tbb::parallel_for(ja, jb, [&](std::size_t iz) {
             std::vector<cfloat>& u = r.fields.local();
-            r.s.out->apply(iz, r.C.data() + (iz - ja) * r.s.plane->plane(), r.s.plane->mx(), u.data(),
-                         *r.outs.local());
+            r.s.out->apply(iz, r.C.data() + (iz - ja) * r.s.plane->plane(), r.s.plane->mx(), u.data(), *r.outs.local());
             if (r.acc)
                 r.acc->add(iz, u.data());
             else
                 for (std::size_t q = 0; q < r.nout; ++q)
-                    r.v.data[q * r.nz + iz] =
-                        std::sqrt(std::norm(u[q]));  // |u|, without hypot's care for overflow
+                    r.v.data[q * r.nz + iz] = std::sqrt(std::norm(u[q]));  // |u|, without hypot's care for overflow
             r.progress.advance();
         });
     }
@@ -386,10 +383,9 @@ void run_field_block(RunState& r, Wavefronts& W, std::size_t l, std::size_t za, 
     for (std::size_t ja = za; ja < zb; ja += r.mp.run) {
         const std::size_t jb = std::min(zb, ja + r.mp.run);
         r.camera->begin(ja, jb, slots);
-        prop.run(ja - za, jb - za,
-                 [&](std::size_t f, std::size_t j, const cfloat* u, std::size_t slot) {
-                     r.camera->add(f, za + j, u, slot);
-                 });
+        prop.run(ja - za, jb - za, [&](std::size_t f, std::size_t j, const cfloat* u, std::size_t slot) {
+            r.camera->add(f, za + j, u, slot);
+        });
         r.camera->finish(ja, jb);
         r.progress.advance(jb - ja);
     }
@@ -453,7 +449,8 @@ void record_volume_info(Volume& v, const Capture& c, const Params& p, const RsdO
     v.info["padded_grid"] = {s.plane->mx(), s.plane->my()};
     v.info["sections"] = sec_info;
     v.info["depth_step_auto"] = s.auto_dz;
-    v.info["voxel"] = {s.vox, s.nyo > 1 ? s.grid.y[1] - s.grid.y[0] : s.L.dy, s.nz > 1 ? s.grid.z[1] - s.grid.z[0] : 0.0};
+    v.info["voxel"] = {s.vox, s.nyo > 1 ? s.grid.y[1] - s.grid.y[0] : s.L.dy,
+                       s.nz > 1 ? s.grid.z[1] - s.grid.z[0] : 0.0};
     v.info["time_convention"] = "H_F = sum H exp(-i Omega t); kernel exp(+i k r)/r";
     v.info["band_limit"] =
         "terms kept where the stationary offset z kappa / kz lies on the kernel's window (rsd_spectral.h)";

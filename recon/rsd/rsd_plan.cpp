@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "core/memory.h"
-#include "recon/rsd/rsd_driver.h"
 #include "recon/rsd/field_cameras.h"
+#include "recon/rsd/rsd_driver.h"
 
 namespace nlos::recon {
 
@@ -36,8 +36,8 @@ double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run,
 }
 
 nlohmann::json MemoryPlan::info() const {
-    return {{"estimate_bytes", bytes}, {"budget_bytes", budget}, {"frequency_block", fblock},
-            {"frequency_blocks", nblocks}, {"planes_per_run", run}, {"complex_accumulator", accumulate}};
+    return {{"estimate_bytes", bytes},     {"budget_bytes", budget}, {"frequency_block", fblock},
+            {"frequency_blocks", nblocks}, {"planes_per_run", run},  {"complex_accumulator", accumulate}};
 }
 
 MemoryPlan plan_memory(const RsdPlanShape& s, double budget, long frequency_block) {
