@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include "core/capture_stream.h"
 #include "core/error.h"
@@ -44,42 +45,51 @@ nlohmann::json Background::info() const {
 
 namespace {
 
-Background estimate_floor(const Capture& c, const std::string& spec);
+struct LazyScan;
+Background estimate_floor(const Capture& c, const std::string& spec, LazyScan& scan);
 
 // Every capture pass below reads H a slab of bins at a time (core/capture_stream.h), so a capture
 // streamed from its file is never resident; a resident one is one slab.
 
-// Counts data: every value an integer, judged on every step-th value of H (about a million).
-bool sampled_counts(const Capture& c) {
-    const std::size_t n = c.element_count(), P = c.spatial_size(), step = std::max<std::size_t>(1, n / 1000000);
+// One pass over H for what the estimate needs of every bin: live[t], bin t is nonzero at some
+// scan point; counts, every value an integer (counts data), judged on every step-th value of H
+// (about a million).
+struct BinScan {
+    std::vector<char> live;
     bool counts = true;
-    for_each_time_slab(c, 0, c.nt(), [&](std::size_t t0, std::size_t t1, const float* rows) {
-        for (std::size_t i = (t0 * P + step - 1) / step * step; i < t1 * P && counts; i += step)
-            counts = rows[i - t0 * P] == std::floor(rows[i - t0 * P]);
-        return counts;
-    });
-    return counts;
-}
+};
 
-// live[t]: bin t is nonzero at some scan point.
-std::vector<char> live_bins(const Capture& c) {
-    const std::size_t T = c.nt(), P = c.spatial_size();
-    std::vector<char> live(T, 0);
+BinScan scan_bins(const Capture& c) {
+    const std::size_t T = c.nt(), P = c.spatial_size(), n = c.element_count();
+    const std::size_t step = std::max<std::size_t>(1, n / 1000000);
+    BinScan r;
+    r.live.assign(T, 0);
     for_each_time_slab(c, 0, T, [&](std::size_t t0, std::size_t t1, const float* rows) {
         tbb::parallel_for(t0, t1, [&](std::size_t t) {
             const float* row = rows + (t - t0) * P;
-            live[t] = std::any_of(row, row + P, [](float v) { return v != 0.0f; });
+            r.live[t] = std::any_of(row, row + P, [](float v) { return v != 0.0f; });
         });
+        for (std::size_t i = (t0 * P + step - 1) / step * step; i < t1 * P && r.counts; i += step)
+            r.counts = rows[i - t0 * P] == std::floor(rows[i - t0 * P]);
         return true;
     });
-    return live;
+    return r;
 }
 
-// Background::gain for counts data (every value an integer, some bin holding more than one count).
-void falloff_gain(const Capture& c, Background& b) {
+// scan_bins(c), made on first use (a given floor, or none, reads no bin).
+struct LazyScan {
+    const Capture& c;
+    std::optional<BinScan> s;
+    const BinScan& get() {
+        if (!s) s = scan_bins(c);
+        return *s;
+    }
+};
+
+void falloff_gain(const Capture& c, Background& b, LazyScan& scan) {
     const std::size_t T = c.nt(), P = c.spatial_size();
     if (P < 16 || T < 16) return;
-    if (!sampled_counts(c)) return;
+    if (!scan.get().counts) return;
     std::vector<double> S(T, 0.0), N(T, 0.0);
     for_each_time_slab(c, 0, T, [&](std::size_t t0, std::size_t t1, const float* rows) {
         tbb::parallel_for(t0, t1, [&](std::size_t t) {
@@ -121,14 +131,15 @@ void falloff_gain(const Capture& c, Background& b) {
 }  // namespace
 
 Background estimate_background(const Capture& c, const std::string& spec) {
-    Background b = estimate_floor(c, spec);
-    if (b.mode == "auto") falloff_gain(c, b);
+    LazyScan scan{c, std::nullopt};
+    Background b = estimate_floor(c, spec, scan);
+    if (b.mode == "auto") falloff_gain(c, b, scan);
     return b;
 }
 
 namespace {
 
-Background estimate_floor(const Capture& c, const std::string& spec) {
+Background estimate_floor(const Capture& c, const std::string& spec, LazyScan& scan) {
     Background b;
     if (spec == "none") return b;
     const std::size_t T = c.nt(), P = c.spatial_size();
@@ -143,8 +154,7 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
         b.mean = v;
         if (v > 0) b.floor.assign(P, static_cast<float>(v));
         // Leading bins zero at every point (the window before light, bins zeroed) keep their zeros.
-        const std::vector<char> live = live_bins(c);
-        while (b.floor_from < T && !live[b.floor_from]) ++b.floor_from;
+        while (b.floor_from < T && !scan.get().live[b.floor_from]) ++b.floor_from;
         return b;
     }
     b.mode = "auto";
@@ -152,7 +162,7 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
     // count of mean b: all zero with probability exp(-b P)); a leading run of dead bins is the
     // window before light, or bins zeroed by --skip-bins. A run of 8 dead bins after the first live
     // one means the data have no floor (a noiseless render, or a floor already removed).
-    const std::vector<char> live = live_bins(c);
+    const std::vector<char>& live = scan.get().live;
     std::size_t t0 = 0;
     while (t0 < T && !live[t0]) ++t0;
     b.floor_from = t0;
@@ -168,7 +178,7 @@ Background estimate_floor(const Capture& c, const std::string& spec) {
         return b;
     }
     // Counts (every value an integer) have Poisson errors; other data are held to 1e-3.
-    const bool counts = sampled_counts(c);
+    const bool counts = scan.get().counts;
     const std::size_t K = 16, seg = (T - t0) / K;
     std::vector<double> mean(K, 0.0);  // each segment's sum, in bin then point order, then its mean
     for_each_time_slab(c, t0, t0 + K * seg, [&](std::size_t a, std::size_t z, const float* rows) {

@@ -5,7 +5,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "core/error.h"
 #include "core/memory.h"
@@ -131,4 +133,58 @@ TEST_CASE("the plan meets a budget with blocks and shorter runs, and refuses bel
     // A given block is kept.
     CHECK(plan_memory(s, 1e12, 61).fblock == 61);
     CHECK(plan_memory(s, 1e12, 61).nblocks == 4);
+}
+
+TEST_CASE("wavefront passes and frequency blocks leave the volume as the whole band makes it") {
+    const Capture c = target_capture("confocal", 96, 512);
+    Params p;
+    p.method = "rsd";
+    p.quiet = true;
+    const MethodInfo& m = find_method("rsd");
+    const Volume whole = m.run(c, p);
+    REQUIRE(whole.info["memory_plan"]["wavefront_passes"].get<int>() == 1);
+    const double need = whole.info["memory_plan"]["estimate_bytes"].get<double>();
+    float peak = 0;
+    for (float x : whole.data) peak = std::max(peak, x);
+    bool passes_seen = false, blocks_seen = false, identical_seen = false;
+    std::map<int, std::vector<float>> one_pass;  // one-pass volumes by run length
+    // Budgets from just below the default plan's need downwards: the plan takes a shorter run, then
+    // more wavefront passes, then more blocks.
+    for (double f = 0.98; f > 0.3 && !(passes_seen && blocks_seen); f *= 0.93) {
+        p.max_memory_bytes = f * need / kMemorySafety;
+        Volume v;
+        try {
+            v = m.run(c, p);
+        } catch (const InputError&) {
+            break;  // below the floor
+        }
+        const auto& plan = v.info["memory_plan"];
+        INFO("budget " << f << " x the default's need: " << plan.dump());
+        CHECK(plan["estimate_bytes"].get<double>() <= f * need);
+        passes_seen = passes_seen || plan["wavefront_passes"].get<int>() > 1;
+        blocks_seen = blocks_seen || plan["frequency_blocks"].get<int>() > 1;
+        // Passes keep the same coefficients; a shorter run restarts each term's phasor recurrence
+        // (at most 64 steps of float rounding each) and blocks sum the nf terms in another order:
+        // within 64 nf 2^-24 of the peak (each term is at most the peak).
+        const double nf = whole.info["frequencies"].get<double>();
+        double worst = 0;
+        for (std::size_t i = 0; i < v.data.size(); ++i)
+            worst = std::max(worst, std::abs(double(v.data[i]) - whole.data[i]));
+        CHECK(worst <= 64 * nf * std::ldexp(1.0, -24) * peak);
+        // The same runs in any number of passes: bit for bit.
+        if (plan["frequency_blocks"].get<int>() == 1) {
+            const int run = plan["planes_per_run"].get<int>();
+            if (plan["wavefront_passes"].get<int>() == 1) {
+                one_pass.emplace(run, v.data);
+            } else if (one_pass.count(run)) {
+                identical_seen = true;
+                std::size_t differ = 0;
+                for (std::size_t i = 0; i < v.data.size(); ++i) differ += v.data[i] != one_pass[run][i];
+                CHECK(differ == 0);
+            }
+        }
+    }
+    CHECK(identical_seen);
+    CHECK(passes_seen);
+    CHECK(blocks_seen);
 }

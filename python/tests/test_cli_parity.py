@@ -2,8 +2,11 @@
 
 Every HDF5 dataset of the files must be equal in dtype, shape and every bit. Of the YAML records
 (scene_info, info) only what measures this process's run differs: wall-clock times (keys ending
-in "seconds", run_time_s) and the process's peak memory (peak_memory_bytes); everything else,
-including the full config, the parameters and the input path, must be equal.
+in "seconds", run_time_s), the process's peak memory (peak_memory_bytes) and the memory it found
+available (the RSD plan's budget_bytes); and how the input was held: the CLI streams a file's H
+to the RSD methods (input_streamed, input_bytes_read, and the plan's estimate, which counts the
+streamed tile), Python's Capture holds it. Everything else, including the full config, the
+parameters, the input path and the plan's choices, must be equal.
 """
 
 import h5py
@@ -15,11 +18,13 @@ import nlos
 from conftest import SMALL_CONFIG, run_cli, run_cli_all
 
 # Keys that measure the run rather than describe the result (see the module docstring).
-RUN_MEASURES = ("run_time_s", "peak_memory_bytes")
+RUN_MEASURES = ("run_time_s", "peak_memory_bytes", "budget_bytes")
+# Keys that say how the input was held (see the module docstring).
+INPUT_RESIDENCY = ("input_streamed", "input_bytes_read", "peak_memory_estimate_bytes", "estimate_bytes")
 
 
 def _is_measure(key):
-    return key.endswith("seconds") or key in RUN_MEASURES
+    return key.endswith("seconds") or key in RUN_MEASURES or key in INPUT_RESIDENCY
 
 
 def _yaml(b):

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "core/capture_stream.h"
 #include "core/error.h"
@@ -308,7 +309,7 @@ MemoryPlan make_plan(const Capture& c, const Params& p, const RsdOptions& o, con
     };
     const double available = available_memory_bytes();
     const double budget = p.max_memory_bytes > 0 ? std::min(p.max_memory_bytes, available) : available;
-    MemoryPlan mp = plan_memory(shape, budget, p.frequency_block);
+    MemoryPlan mp = plan_memory(shape, budget, p.frequency_block, p.max_memory_bytes > 0);
     if (mp.fits) return mp;
     const std::string shape_text = std::to_string(s.nxo) + " x " + std::to_string(s.nyo) + " x " + std::to_string(s.nz);
     if (p.max_memory_bytes > 0 && mp.bytes > p.max_memory_bytes)
@@ -346,11 +347,19 @@ struct RunState {
 };
 
 // The summed (gated) camera's block: the gated synthesis of planes za..zb-1 (the first at depth zs),
-// each plane's field's magnitude written or accumulated. Frees W once its spectra are kept.
-void run_summed_block(RunState& r, Wavefronts& W, std::size_t za, std::size_t zb, double zs) {
-    GatedSynthesis syn(*r.s.plane, W.band.omega, r.s.kfactor);
+// each plane's field's magnitude written or accumulated. W holds the block's wavefronts, or, with
+// several wavefront passes, the first part's: `next(first, end)` makes the part [first, end) of the
+// block, and each part is freed once its spectra are kept.
+void run_summed_block(RunState& r, Wavefronts& W, const std::vector<double>& omega, std::size_t za, std::size_t zb,
+                      double zs, const std::function<Wavefronts(std::size_t, std::size_t)>& next) {
+    GatedSynthesis syn(*r.s.plane, omega, r.s.kfactor);
+    const std::size_t part = W.band.size();
     syn.load(W);
     W = Wavefronts();
+    for (std::size_t first = part; first < omega.size(); first += part) {
+        Wavefronts Wp = next(first, std::min(omega.size(), first + part));
+        syn.load(Wp, first);
+    }
     r.allocate_volume();
     // The run's spectral planes: made once and reused by every block (a fresh buffer
     // a block cost its page faults, 6 % of a 4-block run at 256^2).
@@ -508,9 +517,16 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
             const TimeWindow& win = s.windows[sec * nsrc + l];
             const std::size_t nf_all = bands[sec * nsrc + l].size();
             for (std::size_t fb0 = 0; fb0 < std::max<std::size_t>(nf_all, 1); fb0 += mp.fblock) {
-                Wavefronts W = make_wavefronts(c, l, s.pulse, p.spectrum_threshold, win, fb0, fb0 + mp.fblock,
-                                               &s.background.floor, s.background.floor_from);
-                flip_wavefronts(W, s.L);
+                // Frequencies [fb0 + a, fb0 + b) of this section's band.
+                auto wavefronts = [&](std::size_t a, std::size_t b) {
+                    Wavefronts w = make_wavefronts(c, l, s.pulse, p.spectrum_threshold, win, fb0 + a, fb0 + b,
+                                                   &s.background.floor, s.background.floor_from);
+                    flip_wavefronts(w, s.L);
+                    return w;
+                };
+                const std::size_t nfb = std::min(mp.fblock, nf_all - std::min(nf_all, fb0));
+                const std::size_t part = s.summed ? (nfb + mp.passes - 1) / mp.passes : mp.fblock;
+                Wavefronts W = wavefronts(0, std::max<std::size_t>(part, 1));
                 if (l == 0 && fb0 == 0)
                     sec_info.push_back({{"z", {s.grid.z[za], s.grid.z[zb - 1]}},
                                         {"window",
@@ -519,10 +535,14 @@ Volume run_rsd_impl(const Capture& c, const Params& p, const RsdOptions& o) {
                                         {"frequencies", nf_all},
                                         {"bins", W.bins_used}});
                 const double zs = s.grid.z[za];
-                if (s.summed)
-                    run_summed_block(r, W, za, zb, zs);
-                else
+                if (s.summed) {
+                    const std::vector<double>& om = bands[sec * nsrc + l].omega;
+                    const std::vector<double> omega(om.begin() + std::min(om.size(), fb0),
+                                                    om.begin() + std::min(om.size(), fb0 + mp.fblock));
+                    run_summed_block(r, W, omega.empty() ? W.band.omega : omega, za, zb, zs, wavefronts);
+                } else {
                     run_field_block(r, W, l, za, zb, zs);
+                }
             }
         }
     }

@@ -9,7 +9,8 @@
 
 namespace nlos::recon {
 
-double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run, bool accumulate) {
+double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run, bool accumulate,
+                     std::size_t passes, double* load_bytes) {
     const std::size_t nf = std::min(fblock, std::max<std::size_t>(s.nf_max, 1));
     double kept = 0, per_thread = 0;
     s.engine(nf, run, kept, per_thread);
@@ -20,7 +21,7 @@ double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run,
         else
             camera = (s.camera == RsdCamera::Photo ? 4.0 : 8.0) * (s.threads + 1) * run * s.nout;
     }
-    const double wave = 8.0 * nf * s.wall_points;
+    const double wave = 8.0 * ((nf + passes - 1) / passes) * s.wall_points;  // one pass's wavefronts
     const double volume = 4.0 * s.frames * s.nout * s.nz;
     const double out = accumulate ? ComplexAccumulator::bytes(s.nout, s.nz) : volume;
     const double runbuf = s.summed ? 8.0 * s.plane_pixels * run : 0.0;
@@ -32,15 +33,17 @@ double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run,
     const double held = (accumulate || nblocks > 1 ? out : 0.0) + (nblocks > 1 ? runbuf : 0.0);
     const double load = wave + s.tile_bytes + kept + batches + held;
     const double running = kept + runbuf + camera + s.threads * per_thread + out;
+    if (load_bytes) *load_bytes = load;
     return std::max(load, running);
 }
 
 nlohmann::json MemoryPlan::info() const {
     return {{"estimate_bytes", bytes},     {"budget_bytes", budget}, {"frequency_block", fblock},
-            {"frequency_blocks", nblocks}, {"planes_per_run", run},  {"complex_accumulator", accumulate}};
+            {"frequency_blocks", nblocks}, {"wavefront_passes", passes}, {"planes_per_run", run},
+            {"complex_accumulator", accumulate}};
 }
 
-MemoryPlan plan_memory(const RsdPlanShape& s, double budget, long frequency_block) {
+MemoryPlan plan_memory(const RsdPlanShape& s, double budget, long frequency_block, bool given) {
     const std::size_t nf1 = std::max<std::size_t>(s.nf_max, 1);
     std::vector<std::size_t> blocks;
     if (s.camera == RsdCamera::Transient)
@@ -77,17 +80,32 @@ MemoryPlan plan_memory(const RsdPlanShape& s, double budget, long frequency_bloc
     MemoryPlan mp;
     mp.nf_max = s.nf_max;
     mp.budget = budget;
+    const std::vector<std::size_t> pass_counts = s.summed ? std::vector<std::size_t>{1, 2, 4} : std::vector<std::size_t>{1};
     for (std::size_t fb : blocks) {
         const std::size_t nb = (nf1 + fb - 1) / fb;
         const bool acc = s.camera == RsdCamera::Gated && (s.needs_accumulator_anyway || nb > 1);
-        for (std::size_t run : runs_for(fb)) {
-            mp.fblock = fb;
-            mp.nblocks = nb;
-            mp.run = run;
-            mp.accumulate = acc;
-            mp.bytes = estimate_peak(s, fb, run, acc);
-            if (mp.bytes <= budget * kMemorySafety) {
+        for (std::size_t passes : pass_counts) {
+            if (passes > std::min(fb, nf1)) break;
+            for (std::size_t run : runs_for(fb)) {
+                mp.fblock = fb;
+                mp.nblocks = nb;
+                mp.passes = passes;
+                mp.run = run;
+                mp.accumulate = acc;
+                double load = 0;
+                mp.bytes = estimate_peak(s, fb, run, acc, passes, &load);
+                if (mp.bytes > budget * kMemorySafety) continue;
                 mp.fits = true;
+                // The machine's budget: a second pass (up to four) while loading is the peak.
+                if (!given)
+                    while (s.summed && load >= mp.bytes && mp.passes < 4 && 2 * mp.passes <= std::min(fb, nf1)) {
+                        double next_load = 0;
+                        const double next = estimate_peak(s, fb, run, acc, 2 * mp.passes, &next_load);
+                        if (!(next < mp.bytes)) break;
+                        mp.passes *= 2;
+                        mp.bytes = next;
+                        load = next_load;
+                    }
                 return mp;
             }
         }

@@ -14,8 +14,9 @@
 //    or frequency blocks before its magnitude, the volume plus its imaginary parts (8 x nout x nz,
 //    recon/rsd/field_cameras.h's ComplexAccumulator), held from the first block on.
 // Blocks cost one more pass over the capture and (summed camera) one more inverse transform per
-// plane each; shorter runs repeat the summed camera's per-term band-limit decisions. The plan takes
-// the fewest blocks that fit, then the longest run.
+// plane each; wavefront passes one more pass over the capture; shorter runs repeat the summed
+// camera's per-term band-limit decisions. The plan takes the fewest blocks that fit, then the
+// fewest passes, then the longest run.
 #pragma once
 #include <cstddef>
 #include <functional>
@@ -46,6 +47,9 @@ struct RsdPlanShape {
 
 struct MemoryPlan {
     std::size_t fblock = 0, nblocks = 1, run = 1, nf_max = 0;
+    // The summed camera forms a block's wavefronts in this many parts, each loaded into the block's
+    // spectra and freed before the next is made (one more pass over the capture each).
+    std::size_t passes = 1;
     double bytes = 0;  // the estimated peak
     bool accumulate = false;
     bool fits = false;
@@ -53,12 +57,16 @@ struct MemoryPlan {
     nlohmann::json info() const;
 };
 
-// The estimated peak of a plan (bytes).
-double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run, bool accumulate);
+// The estimated peak of a plan (bytes), and of its loading stage alone.
+double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run, bool accumulate,
+                     std::size_t passes = 1, double* load_bytes = nullptr);
 
 // The plan: frequency_block > 0 fixes the block (--frequency-block), else the fewest blocks (the
-// band halved) whose estimate fits budget * kMemorySafety, then the longest run that fits. When
-// nothing fits, the smallest plan with fits = false (the caller refuses).
-MemoryPlan plan_memory(const RsdPlanShape& s, double budget, long frequency_block);
+// band halved) whose estimate fits budget * kMemorySafety; within a block size the fewest
+// wavefront passes (summed camera: 1, 2, 4), then the longest run that fits. Where the budget is
+// the machine's (given = false), the summed camera still takes a second pass (up to four) while
+// loading is the peak, since a pass over the capture costs a fraction of the run. When nothing
+// fits, the smallest plan with fits = false (the caller refuses).
+MemoryPlan plan_memory(const RsdPlanShape& s, double budget, long frequency_block, bool given = true);
 
 }  // namespace nlos::recon
