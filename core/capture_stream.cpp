@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 
 #include "core/error.h"
 #include "core/hdf5_file.h"
@@ -109,15 +110,32 @@ void for_each_time_slab(const Capture& c, std::size_t t_begin, std::size_t t_end
     const std::size_t ct = s.chunk().empty() ? 1 : s.chunk()[0];
     const std::size_t fit = static_cast<std::size_t>(std::max(1.0, max_bytes / (4.0 * P)));
     const std::size_t rows = ct * std::max<std::size_t>(1, fit / ct);
-    std::vector<float> buf(std::min(rows, t_end - t_begin) * P);
-    std::vector<std::size_t> lo(c.shape.size(), 0), count(c.shape);
+    // Slabs [t0, t1): whole chunks but at the ends. The next is read ahead on another thread while fn
+    // works on this one (two buffers).
+    std::vector<std::pair<std::size_t, std::size_t>> slabs;
     for (std::size_t t0 = t_begin; t0 < t_end;) {
-        const std::size_t t1 = std::min(t_end, (t0 / rows + 1) * rows);  // whole chunks but at the ends
-        lo[0] = t0;
-        count[0] = t1 - t0;
-        s.read(lo, count, buf.data());
-        if (!fn(t0, t1, buf.data())) return;
+        const std::size_t t1 = std::min(t_end, (t0 / rows + 1) * rows);
+        slabs.emplace_back(t0, t1);
         t0 = t1;
+    }
+    std::vector<float> buf[2];
+    auto read = [&](std::size_t i) {
+        return std::async(std::launch::async, [&s, &c, &buf, &slabs, P, i] {
+            std::vector<std::size_t> lo(c.shape.size(), 0), count(c.shape);
+            lo[0] = slabs[i].first;
+            count[0] = slabs[i].second - slabs[i].first;
+            buf[i % 2].resize(count[0] * P);
+            s.read(lo, count, buf[i % 2].data());
+        });
+    };
+    std::future<void> next = read(0);
+    for (std::size_t i = 0; i < slabs.size(); ++i) {
+        next.get();
+        if (i + 1 < slabs.size()) next = read(i + 1);
+        if (!fn(slabs[i].first, slabs[i].second, buf[i % 2].data())) {
+            if (next.valid()) next.wait();
+            return;
+        }
     }
 }
 
@@ -159,6 +177,30 @@ TileView read_tile(const Capture& c, std::size_t laser, std::size_t t0, std::siz
     buffer.resize((t1 - t0) * n);
     c.stream->read(lo, count, buffer.data());
     return {buffer.data(), n};
+}
+
+struct TileStream::Ahead {
+    std::future<TileView> next;
+};
+
+TileStream::TileStream(const Capture& c, std::size_t laser, std::size_t t0, std::size_t t1,
+                       std::vector<PointTile> tiles)
+    : c_(c), laser_(laser), t0_(t0), t1_(t1), tiles_(std::move(tiles)), ahead_(std::make_unique<Ahead>()) {}
+
+TileStream::~TileStream() {
+    if (ahead_->next.valid()) ahead_->next.wait();  // its buffer is ours
+}
+
+TileView TileStream::get(std::size_t i) {
+    if (c_.resident()) return read_tile(c_, laser_, t0_, t1_, tiles_[i], buf_[i % 2]);
+    auto read = [this](std::size_t k) {
+        return std::async(std::launch::async,
+                          [this, k] { return read_tile(c_, laser_, t0_, t1_, tiles_[k], buf_[k % 2]); });
+    };
+    if (!ahead_->next.valid()) ahead_->next = read(i);
+    TileView v = ahead_->next.get();  // a read's error surfaces here
+    if (i + 1 < tiles_.size()) ahead_->next = read(i + 1);
+    return v;
 }
 
 void read_fourier_row(const Capture& c, std::size_t laser, std::size_t row, std::complex<float>* out) {

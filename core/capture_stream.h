@@ -80,6 +80,27 @@ struct TileView {
 TileView read_tile(const Capture& c, std::size_t laser, std::size_t t0, std::size_t t1, const PointTile& tile,
                    std::vector<float>& buffer);
 
+// The tiles of one sub-capture in order, the next read ahead on another thread while the caller
+// works on the current one (a streamed H: reading, often decompressing, is single-threaded). Holds
+// two tiles' buffers. Resident: the views of read_tile, nothing read ahead.
+class TileStream {
+public:
+    TileStream(const Capture& c, std::size_t laser, std::size_t t0, std::size_t t1, std::vector<PointTile> tiles);
+    ~TileStream();
+    std::size_t size() const { return tiles_.size(); }
+    const PointTile& tile(std::size_t i) const { return tiles_[i]; }
+    // Tile i's bins (call with i = 0, 1, ... in turn; the view lasts until the call for i + 1).
+    TileView get(std::size_t i);
+
+private:
+    struct Ahead;
+    const Capture& c_;
+    std::size_t laser_, t0_, t1_;
+    std::vector<PointTile> tiles_;
+    std::vector<float> buf_[2];
+    std::unique_ptr<Ahead> ahead_;
+};
+
 // Row `row` of a Fourier-domain capture for laser `laser`: the ns sensor values into out.
 void read_fourier_row(const Capture& c, std::size_t laser, std::size_t row, std::complex<float>* out);
 

@@ -5,7 +5,8 @@ Every HDF5 dataset of the files must be equal in dtype, shape and every bit. Of 
 in "seconds", run_time_s), the process's peak memory (peak_memory_bytes) and the memory it found
 available (the RSD plan's budget_bytes); and how the input was held: the CLI streams a file's H
 to the RSD methods (input_streamed, input_bytes_read, and the plan's estimate, which counts the
-streamed tile), Python's Capture holds it. Everything else, including the full config, the
+streamed tile, and so the wavefront passes it takes while loading is the peak: their volume is
+bit-identical), Python's Capture holds it. Everything else, including the full config, the
 parameters, the input path and the plan's choices, must be equal.
 """
 
@@ -20,7 +21,8 @@ from conftest import SMALL_CONFIG, run_cli, run_cli_all
 # Keys that measure the run rather than describe the result (see the module docstring).
 RUN_MEASURES = ("run_time_s", "peak_memory_bytes", "budget_bytes")
 # Keys that say how the input was held (see the module docstring).
-INPUT_RESIDENCY = ("input_streamed", "input_bytes_read", "peak_memory_estimate_bytes", "estimate_bytes")
+INPUT_RESIDENCY = ("input_streamed", "input_bytes_read", "peak_memory_estimate_bytes", "estimate_bytes",
+                   "wavefront_passes")
 
 
 def _is_measure(key):

@@ -263,10 +263,12 @@ Wavefronts make_wavefronts(const Capture& c, std::size_t laser, const PhasorPuls
         base[f] = std::polar(double(w.band.weight[f]) * w.quadrature, -w.band.omega[f] * t0);
     const bool any_legs = std::any_of(legs.begin(), legs.end(), [](double d) { return d != 0; });
     // The sensor points tile by tile (one tile when H is resident; a streamed H is read a tile at a
-    // time, core/capture_stream.h), each tile's points in blocks of B.
-    std::vector<float> tile_buf;
-    for (const PointTile& tile : point_tiles(c, nk, kStreamTileBytes)) {
-        const TileView view = read_tile(c, laser, r.k0, r.k1, tile, tile_buf);
+    // time, the next read ahead while this one is transformed, core/capture_stream.h), each tile's
+    // points in blocks of B.
+    TileStream tiles(c, laser, r.k0, r.k1, point_tiles(c, nk, kStreamTileBytes));
+    for (std::size_t ti = 0; ti < tiles.size(); ++ti) {
+        const PointTile& tile = tiles.tile(ti);
+        const TileView view = tiles.get(ti);
         const std::size_t nt_pts = tile.size(), nblocks = (nt_pts + B - 1) / B;
         const bool run = tile.y0 == 0 && tile.y1 == tile.ny;  // the tile's points are one run of indices
         tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t blk) {

@@ -289,8 +289,9 @@ MemoryPlan make_plan(const Capture& c, const Params& p, const RsdOptions& o, con
     shape.wall_points = c.sensor_grid.size();
     shape.nf_max = nf_max;
     for (std::size_t sec = 0; sec < s.nsec; ++sec) shape.sec_planes = std::max(shape.sec_planes, s.zb(sec) - s.za(sec));
-    // A streamed capture's tile: the window's bins of about kStreamTileBytes of points, or all of them.
-    shape.tile_bytes = c.resident() ? 0.0 : std::min(kStreamTileBytes, 4.0 * c.nt() * c.sensor_grid.size());
+    // A streamed capture's tiles: two (one read ahead) of the window's bins of about kStreamTileBytes
+    // of points, or all of them.
+    shape.tile_bytes = c.resident() ? 0.0 : 2 * std::min(kStreamTileBytes, 4.0 * c.nt() * c.sensor_grid.size());
     // The spectra kept for a block: the engine's layout for the largest section's last block, whose
     // higher frequencies keep the most pixels (the propagating disk |kappa| < k grows with k; cheap:
     // no data).
