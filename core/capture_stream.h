@@ -55,7 +55,7 @@ private:
 // time).
 void for_each_time_slab(const Capture& c, std::size_t t_begin, std::size_t t_end,
                         const std::function<bool(std::size_t, std::size_t, const float*)>& fn,
-                        double max_bytes = 32.0 * (1 << 20));
+                        double max_bytes = 16.0 * (1 << 20));
 
 // A box of one sub-capture's sensor points read together: [x0, x1) x [y0, y1) of a grid's (X, Y)
 // axes, or [x0, x1) of a list (y0 = 0, y1 = ny = 1).

@@ -86,7 +86,7 @@ struct Wavefronts {
 };
 // A streamed capture (Capture::stream) is read in tiles of about this many bytes
 // (core/capture_stream.h): each tile's points over the window's bins.
-constexpr double kStreamTileBytes = 16.0 * (1 << 20);
+constexpr double kStreamTileBytes = 8.0 * (1 << 20);
 // Only frequencies [f_begin, f_end) of the selected band are kept (a frequency block); the
 // quadrature weight stays that of the whole band.
 // `floor`: per spatial index of H, subtracted from every bin first (recon/background.h).
