@@ -216,7 +216,7 @@ def analyse_scene(name):
                     res["metrics"][(m, label)] = json.load(f)
         log(f"{name}: {m} reconstructions")
     # How much of each order rsd's band-pass pulse keeps: the phasor-field pulse's spectrum
-    # exp(-sigma^2 (Omega - Omega_c)^2 / 2), sigma = cycles lambda / 6 (recon/phasor.h, the thesis's
+    # exp(-sigma^2 (Omega - Omega_c)^2 / 2), sigma = cycles lambda / 6 (recon/rsd/phasor.h, the thesis's
     # Eq. 2.12), applied to every scan point's transient; L2 norms relative to order 3's.
     with h5py.File(os.path.join(d, "rsd_3.h5"), "r") as f:
         info = json.loads(f["info"][()])

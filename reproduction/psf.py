@@ -671,8 +671,8 @@ L.append("**The SSIM 0.38 vs 0.69.** That pair is no longer the project's: 0.38 
          "(benchmarks/results/method_table.md; not rerun here). In that geometry the point targets give "
          f"rsd-fresnel a lateral PSF {min(lw):.2f}–{max(lw):.2f} times rsd's, against the letter's 6 cm strokes: "
          "presumably why the front view, scored on the 1.6 cm lattice, loses only 0.013 of SSIM. No bug was found in rsd-fresnel "
-         "(recon/rsd_terms.cpp: kz = k − κ²/(2k), amplitude 2π/k, stationary offset zκ/k, which is Eq. 4.7's "
-         "kernel transformed exactly; recon/rsd_kernel.cpp's kernel_value the same kernel): the PSF's "
+         "(recon/rsd/rsd_terms.cpp: kz = k − κ²/(2k), amplitude 2π/k, stationary offset zκ/k, which is Eq. 4.7's "
+         "kernel transformed exactly; recon/rsd/rsd_kernel.cpp's kernel_value the same kernel): the PSF's "
          "degradation is the paraxial approximation itself, and on confocal data Eq. 2.20 doubles it. "
          "The Wigner analysis and the reconstructions do not contradict each other: they compare different "
          "confocal models.")
