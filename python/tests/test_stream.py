@@ -5,7 +5,6 @@ resident capture's (nlos.recon on a Capture read whole) exactly, frequency block
 whole band to float rounding, and H's values are checked as they are read."""
 import copy
 import json
-import os
 
 import h5py
 import numpy as np
@@ -56,8 +55,12 @@ def test_streamed_volume_is_the_resident_one(small_capture_file, tmp_path, layou
     path = _variant(small_capture_file, tmp_path / "c.h5", **LAYOUTS[layout])
     v, info = _cli_volume(path, tmp_path / "v.h5", "--method", method)
     assert info["input_streamed"] is True
-    # every pass reads whole chunks; at most the background's and the wavefronts' passes
-    assert 0 < info["input_bytes_read"] <= 4 * os.path.getsize(small_capture_file)
+    # Each pass reads H once, whole chunks and nothing twice: the background estimate's pass, then
+    # one per frequency block and wavefront pass.
+    with h5py.File(path, "r") as f:
+        h_bytes = f["H"].size * 4
+    plan = info["memory_plan"]
+    assert info["input_bytes_read"] == h_bytes * (1 + plan["frequency_blocks"] * plan["wavefront_passes"])
     ref = np.asarray(nlos.recon(nlos.read_capture(path), method, quiet=True).data)
     assert np.array_equal(v, ref)
 
