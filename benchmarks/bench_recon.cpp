@@ -19,12 +19,12 @@
 #include <mutex>
 
 #include "benchmarks/bench_main.h"
+#include "core/capture_io.h"
 #include "core/error.h"
 #include "core/fft.h"
 #include "core/memory.h"
 #include "core/progress.h"
 #include "core/threads.h"
-#include "core/capture_io.h"
 #include "recon/method.h"
 #include "recon/recon_job.h"
 #include "recon/synthetic.h"
@@ -146,7 +146,8 @@ static int run(int argc, char** argv) {
         recon::ReconJob job;
         job.input = read_from;
         c = job.read(m);
-        if (c.nt() != bins || c.sensor_grid.nx() != n) throw InputError(read_from, "not a capture of --n x --n x --bins");
+        if (c.nt() != bins || c.sensor_grid.nx() != n)
+            throw InputError(read_from, "not a capture of --n x --n x --bins");
     }
     if (!write_to.empty()) {
         write_capture(write_to, c);

@@ -2,8 +2,8 @@
 // H is stored in C order with time (or frequency) on axis 0, exactly as tal / h5py see it.
 #pragma once
 #include <complex>
-#include <memory>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>

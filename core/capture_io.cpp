@@ -418,8 +418,7 @@ Capture read_capture(const std::string& path, const MatReadOptions& mat) {
 }
 
 Capture read_capture_streamed(const std::string& path, std::size_t zero_bins) {
-    if (has_mat_magic(path) || has_zip_magic(path) || detect_capture_kind(path) != CaptureFileKind::TalHdf5)
-        return {};
+    if (has_mat_magic(path) || has_zip_magic(path) || detect_capture_kind(path) != CaptureFileKind::TalHdf5) return {};
     auto f = std::make_shared<const H5File>(path, H5File::Mode::Read);
     Capture c = read_tal(*f, false);
     f->check_readable("H", is_fourier(c.h_format));

@@ -53,7 +53,8 @@ void CaptureStream::read(const std::vector<std::size_t>& lo, const std::vector<s
         file_->read_complex_box("H", lo, count, out);
         bytes_read_ += 8.0 * n;
     }
-    if (!std::all_of(out, out + n, [](std::complex<float> v) { return std::isfinite(v.real()) && std::isfinite(v.imag()); }))
+    if (!std::all_of(out, out + n,
+                     [](std::complex<float> v) { return std::isfinite(v.real()) && std::isfinite(v.imag()); }))
         throw InputError(path() + ": H", "contains NaN or Inf");
 }
 
@@ -64,13 +65,10 @@ namespace {
 std::vector<std::size_t> laser_index(const Capture& c, std::size_t laser) {
     switch (c.h_format) {
         case HFormat::T_Lx_Ly_Sx_Sy:
-        case HFormat::F_Lx_Ly_Sx_Sy:
-            return {laser / c.shape[2], laser % c.shape[2]};
+        case HFormat::F_Lx_Ly_Sx_Sy: return {laser / c.shape[2], laser % c.shape[2]};
         case HFormat::T_Li_Si:
-        case HFormat::F_Li_Si:
-            return {laser};
-        default:
-            return {};
+        case HFormat::F_Li_Si: return {laser};
+        default: return {};
     }
 }
 
@@ -157,7 +155,8 @@ std::vector<PointTile> point_tiles(const Capture& c, std::size_t bins, double ma
     }
     std::vector<PointTile> tiles;
     for (std::size_t x0 = 0; x0 < X; x0 += tx)
-        for (std::size_t y0 = 0; y0 < Y; y0 += ty) tiles.push_back({x0, std::min(X, x0 + tx), y0, std::min(Y, y0 + ty), Y});
+        for (std::size_t y0 = 0; y0 < Y; y0 += ty)
+            tiles.push_back({x0, std::min(X, x0 + tx), y0, std::min(Y, y0 + ty), Y});
     return tiles;
 }
 

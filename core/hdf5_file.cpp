@@ -367,7 +367,8 @@ std::vector<std::size_t> H5File::chunk_dims(const std::string& name) const {
     if (H5Pget_layout(plist) != H5D_CHUNKED) return {};
     const int rank = H5Pget_chunk(plist, 0, nullptr);
     std::vector<hsize_t> c(rank > 0 ? rank : 0);
-    if (rank <= 0 || H5Pget_chunk(plist, rank, c.data()) != rank) throw InputError(where(name), "has a damaged chunk layout");
+    if (rank <= 0 || H5Pget_chunk(plist, rank, c.data()) != rank)
+        throw InputError(where(name), "has a damaged chunk layout");
     return std::vector<std::size_t>(c.begin(), c.end());
 }
 

@@ -66,11 +66,16 @@ TEST_CASE("the RSD memory estimate bounds the measured peak, within 1.5x") {
         double max_memory;
     };
     const Case cases[] = {
-        {"rsd", "confocal", 128, 512, 0, 0},      {"rsd", "confocal", 192, 512, 0, 0},
-        {"rsd", "confocal", 128, 512, 24, 0},     {"rsd", "confocal", 160, 512, 0, 120.0 * (1 << 20)},
-        {"rsd-fresnel", "confocal", 128, 512, 0, 0}, {"rsd-perspective", "confocal", 96, 512, 0, 0},
-        {"rsd-photo", "confocal", 96, 384, 0, 0},   {"rsd", "single", 96, 384, 0, 0},
-        {"rsd", "single", 96, 384, 16, 0},          {"rsd", "exhaustive", 80, 256, 0, 0},
+        {"rsd", "confocal", 128, 512, 0, 0},
+        {"rsd", "confocal", 192, 512, 0, 0},
+        {"rsd", "confocal", 128, 512, 24, 0},
+        {"rsd", "confocal", 160, 512, 0, 120.0 * (1 << 20)},
+        {"rsd-fresnel", "confocal", 128, 512, 0, 0},
+        {"rsd-perspective", "confocal", 96, 512, 0, 0},
+        {"rsd-photo", "confocal", 96, 384, 0, 0},
+        {"rsd", "single", 96, 384, 0, 0},
+        {"rsd", "single", 96, 384, 16, 0},
+        {"rsd", "exhaustive", 80, 256, 0, 0},
         {"rsd-transient", "confocal", 64, 256, 0, 0},
     };
     for (const Case& k : cases) {

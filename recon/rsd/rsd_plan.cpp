@@ -9,8 +9,8 @@
 
 namespace nlos::recon {
 
-double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run, bool accumulate,
-                     std::size_t passes, double* load_bytes) {
+double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run, bool accumulate, std::size_t passes,
+                     double* load_bytes) {
     const std::size_t nf = std::min(fblock, std::max<std::size_t>(s.nf_max, 1));
     double kept = 0, per_thread = 0;
     s.engine(nf, run, kept, per_thread);
@@ -38,8 +38,8 @@ double estimate_peak(const RsdPlanShape& s, std::size_t fblock, std::size_t run,
 }
 
 nlohmann::json MemoryPlan::info() const {
-    return {{"estimate_bytes", bytes},     {"budget_bytes", budget}, {"frequency_block", fblock},
-            {"frequency_blocks", nblocks}, {"wavefront_passes", passes}, {"planes_per_run", run},
+    return {{"estimate_bytes", bytes},          {"budget_bytes", budget},     {"frequency_block", fblock},
+            {"frequency_blocks", nblocks},      {"wavefront_passes", passes}, {"planes_per_run", run},
             {"complex_accumulator", accumulate}};
 }
 
@@ -80,7 +80,8 @@ MemoryPlan plan_memory(const RsdPlanShape& s, double budget, long frequency_bloc
     MemoryPlan mp;
     mp.nf_max = s.nf_max;
     mp.budget = budget;
-    const std::vector<std::size_t> pass_counts = s.summed ? std::vector<std::size_t>{1, 2, 4} : std::vector<std::size_t>{1};
+    const std::vector<std::size_t> pass_counts =
+        s.summed ? std::vector<std::size_t>{1, 2, 4} : std::vector<std::size_t>{1};
     for (std::size_t fb : blocks) {
         const std::size_t nb = (nf1 + fb - 1) / fb;
         const bool acc = s.camera == RsdCamera::Gated && (s.needs_accumulator_anyway || nb > 1);
