@@ -77,6 +77,17 @@ void check_ieee(hid_t t, const std::string& where) {
     if (!ok) throw InputError(where, "has a float type that is not IEEE 754 (a damaged file?)");
 }
 
+// A complex dataset's type: h5py's compound of two IEEE floats (r, i).
+void check_complex_type(hid_t t, const std::string& where) {
+    if (H5Tget_class(t) != H5T_COMPOUND || H5Tget_nmembers(t) != 2)
+        throw InputError(where, "expected a complex (compound r, i) dataset");
+    for (unsigned k = 0; k < 2; ++k) {
+        Handle m(H5Tget_member_type(t, k), H5Tclose);
+        if (m < 0 || H5Tget_class(m) != H5T_FLOAT) throw InputError(where, "expected a complex dataset of two floats");
+        check_ieee(m, where);
+    }
+}
+
 // Every filter of a chunked dataset's pipeline must be one this libhdf5 can decode: a compressor it
 // lacks (h5py's lzf, 32000; Blosc, 32001; bitshuffle, 32008; ...) makes every read fail, and the
 // message names the filter rather than calling the file damaged.
@@ -303,14 +314,7 @@ std::vector<std::complex<float>> H5File::read_complex(const std::string& name,
     Handle d(open_dataset(name), H5Dclose);
     Handle s(H5Dget_space(d), H5Sclose);
     Handle t(H5Dget_type(d), H5Tclose);
-    if (H5Tget_class(t) != H5T_COMPOUND || H5Tget_nmembers(t) != 2)
-        throw InputError(where(name), "expected a complex (compound r, i) dataset");
-    for (unsigned k = 0; k < 2; ++k) {
-        Handle m(H5Tget_member_type(t, k), H5Tclose);
-        if (m < 0 || H5Tget_class(m) != H5T_FLOAT)
-            throw InputError(where(name), "expected a complex dataset of two floats");
-        check_ieee(m, where(name));
-    }
+    check_complex_type(t, where(name));
     auto dims = space_dims(s);
     const std::size_t n = checked_count(dims, sizeof(std::complex<float>), where(name));
     if (n) check_written(d, dims, where(name));
@@ -378,13 +382,7 @@ void H5File::check_readable(const std::string& name, bool complex) const {
     Handle t(H5Dget_type(d), H5Tclose);
     const std::string w = where(name);
     if (complex) {
-        if (H5Tget_class(t) != H5T_COMPOUND || H5Tget_nmembers(t) != 2)
-            throw InputError(w, "expected a complex (compound r, i) dataset");
-        for (unsigned k = 0; k < 2; ++k) {
-            Handle m(H5Tget_member_type(t, k), H5Tclose);
-            if (m < 0 || H5Tget_class(m) != H5T_FLOAT) throw InputError(w, "expected a complex dataset of two floats");
-            check_ieee(m, w);
-        }
+        check_complex_type(t, w);
     } else {
         const H5T_class_t c = H5Tget_class(t);
         if (c != H5T_FLOAT && c != H5T_INTEGER) throw InputError(w, "expected a numeric dataset");
