@@ -89,6 +89,13 @@ void tile_box(const Capture& c, std::size_t laser, std::size_t t0, std::size_t t
     }
 }
 
+// Every sensor point of a sub-capture: H's last two axes (a grid) or its last (a list).
+PointTile whole_tile(const Capture& c) {
+    const bool grid = is_grid_format(c.h_format);
+    const std::size_t X = grid ? c.shape[c.shape.size() - 2] : c.shape.back(), Y = grid ? c.shape.back() : 1;
+    return {0, X, 0, Y, Y};
+}
+
 std::size_t laser_offset(const Capture& c, std::size_t laser) {
     return c.is_exhaustive() ? laser * c.sensor_grid.size() : 0;
 }
@@ -139,8 +146,8 @@ void for_each_time_slab(const Capture& c, std::size_t t_begin, std::size_t t_end
 
 std::vector<PointTile> point_tiles(const Capture& c, std::size_t bins, double max_bytes) {
     const bool grid = is_grid_format(c.h_format);
-    const std::size_t X = grid ? c.shape[c.shape.size() - 2] : c.shape.back(), Y = grid ? c.shape.back() : 1;
-    PointTile whole{0, X, 0, Y, Y};
+    const PointTile whole = whole_tile(c);
+    const std::size_t X = whole.x1, Y = whole.y1;
     if (c.resident()) return {whole};
     const std::vector<std::size_t>& ch = c.stream->chunk();
     const std::size_t cx = ch.empty() ? 1 : ch[ch.size() - (grid ? 2 : 1)], cy = ch.empty() || !grid ? Y : ch.back();
@@ -209,10 +216,8 @@ void read_fourier_row(const Capture& c, std::size_t laser, std::size_t row, std:
         std::copy(src, src + ns, out);
         return;
     }
-    const bool grid = is_grid_format(c.h_format);
-    const std::size_t X = grid ? c.shape[c.shape.size() - 2] : c.shape.back(), Y = grid ? c.shape.back() : 1;
     std::vector<std::size_t> lo, count;
-    tile_box(c, laser, row, row + 1, PointTile{0, X, 0, Y, Y}, lo, count);
+    tile_box(c, laser, row, row + 1, whole_tile(c), lo, count);
     c.stream->read(lo, count, out);
 }
 
